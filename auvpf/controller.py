@@ -1,0 +1,422 @@
+"""The adaptive path-following controller, equations (13.41)-(13.61).
+
+Surge loop (13.41)-(13.53)
+    u0(t, d_e) = u0* (1 - chi1 exp(-chi2 (t - t0))) exp(-chi3 d_e)          (13.44)
+    s' = (a1/d_e) u0 / |p_d'|                                              (13.43)
+    u_d = k1 (d_e - delta_e) - (a2 v + a3 w)/a1 + u0 (p_e . p_d')/(d_e |p_d'|)  (13.42)
+    u~ = u - u_d                                                           (13.41)
+    tau_u = -c1 u~ - theta1^T f1 - sum of three robust tanh terms           (13.48)
+    theta1', theta2' by (13.49) with the projection (13.52).
+
+Attitude loop (13.54)-(13.61)
+    v2d = J2^-1 (-f_2gamma - K2 eta_2gamma)                                (13.55)
+    v2~ = v2 - v2d                                                         (13.54)
+    tau_2 = -K3 v2~ - J2^T eta_2gamma - F theta3^ - robust(G, theta4^)      (13.59)
+    theta3', theta4' by (13.60) with the projection (13.52).
+
+The chapter leaves F, theta3, G, theta4 unwritten (13.58); they are derived here from
+(13.58) by expanding M2 v2d' along the plant and giving every unknown product of
+parameters its own estimate. The tables are :data:`THETA_NAMES` /
+:func:`theta_nominal` and the regressors are written in :func:`control` next to their
+parameters; docs/controller.md lists them in full.
+
+Time derivatives of the virtual controls are exact: the parts that carry no unknown
+parameter (the "known" parts of u_d' and v2d') are propagated by the chain rule
+(forward mode, written out by hand) along eta1' = J1 v1, eta2' = J2 v2, s' and u0';
+the parts through v' and w' (surge loop) and v1' (attitude loop) enter the regressors
+through du_d/dv = -a2/a1, du_d/dw = -a3/a1 and dv2d/dv1 = J2^-1 W J1.
+
+Packed inputs (built only in :func:`auvpf.simulate.build_problem`):
+    cp      controller constants, indices C*,
+    bound   omega_M of every estimate (13.52), mu the projection widths,
+    x       closed-loop state: eta1, eta2, v1, v2, s, theta1^, theta2^, theta3^, theta4^.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import errors as E
+from .errors import error_coordinates, error_rates
+from .vehicle import j2_inv
+
+__all__ = [
+    "N1", "N2", "N3", "N4", "NTH", "X_TH", "NX", "NCP", "NAUX",
+    "THETA_NAMES", "THETA_EXPR", "theta_nominal", "proj", "u0_law", "control",
+]  # fmt: skip
+
+# --- sizes and offsets of the estimates in the closed-loop state x
+N1, N2, N3, N4 = 16, 3, 65, 12
+NTH = N1 + N2 + N3 + N4
+X_S = 12  # path parameter s
+X_TH = 13  # first estimate
+O1, O2, O3, O4 = X_TH, X_TH + N1, X_TH + N1 + N2, X_TH + N1 + N2 + N3
+NX = X_TH + NTH
+
+# --- controller constants cp
+CK1, CDELTA, CC1 = 0, 1, 2
+CK2 = 3  # 3 entries
+CK3 = 6  # 3 entries
+CE2 = 9  # epsilon_21..23
+CE4 = 12  # epsilon_41..43
+CG1, CG2, CG3, CG4 = 15, 16, 17, 18  # adaptation gains
+CU0, CCHI1, CCHI2, CCHI3, CT0 = 19, 20, 21, 22, 23
+CROB = 24  # 1.0: robust terms on; 0.0: off (used by the certainty-equivalence tests)
+NCP = 25
+
+# --- aux record written by control()
+(AU0, ASD, AUD, AUT, APD, AQD, ARD, ATU, ATP, ATQ, ATR,
+ AUDK, ADUDV, ADUDW, AVT1, AVT2, AVT3, AG1, AG2, ADE, AAE, ACG, AF21, AF22) = range(24)  # fmt: skip
+AV2DK = 24  # 3 entries: known part of v2d'
+AB = 27  # 9 entries: dv2d/dv1, row-major
+NAUX = 36
+
+# --- the parameter tables ---------------------------------------------------------
+_ROWS = ("m44", "m55", "m66")
+THETA_EXPR = (
+    # theta1 (13.51)
+    ["m22", "m33", "d11", "d_u2", "d_u3", "m11", "m11*m33/m22", "m11^2/m22", "m11*d22/m22",
+     "m11*d_v2/m22", "m11*d_v3/m22", "m11^2/m33", "m11*m22/m33", "m11*d33/m33",
+     "m11*d_w2/m33", "m11*d_w3/m33"]
+    # theta2 (13.51)
+    + ["tau_Eu_max", "m11/m22*tau_Ev_max", "m11/m33*tau_Ew_max"]
+    # theta3 (derived from 13.58): shared entries, then one block of 16 per row of M2
+    + ["m11", "m22", "m33", "m44", "m55", "m66", "d44", "d_p2", "d_p3", "d55", "d_q2", "d_q3",
+       "d66", "d_r2", "d_r3", "restoring_roll", "restoring_pitch"]
+    + [f"{mj}{tail}" for mj in _ROWS for tail in (
+        "/m11", "*m22/m11", "*m33/m11", "*d11/m11", "*d_u2/m11", "*d_u3/m11",
+        "*m33/m22", "*m11/m22", "*d22/m22", "*d_v2/m22", "*d_v3/m22",
+        "*m11/m33", "*m22/m33", "*d33/m33", "*d_w2/m33", "*d_w3/m33")]
+    # theta4 (derived from 13.58): per row j of M2: tau_E,j+3 max, then m_jj/m_kk tau_Ek max
+    + [f"{t}" for mj, own in zip(_ROWS, ("tau_Ep_max", "tau_Eq_max", "tau_Er_max"))
+       for t in (own, f"{mj}/m11*tau_Eu_max", f"{mj}/m22*tau_Ev_max", f"{mj}/m33*tau_Ew_max")]
+)  # fmt: skip
+"""What each estimate estimates, in the order of x[X_TH:]."""
+THETA_NAMES = tuple(
+    [f"theta1_{i + 1}" for i in range(N1)]
+    + [f"theta2_{i + 1}" for i in range(N2)]
+    + [f"theta3_{i + 1}" for i in range(N3)]
+    + [f"theta4_{i + 1}" for i in range(N4)]
+)
+assert len(THETA_EXPR) == NTH
+
+
+def theta_nominal(vehicle, tau_max) -> np.ndarray:
+    """Values of every estimated quantity (:data:`THETA_EXPR`) for a vehicle
+    (:class:`auvpf.config.Vehicle` or mapping of the chapter's keys) and the six
+    disturbance bounds tau_E^max (13.9), N and N m."""
+    get = vehicle.__getitem__ if isinstance(vehicle, dict) else lambda k: getattr(vehicle, k)
+    env = {k: float(get(k)) for k in (
+        "m11", "m22", "m33", "m44", "m55", "m66", "d11", "d22", "d33", "d44", "d55", "d66",
+        "d_u2", "d_u3", "d_v2", "d_v3", "d_w2", "d_w3", "d_p2", "d_p3", "d_q2", "d_q3",
+        "d_r2", "d_r3", "restoring_roll", "restoring_pitch")}  # fmt: skip
+    for name, val in zip(("tau_Eu_max", "tau_Ev_max", "tau_Ew_max", "tau_Ep_max", "tau_Eq_max", "tau_Er_max"), tau_max):
+        env[name] = float(val)
+    out = np.empty(NTH)
+    for i, expr in enumerate(THETA_EXPR):
+        out[i] = eval(expr.replace("^", "**"), {"__builtins__": {}}, env)  # noqa: S307 - our own table
+    return out
+
+
+# --- the projection (13.52) --------------------------------------------------------
+@njit(cache=True)
+def proj(varpi, est, omega_m, mu):
+    """Lipschitz projection (13.52) of the update direction ``varpi`` for the estimate
+    ``est`` of a quantity with |omega| <= omega_m, width mu > 0:
+    E = (est^2 - omega_m^2)/(mu^2 + 2 mu omega_m); returns varpi if E <= 0 or
+    dE/d est * varpi <= 0, else (1 - E) varpi. Keeps |est| <= omega_m + mu."""
+    den = mu * mu + 2.0 * mu * omega_m
+    e = (est * est - omega_m * omega_m) / den
+    if e <= 0.0 or est * varpi <= 0.0:  # dE/dest = 2 est / den has the sign of est
+        return varpi
+    return (1.0 - e) * varpi
+
+
+@njit(cache=True)
+def u0_law(t, de, cp):
+    """u0(t, d_e) (13.44), m/s, and its partials du0/dt (m/s^2) and du0/dd_e (1/s)."""
+    ex = math.exp(-cp[CCHI2] * (t - cp[CT0]))
+    ed = math.exp(-cp[CCHI3] * de)
+    u0 = cp[CU0] * (1.0 - cp[CCHI1] * ex) * ed
+    du0_dt = cp[CU0] * cp[CCHI1] * cp[CCHI2] * ex * ed
+    du0_dde = -cp[CCHI3] * u0
+    return u0, du0_dt, du0_dde
+
+
+@njit(cache=True)
+def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth):
+    """Evaluate the controller at time t (s) and closed-loop state x.
+
+    Writes: e and ed (error record and its rates, see :mod:`auvpf.errors`), F (3 x N3)
+    and G (3 x N4) regressors, aux (virtual controls, inputs and diagnostics, indices
+    A*), dth (the N1+N2+N3+N4 estimate rates of 13.49 and 13.60). Returns s' (13.43).
+    Requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0, |theta| < pi/2.
+    """
+    phi, theta, psi = x[3], x[4], x[5]
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    error_coordinates(x[0], x[1], x[2], phi, theta, psi, x[X_S], pkind, pprm, e)
+    de, a1, a2, a3 = e[E.DE], e[E.A1], e[E.A2], e[E.A3]
+    sig, rho = e[E.SIG], e[E.RHO]
+    R = e[E.RJ : E.RJ + 9]
+    x1, y1, z1 = e[E.PD + 3], e[E.PD + 4], e[E.PD + 5]
+    x2, y2, z2 = e[E.PD + 6], e[E.PD + 7], e[E.PD + 8]
+
+    # ---- surge loop -------------------------------------------------------------
+    u0, du0_dt, du0_dde = u0_law(t, de, cp)  # (13.44)
+    sd = a1 * u0 / (de * sig)  # s' (13.43)
+    # p_e' = p_d' s' - J1 v1 (from 13.10 and 13.1)
+    qx = x1 * sd - (R[0] * u + R[1] * v + R[2] * w)
+    qy = y1 * sd - (R[3] * u + R[4] * v + R[5] * w)
+    qz = z1 * sd - (R[6] * u + R[7] * v + R[8] * w)
+    error_rates(e, qx, qy, qz, p, q, r, sd, ed)
+    dde = ed[E.DDE]
+    da1, da2, da3 = ed[E.DA1], ed[E.DA2], ed[E.DA3]
+    drho = ed[E.DRHO_P] + (e[E.XE] * x2 + e[E.YE] * y2 + e[E.ZE] * z2) * sd
+    dsig = ed[E.DSIG]
+    du0 = du0_dt + du0_dde * dde  # u0' with d_e's part lumped in (text after 13.47)
+    k1, delta = cp[CK1], cp[CDELTA]
+    lat = a2 * v + a3 * w
+    look = u0 * rho / (de * sig)
+    ud = k1 * (de - delta) - lat / a1 + look  # (13.42)
+    ut = u - ud  # (13.41)
+    dudv = -a2 / a1  # du_d/dv (reading-notes trap 6)
+    dudw = -a3 / a1  # du_d/dw
+    # known part of u_d': everything but (du_d/dv) v' + (du_d/dw) w'  (13.47)
+    dlook = (du0 * rho + u0 * drho) / (de * sig) - look * (dde / de + dsig / sig)
+    udk = k1 * dde - ((da2 * v + da3 * w) * a1 - lat * da1) / (a1 * a1) + dlook
+    # s'' along the same direction (needed by v2d')
+    dsd = (da1 * u0 + a1 * du0) / (de * sig) - sd * (dde / de + dsig / sig)
+
+    # regressor f1 (13.50), parameters theta1 (13.51)
+    au = abs(u)
+    th1 = x[O1 : O1 + N1]
+    f1_0 = v * r
+    f1_1 = -w * q
+    f1_2 = -ud
+    f1_3 = -au * ud
+    f1_4 = -u * u * ud
+    f1_5 = -udk
+    f1_6 = -dudv * w * p
+    f1_7 = dudv * u * r
+    f1_8 = dudv * v
+    f1_9 = dudv * abs(v) * v
+    f1_10 = dudv * v * v * v
+    f1_11 = -dudw * u * q
+    f1_12 = dudw * v * p
+    f1_13 = dudw * w
+    f1_14 = dudw * abs(w) * w
+    f1_15 = dudw * w * w * w
+    th1f1 = (th1[0] * f1_0 + th1[1] * f1_1 + th1[2] * f1_2 + th1[3] * f1_3 + th1[4] * f1_4
+             + th1[5] * f1_5 + th1[6] * f1_6 + th1[7] * f1_7 + th1[8] * f1_8 + th1[9] * f1_9
+             + th1[10] * f1_10 + th1[11] * f1_11 + th1[12] * f1_12 + th1[13] * f1_13
+             + th1[14] * f1_14 + th1[15] * f1_15)  # fmt: skip
+    th21, th22, th23 = x[O2], x[O2 + 1], x[O2 + 2]
+    rob = cp[CROB]
+    e21, e22, e23 = cp[CE2], cp[CE2 + 1], cp[CE2 + 2]
+    tau_u = (
+        -cp[CC1] * ut
+        - th1f1
+        - rob * th21 * math.tanh(ut * th21 / e21)
+        - rob * th22 * dudv * math.tanh(dudv * ut * th22 / e22)
+        - rob * th23 * dudw * math.tanh(dudw * ut * th23 / e23)
+    )  # (13.48)
+    # update laws (13.49) with projection (13.52)
+    g1, g2 = cp[CG1], cp[CG2]
+    f1 = (f1_0, f1_1, f1_2, f1_3, f1_4, f1_5, f1_6, f1_7, f1_8, f1_9, f1_10, f1_11, f1_12, f1_13, f1_14, f1_15)
+    for j in range(N1):
+        k = j
+        dth[k] = g1 * proj(ut * f1[j], th1[j], bound[k], mu[k])
+    dth[N1] = g2 * proj(abs(ut), th21, bound[N1], mu[N1])
+    dth[N1 + 1] = g2 * proj(abs(ut * dudv), th22, bound[N1 + 1], mu[N1 + 1])
+    dth[N1 + 2] = g2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
+
+    # ---- attitude loop ------------------------------------------------------------
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    # eta2' = J2 v2 (13.1)
+    dphi = p + (sf * q + cf * r) * st / ct
+    dtheta = cf * q - sf * r
+    dpsi = (sf * q + cf * r) / ct
+    wt1, wt2, wt3 = e[E.WT1], e[E.WT2], e[E.WT3]
+    wp1, wp2 = e[E.WP1], e[E.WP2]
+    # f_2gamma (13.38), atan2 form: (0, theta_d', -psi_d')
+    f2g1 = wt1 * qx + wt2 * qy + wt3 * qz
+    f2g2 = -(wp1 * qx + wp2 * qy)
+    g1e, g2e = e[E.G1], e[E.G2]
+    k21, k22, k23 = cp[CK2], cp[CK2 + 1], cp[CK2 + 2]
+    # right-hand side of (13.55): n = -f_2gamma - K2 eta_2gamma
+    n0 = -k21 * phi
+    n1 = -f2g1 - k22 * g1e
+    n2 = -f2g2 - k23 * g2e
+    Ji = j2_inv(phi, theta)
+    pd_ = Ji[0] * n0 + Ji[1] * n1 + Ji[2] * n2  # v2d (13.55), rad/s
+    qd_ = Ji[3] * n0 + Ji[4] * n1 + Ji[5] * n2
+    rd_ = Ji[6] * n0 + Ji[7] * n1 + Ji[8] * n2
+    # known part of v2d' (v1' = 0): q' = p_d'' s'^2 + p_d' s'' - J1 (v2 x v1)
+    cx_ = q * w - r * v
+    cy_ = r * u - p * w
+    cz_ = p * v - q * u
+    dqx = x2 * sd * sd + x1 * dsd - (R[0] * cx_ + R[1] * cy_ + R[2] * cz_)
+    dqy = y2 * sd * sd + y1 * dsd - (R[3] * cx_ + R[4] * cy_ + R[5] * cz_)
+    dqz = z2 * sd * sd + z1 * dsd - (R[6] * cx_ + R[7] * cy_ + R[8] * cz_)
+    df2g1 = (ed[E.DWT1] * qx + ed[E.DWT2] * qy + ed[E.DWT3] * qz) + (wt1 * dqx + wt2 * dqy + wt3 * dqz)
+    df2g2 = -(ed[E.DWP1] * qx + ed[E.DWP2] * qy) - (wp1 * dqx + wp2 * dqy)
+    # eta_2gamma' = f_2gamma + J2 v2 (13.37)
+    dg1 = f2g1 + dtheta
+    dg2 = f2g2 + dpsi
+    dn0 = -k21 * dphi
+    dn1 = -df2g1 - k22 * dg1
+    dn2 = -df2g2 - k23 * dg2
+    # (J2^-1)' with phi' and theta'
+    dJ2 = -ct * dtheta
+    dJ4 = -sf * dphi
+    dJ5 = cf * ct * dphi - sf * st * dtheta
+    dJ7 = -cf * dphi
+    dJ8 = -sf * ct * dphi - cf * st * dtheta
+    a_p = dJ2 * n2 + (Ji[0] * dn0 + Ji[2] * dn2)
+    a_q = dJ4 * n1 + dJ5 * n2 + (Ji[4] * dn1 + Ji[5] * dn2)
+    a_r = dJ7 * n1 + dJ8 * n2 + (Ji[7] * dn1 + Ji[8] * dn2)
+    # B = dv2d/dv1 = J2^-1 W J1 with W = [0; w_th; -w_ps] (13.58)
+    # rows of W J1:
+    wj1_0 = wt1 * R[0] + wt2 * R[3] + wt3 * R[6]
+    wj1_1 = wt1 * R[1] + wt2 * R[4] + wt3 * R[7]
+    wj1_2 = wt1 * R[2] + wt2 * R[5] + wt3 * R[8]
+    wj2_0 = -(wp1 * R[0] + wp2 * R[3])
+    wj2_1 = -(wp1 * R[1] + wp2 * R[4])
+    wj2_2 = -(wp1 * R[2] + wp2 * R[5])
+    B00 = Ji[1] * wj1_0 + Ji[2] * wj2_0
+    B01 = Ji[1] * wj1_1 + Ji[2] * wj2_1
+    B02 = Ji[1] * wj1_2 + Ji[2] * wj2_2
+    B10 = Ji[4] * wj1_0 + Ji[5] * wj2_0
+    B11 = Ji[4] * wj1_1 + Ji[5] * wj2_1
+    B12 = Ji[4] * wj1_2 + Ji[5] * wj2_2
+    B20 = Ji[7] * wj1_0 + Ji[8] * wj2_0
+    B21 = Ji[7] * wj1_1 + Ji[8] * wj2_1
+    B22 = Ji[7] * wj1_2 + Ji[8] * wj2_2
+    vt1, vt2, vt3 = p - pd_, q - qd_, r - rd_  # (13.54)
+
+    # regressor F (3 x 65) of F theta3 (13.58); columns follow THETA_EXPR[19:84]
+    for j in range(3):
+        for i in range(N3):
+            F[j, i] = 0.0
+    ap, aq, ar = abs(p), abs(q), abs(r)
+    # -C1(v1) v1
+    F[0, 1] += v * w
+    F[0, 2] -= v * w
+    F[1, 2] += u * w
+    F[1, 0] -= u * w
+    F[2, 0] += u * v
+    F[2, 1] -= u * v
+    # -C2(v2) v2d
+    F[0, 5] -= r * qd_
+    F[0, 4] += q * rd_
+    F[1, 5] += r * pd_
+    F[1, 3] -= p * rd_
+    F[2, 4] -= q * pd_
+    F[2, 3] += p * qd_
+    # -D2(v2) v2d, linear + nonlinear (13.5)
+    F[0, 6] = -pd_
+    F[0, 7] = -ap * pd_
+    F[0, 8] = -p * p * pd_
+    F[1, 9] = -qd_
+    F[1, 10] = -aq * qd_
+    F[1, 11] = -q * q * qd_
+    F[2, 12] = -rd_
+    F[2, 13] = -ar * rd_
+    F[2, 14] = -r * r * rd_
+    # -g2(eta2) (13.6)
+    F[0, 15] = -sf * ct
+    F[1, 16] = -st
+    # -M2 (known part of v2d')
+    F[0, 3] -= a_p
+    F[1, 4] -= a_q
+    F[2, 5] -= a_r
+    # -M2 (dv2d/dv1) M1^-1 (-C1(v1) v2 - D1(v1) v1 + tau1): one block of 16 per row
+    au3 = u * u * u
+    av = abs(v)
+    aw = abs(w)
+    for j in range(3):
+        if j == 0:
+            b0, b1, b2 = B00, B01, B02
+        elif j == 1:
+            b0, b1, b2 = B10, B11, B12
+        else:
+            b0, b1, b2 = B20, B21, B22
+        o = 17 + 16 * j
+        F[j, o + 0] = -b0 * tau_u
+        F[j, o + 1] = -b0 * v * r
+        F[j, o + 2] = b0 * w * q
+        F[j, o + 3] = b0 * u
+        F[j, o + 4] = b0 * au * u
+        F[j, o + 5] = b0 * au3
+        F[j, o + 6] = -b1 * w * p
+        F[j, o + 7] = b1 * u * r
+        F[j, o + 8] = b1 * v
+        F[j, o + 9] = b1 * av * v
+        F[j, o + 10] = b1 * v * v * v
+        F[j, o + 11] = -b2 * u * q
+        F[j, o + 12] = b2 * v * p
+        F[j, o + 13] = b2 * w
+        F[j, o + 14] = b2 * aw * w
+        F[j, o + 15] = b2 * w * w * w
+    # regressor G (3 x 12) of G theta4 (13.58): tau2E - M2 (dv2d/dv1) M1^-1 tau1E
+    for j in range(3):
+        if j == 0:
+            b0, b1, b2 = B00, B01, B02
+        elif j == 1:
+            b0, b1, b2 = B10, B11, B12
+        else:
+            b0, b1, b2 = B20, B21, B22
+        for i in range(N4):
+            G[j, i] = 0.0
+        G[j, 4 * j] = 1.0
+        G[j, 4 * j + 1] = -b0
+        G[j, 4 * j + 2] = -b1
+        G[j, 4 * j + 3] = -b2
+
+    # tau_2 (13.59): -K3 v2~ - J2^T eta_2gamma - F theta3^ - robust term (13.61, corrected)
+    # J2^T eta_2gamma with J2 = [[1, sf tt, cf tt], [0, cf, -sf], [0, sf/ct, cf/ct]]
+    tt = st / ct
+    j2t0 = phi
+    j2t1 = sf * tt * phi + cf * g1e + sf / ct * g2e
+    j2t2 = cf * tt * phi - sf * g1e + cf / ct * g2e
+    th3 = x[O3 : O3 + N3]
+    th4 = x[O4 : O4 + N4]
+    vt = (vt1, vt2, vt3)
+    j2t = (j2t0, j2t1, j2t2)
+    g3, g4 = cp[CG3], cp[CG4]
+    for j in range(3):
+        ft = 0.0
+        for i in range(N3):
+            ft += F[j, i] * th3[i]
+        sg = 0.0  # sum_i |g_ji| theta4^_i (reading-notes trap 5)
+        for i in range(N4):
+            sg += abs(G[j, i]) * th4[i]
+        robj = rob * sg * math.tanh(vt[j] * sg / cp[CE4 + j])
+        aux[ATP + j] = -cp[CK3 + j] * vt[j] - j2t[j] - ft - robj  # tau_p, tau_q, tau_r
+    # update laws (13.60) with projection (13.52)
+    for i in range(N3):
+        k = N1 + N2 + i
+        varpi = F[0, i] * vt1 + F[1, i] * vt2 + F[2, i] * vt3
+        dth[k] = g3 * proj(varpi, th3[i], bound[k], mu[k])
+    for i in range(N4):
+        k = N1 + N2 + N3 + i
+        varpi = abs(vt1 * G[0, i]) + abs(vt2 * G[1, i]) + abs(vt3 * G[2, i])
+        dth[k] = g4 * proj(varpi, th4[i], bound[k], mu[k])
+
+    aux[AU0], aux[ASD], aux[AUD], aux[AUT] = u0, sd, ud, ut
+    aux[APD], aux[AQD], aux[ARD] = pd_, qd_, rd_
+    aux[ATU] = tau_u
+    aux[AUDK], aux[ADUDV], aux[ADUDW] = udk, dudv, dudw
+    aux[AVT1], aux[AVT2], aux[AVT3] = vt1, vt2, vt3
+    aux[AG1], aux[AG2], aux[ADE], aux[AAE] = g1e, g2e, de, e[E.AE]
+    aux[ACG] = a1 / de  # cos(gamma) (13.16)
+    aux[AF21], aux[AF22] = f2g1, f2g2
+    aux[AV2DK], aux[AV2DK + 1], aux[AV2DK + 2] = a_p, a_q, a_r
+    aux[AB + 0], aux[AB + 1], aux[AB + 2] = B00, B01, B02
+    aux[AB + 3], aux[AB + 4], aux[AB + 5] = B10, B11, B12
+    aux[AB + 6], aux[AB + 7], aux[AB + 8] = B20, B21, B22
+    return sd

@@ -1,0 +1,138 @@
+"""The plant: six-degree-of-freedom underactuated vehicle, equations (13.1)-(13.9).
+
+    eta1' = J1(eta2) v1,
+    M1 v1' = -C1(v1) v2 - D1 v1 - Dn1(v1) v1 + tau1 + tau1E,
+    eta2' = J2(eta2) v2,
+    M2 v2' = -C1(v1) v1 - C2(v2) v2 - D2 v2 - Dn2(v2) v2 - g2(eta2) + tau2 + tau2E.   (13.1)
+
+Frames and units: eta1 = (x, y, z) in m, earth frame north-east-down (z down);
+eta2 = (phi, theta, psi) in rad, roll-pitch-yaw (z-y-x), theta positive nose up;
+v1 = (u, v, w) in m/s and v2 = (p, q, r) in rad/s, body frame (x forward, y starboard,
+z down). tau1 = (tau_u, 0, 0) in N: no sway or heave actuator (13.7); tau2 =
+(tau_p, tau_q, tau_r) in N m.
+
+The vehicle parameters are a packed float64 array ``vp`` of length :data:`NVP`, in the
+order of :data:`VEHICLE_KEYS` (the chapter's names). Packing happens in
+:func:`auvpf.simulate.build_problem` only.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "VEHICLE_KEYS",
+    "NVP",
+    "pack_vehicle",
+    "j1",
+    "j2",
+    "j2_inv",
+    "plant_rhs",
+    "disturbance",
+]
+
+VEHICLE_KEYS = (
+    "m11", "m22", "m33", "m44", "m55", "m66",
+    "d11", "d22", "d33", "d44", "d55", "d66",
+    "d_u2", "d_u3", "d_v2", "d_v3", "d_w2", "d_w3",
+    "d_p2", "d_p3", "d_q2", "d_q3", "d_r2", "d_r3",
+    "restoring_roll", "restoring_pitch",
+)  # fmt: skip
+"""Order of the packed vehicle array ``vp``."""
+NVP = len(VEHICLE_KEYS)
+
+# indices into vp
+M11, M22, M33, M44, M55, M66 = 0, 1, 2, 3, 4, 5
+D11, D22, D33, D44, D55, D66 = 6, 7, 8, 9, 10, 11
+DU2, DU3, DV2, DV3, DW2, DW3 = 12, 13, 14, 15, 16, 17
+DP2, DP3, DQ2, DQ3, DR2, DR3 = 18, 19, 20, 21, 22, 23
+WGT, WGL = 24, 25  # rho g Nabla GM_T and rho g Nabla GM_L, N m (13.6)
+
+
+def pack_vehicle(vehicle) -> np.ndarray:
+    """Pack a :class:`auvpf.config.Vehicle` (or mapping) into ``vp``."""
+    get = vehicle.__getitem__ if isinstance(vehicle, dict) else lambda k: getattr(vehicle, k)
+    return np.array([float(get(k)) for k in VEHICLE_KEYS], dtype=np.float64)
+
+
+@njit(cache=True)
+def j1(phi, theta, psi):
+    """J1(eta2) of (13.2), body to earth (NED), as a row-major 9-tuple.
+
+    The printed matrix is typeset garbled (reading-notes trap 1); this is the usual
+    z-y-x rotation R_z(psi) R_y(theta) R_x(phi)."""
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    return (
+        cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
+        sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
+        -st, ct * sf, ct * cf,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def j2(phi, theta):
+    """J2(eta2) of (13.2): eta2' = J2 v2, row-major 9-tuple; singular at theta = +-pi/2."""
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, tt = math.cos(theta), math.tan(theta)
+    return (1.0, sf * tt, cf * tt, 0.0, cf, -sf, 0.0, sf / ct, cf / ct)
+
+
+@njit(cache=True)
+def j2_inv(phi, theta):
+    """J2(eta2)^-1, row-major 9-tuple (used by v2d, 13.55, and r_d, q_d, 13.85)."""
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    return (1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)
+
+
+@njit(cache=True)
+def disturbance(t, db, da, dw, dph, out):
+    """tau_E(t) = (tau_Eu, tau_Ev, tau_Ew, tau_Ep, tau_Eq, tau_Er) (13.8), N and N m:
+    per axis i, bias db[i] + sum_k da[i,k] sin(dw[i,k] t + dph[i,k]). Writes ``out``."""
+    for i in range(6):
+        acc = db[i]
+        for k in range(da.shape[1]):
+            acc += da[i, k] * math.sin(dw[i, k] * t + dph[i, k])
+        out[i] = acc
+
+
+@njit(cache=True)
+def plant_rhs(vp, x, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
+    """Right-hand side of (13.1) for the 12 plant states x = (eta1, eta2, v1, v2).
+
+    ``tau_e`` holds the six disturbances (13.8). Writes dx[0:12]."""
+    phi, theta, psi = x[3], x[4], x[5]
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    R = j1(phi, theta, psi)
+    # eta1' = J1 v1 (13.1)
+    dx[0] = R[0] * u + R[1] * v + R[2] * w
+    dx[1] = R[3] * u + R[4] * v + R[5] * w
+    dx[2] = R[6] * u + R[7] * v + R[8] * w
+    # eta2' = J2 v2 (13.1, 13.2)
+    T = j2(phi, theta)
+    dx[3] = T[0] * p + T[1] * q + T[2] * r
+    dx[4] = T[4] * q + T[5] * r
+    dx[5] = T[7] * q + T[8] * r
+    m11, m22, m33 = vp[M11], vp[M22], vp[M33]
+    m44, m55, m66 = vp[M44], vp[M55], vp[M66]
+    # M1 v1' = -C1(v1) v2 - (D1 + Dn1(v1)) v1 + tau1 + tau1E   (13.1, 13.4, 13.5, 13.7)
+    du = (vp[D11] + vp[DU2] * abs(u) + vp[DU3] * u * u) * u
+    dv = (vp[D22] + vp[DV2] * abs(v) + vp[DV3] * v * v) * v
+    dw_ = (vp[D33] + vp[DW2] * abs(w) + vp[DW3] * w * w) * w
+    dx[6] = (m22 * v * r - m33 * w * q - du + tau_u + tau_e[0]) / m11
+    dx[7] = (m33 * w * p - m11 * u * r - dv + tau_e[1]) / m22
+    dx[8] = (m11 * u * q - m22 * v * p - dw_ + tau_e[2]) / m33
+    # M2 v2' = -C1(v1) v1 - C2(v2) v2 - (D2 + Dn2(v2)) v2 - g2(eta2) + tau2 + tau2E  (13.1, 13.6)
+    dp = (vp[D44] + vp[DP2] * abs(p) + vp[DP3] * p * p) * p
+    dq = (vp[D55] + vp[DQ2] * abs(q) + vp[DQ3] * q * q) * q
+    dr = (vp[D66] + vp[DR2] * abs(r) + vp[DR3] * r * r) * r
+    g_p = vp[WGT] * math.sin(phi) * math.cos(theta)
+    g_q = vp[WGL] * math.sin(theta)
+    dx[9] = ((m22 - m33) * v * w + (m55 - m66) * q * r - dp - g_p + tau_p + tau_e[3]) / m44
+    dx[10] = ((m33 - m11) * u * w + (m66 - m44) * p * r - dq - g_q + tau_q + tau_e[4]) / m55
+    dx[11] = ((m11 - m22) * u * v + (m44 - m55) * p * q - dr + tau_r + tau_e[5]) / m66
