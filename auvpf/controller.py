@@ -132,6 +132,10 @@ def proj(varpi, est, omega_m, mu):
     e = (est * est - omega_m * omega_m) / den
     if e <= 0.0 or est * varpi <= 0.0:  # dE/dest = 2 est / den has the sign of est
         return varpi
+    if e >= 1.0:
+        # The exact flow never leaves E <= 1 (|est| <= omega_m + mu); a numerical stage
+        # that lands beyond it gets no further outward push instead of a reversed one.
+        return 0.0
     return (1.0 - e) * varpi
 
 

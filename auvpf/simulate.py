@@ -208,6 +208,19 @@ def _record(row, t, x, e, aux, tau_e, traj, est):
 
 
 @njit(cache=True)
+def _clip_estimates(x, bound, mu):
+    """Keep every estimate inside the set |est| <= omega_M + mu that the exact flow of
+    the projection (13.52) never leaves (property 1 after 13.52)."""
+    for i in range(bound.shape[0]):
+        lim = bound[i] + mu[i]
+        v = x[C.X_TH + i]
+        if v > lim:
+            x[C.X_TH + i] = lim
+        elif v < -lim:
+            x[C.X_TH + i] = -lim
+
+
+@njit(cache=True)
 def _stop(code, row, t, x, e, aux, tau_e, traj, est):
     """Record the last accepted state (if it can be written) and return the row count."""
     if code != 1 or _all_finite(x, aux, e):
@@ -249,6 +262,7 @@ def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, vp, cp, pkind, ppr
             for i in range(ns):
                 acc += b[i] * k[i, m]
             x[m] += dt * acc
+        _clip_estimates(x, bound, mu)
     if n_end == n_total:
         t = t0 + n_total * dt
         closed_loop_rhs(t, x, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, e, ed, F, G, aux, tau_e, k[0])

@@ -26,8 +26,8 @@ simulation:
   duration: 400.0       # s
   # RK4 step. Not part of the chapter's case. With the printed adaptation gains
   # (diag(10)) on the stand-in vehicle the closed loop is stiff during the 28 m/s
-  # start-up transient: fixed-step RK4 diverges at 0.01 s (t = 0.19 s), 0.001 s
-  # (t = 23.8 s) and 0.0008 s (t = 20.8 s), and converges at 0.0005 s.
-  # See docs/controller.md, "Step size".
+  # start-up transient: fixed-step RK4 diverges at 0.01 s (t = 0.23 s), 0.005 s
+  # (t = 0.33 s) and 0.002 s (t = 0.21 s); it converges at 0.001 s and, with margin,
+  # at 0.0005 s. See docs/controller.md, "Step size".
   step: 0.0005          # s
   output_step: 0.1      # s

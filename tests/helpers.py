@@ -1,0 +1,71 @@
+"""Shared test helpers: the section 13.7 problem, random feasible states, and a
+Python-level evaluation of the compiled closed loop."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from auvpf import controller as C
+from auvpf import simulate as S
+from auvpf.config import Disturbance, load_mission
+from auvpf.paths import path_eval
+
+ROOT = Path(__file__).resolve().parents[1]
+HELIX = ROOT / "missions" / "helix.yaml"
+
+
+def helix_mission(**sim):
+    m = load_mission(HELIX)
+    if sim:
+        m = m.model_copy(update={"simulation": m.simulation.model_copy(update=sim)})
+    return m
+
+
+def ce_problem(mission=None):
+    """Certainty equivalence: estimates at their true values, adaptation off, robust
+    terms off, no disturbance (reading-notes, "How to trust it")."""
+    m = mission or helix_mission()
+    m = m.model_copy(update={"disturbance": Disturbance(preset="none")})
+    p = S.build_problem(m)
+    p.x0[C.X_TH :] = p.nominal
+    p.cp[C.CG1 : C.CG4 + 1] = 0.0
+    p.cp[C.CROB] = 0.0
+    return p
+
+
+def evaluate(p, t, x):
+    """(dx, aux, e, ed, F, G, tau_e) of the closed loop at (t, x), as copies."""
+    k, xs, e, ed, F, G, aux, tau_e = S.new_work()
+    dx = np.zeros_like(x)
+    S.closed_loop_rhs(t, x, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
+                      e, ed, F, G, aux, tau_e, dx)  # fmt: skip
+    return dx, aux.copy(), e.copy(), ed.copy(), F.copy(), G.copy(), tau_e.copy()
+
+
+def random_feasible_state(p, rng, estimates="random"):
+    """A state inside (13.40), (13.45): 2 m <= d_e <= 60 m, |gamma1|, |gamma2| <= 0.6,
+    |phi| <= 0.4, moderate velocities; estimates uniform within their bounds."""
+    x = np.zeros(C.NX)
+    s = rng.uniform(-3.0, 3.0)
+    P = path_eval(p.pkind, p.pprm, s)
+    de = rng.uniform(2.0, 60.0)
+    thd = rng.uniform(-0.8, 0.8)  # elevation of p_e
+    psd = rng.uniform(-math.pi, math.pi)
+    pe = de * np.array([math.cos(thd) * math.cos(psd), math.cos(thd) * math.sin(psd), math.sin(thd)])
+    x[0:3] = np.array(P[:3]) - pe
+    g1, g2 = rng.uniform(-0.6, 0.6, 2)
+    x[3] = rng.uniform(-0.4, 0.4)
+    x[4] = g1 - thd  # gamma1 = theta + theta_d
+    x[5] = psd + g2  # gamma2 = psi - psi_d
+    x[6] = rng.uniform(0.0, 6.0)
+    x[7:9] = rng.uniform(-1.0, 1.0, 2)
+    x[9:12] = rng.uniform(-0.3, 0.3, 3)
+    x[C.X_S] = s
+    if estimates == "random":
+        x[C.X_TH :] = rng.uniform(-1.0, 1.0, C.NTH) * p.bound
+    else:
+        x[C.X_TH :] = p.nominal
+    return x

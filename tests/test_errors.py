@@ -1,0 +1,100 @@
+"""Error coordinates (13.10)-(13.39): definitions and exact rates."""
+
+import math
+
+import numpy as np
+import pytest
+from helpers import evaluate, helix_mission, random_feasible_state
+
+from auvpf import controller as C
+from auvpf import errors as E
+from auvpf import simulate as S
+
+
+@pytest.fixture(scope="module")
+def prob():
+    return S.build_problem(helix_mission())
+
+
+def _rec(p, x):
+    e = np.zeros(E.NE)
+    E.error_coordinates(x[0], x[1], x[2], x[3], x[4], x[5], x[C.X_S], p.pkind, p.pprm, e)
+    return e
+
+
+def test_section_13_7_start(prob):
+    """At the section 13.7 start: p_e = (55, 15, 5) m and d_e = 57.23 m."""
+    e = _rec(prob, prob.x0)
+    assert (e[E.XE], e[E.YE], e[E.ZE]) == pytest.approx((55.0, 15.0, 5.0), abs=1e-12)
+    assert e[E.DE] == pytest.approx(math.sqrt(55**2 + 15**2 + 5**2))
+    assert e[E.G1] == pytest.approx(0.2 + math.atan2(5, math.hypot(55, 15)))
+    assert e[E.G2] == pytest.approx(0.5 - math.atan2(15, 55))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_cosines_agree_with_13_32_and_13_33(prob, seed):
+    x = random_feasible_state(prob, np.random.default_rng(seed))
+    e = _rec(prob, x)
+    th, ps = x[4], x[5]
+    de, ae = e[E.DE], e[E.AE]
+    assert math.cos(e[E.G1]) == pytest.approx(ae / de * math.cos(th) - e[E.ZE] / de * math.sin(th))
+    assert math.cos(e[E.G2]) == pytest.approx(e[E.XE] / ae * math.cos(ps) + e[E.YE] / ae * math.sin(ps))
+    # (13.33): a1/d_e = cos(gamma1) + (a_e/d_e) cos(theta)(cos(gamma2) - 1)
+    rhs = math.cos(e[E.G1]) + ae / de * math.cos(th) * (math.cos(e[E.G2]) - 1)
+    assert e[E.A1] / de == pytest.approx(rhs, abs=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_varpi_equal_the_printed_13_39_forms(prob, seed):
+    """The gradient forms equal varpi_11..varpi_22 of (13.39)."""
+    x = random_feasible_state(prob, np.random.default_rng(seed))
+    e = _rec(prob, x)
+    xe, ye, ze, de, ae = e[E.XE], e[E.YE], e[E.ZE], e[E.DE], e[E.AE]
+    th, ps, g1, g2 = x[4], x[5], e[E.G1], e[E.G2]
+    w11 = xe * math.sin(th) / (ae * de * math.cos(g1)) - xe * math.sin(g1) / (de**2 * math.cos(g1))
+    w12 = ye * math.sin(th) / (ae * de * math.cos(g1)) - ye * math.sin(g1) / (de**2 * math.cos(g1))
+    w13 = math.cos(th) / (de * math.cos(g1)) - ze * math.sin(g1) / (de**2 * math.cos(g1))
+    w21 = math.sin(ps) / (ae * math.cos(g2)) - xe * math.sin(g2) / (ae**2 * math.cos(g2))
+    w22 = -math.cos(ps) / (ae * math.cos(g2)) - ye * math.sin(g2) / (ae**2 * math.cos(g2))
+    np.testing.assert_allclose([e[E.WT1], e[E.WT2], e[E.WT3]], [w11, w12, w13], rtol=1e-10, atol=1e-14)
+    # gamma2' = psi' - psi_d' = psi' + (varpi_2 . p_e'): varpi_2 = -grad psi_d
+    np.testing.assert_allclose([-e[E.WP1], -e[E.WP2]], [w21, w22], rtol=1e-10, atol=1e-14)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_kinematic_error_system_matches_finite_differences(prob, seed):
+    """d_e' (13.15) and eta_2gamma' = f_2gamma + J2 v2 (13.37) along the plant."""
+    x = random_feasible_state(prob, np.random.default_rng(seed))
+    t, h = 0.5, 1e-6
+    dx, aux, *_ = evaluate(prob, t, x)
+    d = np.zeros_like(x)
+    d[:6], d[C.X_S] = dx[:6], dx[C.X_S]
+    ep, em = _rec(prob, x + h * d), _rec(prob, x - h * d)
+    assert aux[C.ADE] == pytest.approx(_rec(prob, x)[E.DE])
+    fd = (ep - em) / (2 * h)
+    _, _, e, ed, *_ = evaluate(prob, t, x)
+    assert ed[E.DDE] == pytest.approx(fd[E.DE], rel=1e-6, abs=1e-8), "d_e' (13.15)"
+    assert ed[E.DAE] == pytest.approx(fd[E.AE], rel=1e-6, abs=1e-8), "a_e'"
+    np.testing.assert_allclose(ed[[E.DA1, E.DA2, E.DA3]], fd[[E.A1, E.A2, E.A3]], rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(ed[[E.DWT1, E.DWT2, E.DWT3, E.DWP1, E.DWP2]],
+                               fd[[E.WT1, E.WT2, E.WT3, E.WP1, E.WP2]], rtol=1e-5, atol=1e-10)  # fmt: skip
+    assert aux[C.AF21] + dx[4] == pytest.approx(fd[E.G1], rel=1e-6, abs=1e-9), "gamma1'"
+    assert aux[C.AF22] + dx[5] == pytest.approx(fd[E.G2], rel=1e-6, abs=1e-9), "gamma2'"
+
+
+@pytest.mark.parametrize("a,expected", [(math.pi, math.pi), (-math.pi, math.pi), (3 * math.pi, math.pi),
+                                        (0.1 - 4 * math.pi, 0.1), (-0.2, -0.2)])  # fmt: skip
+def test_wrap_angle(a, expected):
+    assert E.wrap_angle(a) == pytest.approx(expected, abs=1e-12)
+
+
+def test_helix_expresses_the_chapter_path_exactly():
+    """x_d = -90 cos s, y_d = 90 sin s, z_d = 3 s with p_d', p_d'' (13.13)."""
+    p = S.build_problem(helix_mission())
+    from auvpf.paths import path_eval
+
+    for s in np.linspace(-5, 40, 31):
+        P = path_eval(p.pkind, p.pprm, s)
+        np.testing.assert_allclose(P[:3], [-90 * math.cos(s), 90 * math.sin(s), 3 * s], atol=1e-12)
+        np.testing.assert_allclose(P[3:6], [90 * math.sin(s), 90 * math.cos(s), 3.0], atol=1e-12)
+        np.testing.assert_allclose(P[6:9], [90 * math.cos(s), -90 * math.sin(s), 0.0], atol=1e-12)
