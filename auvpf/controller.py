@@ -41,7 +41,6 @@ from numba import njit
 
 from . import errors as E
 from .errors import error_coordinates, error_rates
-from .vehicle import j2_inv
 
 __all__ = [
     "N1", "N2", "N3", "N4", "NTH", "X_TH", "NX", "NCP", "NAUX",
@@ -128,10 +127,11 @@ def proj(varpi, est, omega_m, mu):
     ``est`` of a quantity with |omega| <= omega_m, width mu > 0:
     E = (est^2 - omega_m^2)/(mu^2 + 2 mu omega_m); returns varpi if E <= 0 or
     dE/d est * varpi <= 0, else (1 - E) varpi. Keeps |est| <= omega_m + mu."""
+    if est * est <= omega_m * omega_m or est * varpi <= 0.0:
+        # E <= 0, or dE/dest * varpi <= 0 (dE/dest = 2 est / den has the sign of est)
+        return varpi
     den = mu * mu + 2.0 * mu * omega_m
     e = (est * est - omega_m * omega_m) / den
-    if e <= 0.0 or est * varpi <= 0.0:  # dE/dest = 2 est / den has the sign of est
-        return varpi
     if e >= 1.0:
         # The exact flow never leaves E <= 1 (|est| <= omega_m + mu); a numerical stage
         # that lands beyond it gets no further outward push instead of a reversed one.
@@ -238,8 +238,7 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth):
     dth[N1 + 2] = g2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
 
     # ---- attitude loop ------------------------------------------------------------
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
+    cf, sf, ct, st = e[E.CF], e[E.SF], e[E.CT], e[E.ST]
     # eta2' = J2 v2 (13.1)
     dphi = p + (sf * q + cf * r) * st / ct
     dtheta = cf * q - sf * r
@@ -255,7 +254,7 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth):
     n0 = -k21 * phi
     n1 = -f2g1 - k22 * g1e
     n2 = -f2g2 - k23 * g2e
-    Ji = j2_inv(phi, theta)
+    Ji = (1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)  # J2^-1 (vehicle.j2_inv)
     pd_ = Ji[0] * n0 + Ji[1] * n1 + Ji[2] * n2  # v2d (13.55), rad/s
     qd_ = Ji[3] * n0 + Ji[4] * n1 + Ji[5] * n2
     rd_ = Ji[6] * n0 + Ji[7] * n1 + Ji[8] * n2

@@ -37,7 +37,7 @@ import math
 from numba import njit
 
 from .paths import path_eval
-from .vehicle import j1
+from .vehicle import j1_trig
 
 __all__ = [
     "NE",
@@ -54,7 +54,8 @@ PD = 17  # 9 entries: p_d, p_d', p_d'' (paths.path_eval)
 RJ = 26  # 9 entries: J1 row-major
 SIG = 35  # |p_d'(s)|, the denominator of (13.42), (13.43)
 RHO = 36  # p_e . p_d'(s)
-NE = 37
+CF, SF, CT, ST = 37, 38, 39, 40  # cos/sin of phi and theta, shared with the plant
+NE = 41
 
 # --- record ed: time derivatives along p_e' = q, eta2' = J2 v2
 DDE, DAE, DA1, DA2, DA3, DSIG, DRHO_P = range(7)  # DRHO_P: q . p_d' (the s' part is added by the caller)
@@ -79,9 +80,12 @@ def error_coordinates(x, y, z, phi, theta, psi, s, pkind, pprm, e):
     P = path_eval(pkind, pprm, s)
     for i in range(9):
         e[PD + i] = P[i]
-    R = j1(phi, theta, psi)
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    R = j1_trig(cf, sf, ct, st, math.cos(psi), math.sin(psi))
     for i in range(9):
         e[RJ + i] = R[i]
+    e[CF], e[SF], e[CT], e[ST] = cf, sf, ct, st
     xe, ye, ze = P[0] - x, P[1] - y, P[2] - z  # (13.10)
     de = math.sqrt(xe * xe + ye * ye + ze * ze)  # (13.10)
     ae = math.sqrt(xe * xe + ye * ye)  # (13.32)

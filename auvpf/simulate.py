@@ -30,9 +30,14 @@ from . import controller as C
 from .config import AXES, Mission
 from .controller import NAUX, NCP, NTH, NX, THETA_NAMES, control, theta_nominal
 from .errors import NE, NED_
+from .errors import CF as E_CF
+from .errors import CT as E_CT
 from .errors import PD as E_PD
+from .errors import RJ as E_RJ
+from .errors import SF as E_SF
+from .errors import ST as E_ST
 from .paths import pack_path
-from .vehicle import disturbance, pack_vehicle, plant_rhs
+from .vehicle import disturbance, pack_vehicle, plant_rhs_trig
 
 __all__ = [
     "RK4",
@@ -161,7 +166,8 @@ def closed_loop_rhs(t, x, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, e, ed
     """dx = f(t, x) of the whole closed loop; fills e, ed, F, G, aux, tau_e on the way."""
     disturbance(t, db, da, dw, dph, tau_e)  # (13.8)
     sd = control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dx[C.X_TH :])
-    plant_rhs(vp, x, aux[C.ATU], aux[C.ATP], aux[C.ATQ], aux[C.ATR], tau_e, dx)  # (13.1)
+    plant_rhs_trig(vp, x, e[E_CF], e[E_SF], e[E_CT], e[E_ST], e[E_RJ : E_RJ + 9],
+                   aux[C.ATU], aux[C.ATP], aux[C.ATQ], aux[C.ATR], tau_e, dx)  # (13.1)
     dx[C.X_S] = sd  # (13.43)
 
 
@@ -169,12 +175,13 @@ def closed_loop_rhs(t, x, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, e, ed
 def _guard(x, dx, e, aux, gp):
     """0 if the state is inside the region where the controller is defined, else a code
     of GUARD_REASONS."""
+    acc = 0.0  # a NaN or an infinity anywhere makes the sum non-finite
     for i in range(x.shape[0]):
-        if not (math.isfinite(x[i]) and math.isfinite(dx[i])):
-            return 1
+        acc += x[i] + dx[i]
     for i in range(C.ATU, C.ATR + 1):
-        if not math.isfinite(aux[i]):
-            return 1
+        acc += aux[i]
+    if not math.isfinite(acc):
+        return 1
     lim = 0.5 * math.pi - gp[2]
     if aux[C.ADE] < gp[0]:
         return 2
@@ -251,17 +258,18 @@ def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, vp, cp, pkind, ppr
             row += 1
         for i in range(1, ns):
             for m in range(nx):
-                acc = x[m]
-                for j in range(i):
-                    acc += dt * A[i, j] * k[j, m]
-                xs[m] = acc
+                xs[m] = x[m]
+            for j in range(i):
+                a = dt * A[i, j]
+                if a != 0.0:
+                    for m in range(nx):
+                        xs[m] += a * k[j, m]
             closed_loop_rhs(t + c[i] * dt, xs, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph,
                             e, ed, F, G, aux, tau_e, k[i])  # fmt: skip
-        for m in range(nx):
-            acc = 0.0
-            for i in range(ns):
-                acc += b[i] * k[i, m]
-            x[m] += dt * acc
+        for i in range(ns):
+            bi = dt * b[i]
+            for m in range(nx):
+                x[m] += bi * k[i, m]
         _clip_estimates(x, bound, mu)
     if n_end == n_total:
         t = t0 + n_total * dt

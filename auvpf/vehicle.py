@@ -31,6 +31,8 @@ __all__ = [
     "j2",
     "j2_inv",
     "plant_rhs",
+    "plant_rhs_trig",
+    "j1_trig",
     "disturbance",
 ]
 
@@ -64,9 +66,12 @@ def j1(phi, theta, psi):
 
     The printed matrix is typeset garbled (reading-notes trap 1); this is the usual
     z-y-x rotation R_z(psi) R_y(theta) R_x(phi)."""
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
+    return j1_trig(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi))
+
+
+@njit(cache=True)
+def j1_trig(cf, sf, ct, st, cp, sp):
+    """J1 of (13.2) from cos/sin of phi, theta, psi (row-major 9-tuple)."""
     return (
         cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
         sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
@@ -106,18 +111,25 @@ def plant_rhs(vp, x, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
     """Right-hand side of (13.1) for the 12 plant states x = (eta1, eta2, v1, v2).
 
     ``tau_e`` holds the six disturbances (13.8). Writes dx[0:12]."""
-    phi, theta, psi = x[3], x[4], x[5]
+    cf, sf = math.cos(x[3]), math.sin(x[3])
+    ct, st = math.cos(x[4]), math.sin(x[4])
+    R = j1_trig(cf, sf, ct, st, math.cos(x[5]), math.sin(x[5]))
+    plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau_u, tau_p, tau_q, tau_r, tau_e, dx)
+
+
+@njit(cache=True)
+def plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
+    """:func:`plant_rhs` with cos/sin of phi and theta and J1 (9 entries) given."""
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    R = j1(phi, theta, psi)
     # eta1' = J1 v1 (13.1)
     dx[0] = R[0] * u + R[1] * v + R[2] * w
     dx[1] = R[3] * u + R[4] * v + R[5] * w
     dx[2] = R[6] * u + R[7] * v + R[8] * w
     # eta2' = J2 v2 (13.1, 13.2)
-    T = j2(phi, theta)
-    dx[3] = T[0] * p + T[1] * q + T[2] * r
-    dx[4] = T[4] * q + T[5] * r
-    dx[5] = T[7] * q + T[8] * r
+    sqcr = sf * q + cf * r
+    dx[3] = p + sqcr * st / ct
+    dx[4] = cf * q - sf * r
+    dx[5] = sqcr / ct
     m11, m22, m33 = vp[M11], vp[M22], vp[M33]
     m44, m55, m66 = vp[M44], vp[M55], vp[M66]
     # M1 v1' = -C1(v1) v2 - (D1 + Dn1(v1)) v1 + tau1 + tau1E   (13.1, 13.4, 13.5, 13.7)
@@ -131,8 +143,8 @@ def plant_rhs(vp, x, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
     dp = (vp[D44] + vp[DP2] * abs(p) + vp[DP3] * p * p) * p
     dq = (vp[D55] + vp[DQ2] * abs(q) + vp[DQ3] * q * q) * q
     dr = (vp[D66] + vp[DR2] * abs(r) + vp[DR3] * r * r) * r
-    g_p = vp[WGT] * math.sin(phi) * math.cos(theta)
-    g_q = vp[WGL] * math.sin(theta)
+    g_p = vp[WGT] * sf * ct
+    g_q = vp[WGL] * st
     dx[9] = ((m22 - m33) * v * w + (m55 - m66) * q * r - dp - g_p + tau_p + tau_e[3]) / m44
     dx[10] = ((m33 - m11) * u * w + (m66 - m44) * p * r - dq - g_q + tau_q + tau_e[4]) / m55
     dx[11] = ((m11 - m22) * u * v + (m44 - m55) * p * q - dr + tau_r + tau_e[5]) / m66
