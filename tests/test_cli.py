@@ -1,0 +1,386 @@
+"""The output files (auvpf.report) and the command line (auvpf.cli).
+
+Most tests drive ``auvpf run`` with a synthetic SimResult put in place of the core, so
+that they check the files, metrics and exit codes on known numbers; the last ones run
+the real compiled core on a 5 s copy of the helix mission.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import subprocess
+import sys
+import warnings
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from auvpf import report, simulate
+from auvpf.cli import main
+from auvpf.config import ConfigError, Mission, load_mission, resolved_mission_dict
+from auvpf.controller import THETA_NAMES
+from helpers import HELIX
+from mission_files import helix_text, line_of, write_mission
+
+COLUMNS = tuple(
+    "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,s,x_d,y_d,z_d,d_e,gamma1,gamma2,u_d,p_d,q_d,r_d,"
+    "tau_u,tau_p,tau_q,tau_r,tau_Eu,tau_Ev,tau_Ew,tau_Ep,tau_Eq,tau_Er".split(",")
+)
+SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "steady",
+                "max_abs_tau", "tau_u_peak"}  # fmt: skip
+STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "gamma1_abs_max", "gamma2_abs_max", "phi_abs_max"}
+
+
+def runner() -> CliRunner:
+    """A CliRunner keeping stderr apart from stdout (click 8.1 needs mix_stderr=False)."""
+    if "mix_stderr" in inspect.signature(CliRunner.__init__).parameters:
+        return CliRunner(mix_stderr=False)
+    return CliRunner()
+
+
+# --------------------------------------------------------------------------- a fake core
+@dataclass
+class FakeResult:
+    """Same fields as auvpf.simulate.SimResult."""
+
+    mission: Mission
+    columns: tuple[str, ...]
+    trajectory: np.ndarray
+    estimate_names: tuple[str, ...]
+    estimate_nominal: np.ndarray
+    estimates: np.ndarray
+    status: str = "ok"
+    reason: str = ""
+    t_end: float = 0.0
+    steps: int = 0
+    wall_time_s: float = 0.5
+    extra: dict = field(default_factory=dict)
+
+
+ESTIMATE_NAMES = ("theta1_a", "theta1_b", "theta2_c", "theta3_d", "theta4_e", "theta4_zero")
+
+
+def fake_result(mission: Mission, t_stop: float | None = None) -> FakeResult:
+    """A helix-like run with known signals, sampled at the mission's output step up to
+    its duration (or ``t_stop``): d_e = 60 e^(-t/20) + 0.2 + 0.01 sin t, m;
+    tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad."""
+    sim = mission.simulation
+    t_last = sim.duration if t_stop is None else t_stop
+    n = int(round(t_last / sim.output_step)) + 1
+    t = np.linspace(0.0, t_last, n)
+    col = {c: i for i, c in enumerate(COLUMNS)}
+    tr = np.zeros((n, len(COLUMNS)))
+    s = 5.0 * t / 90.0
+    tr[:, col["t"]] = t
+    tr[:, col["s"]] = s
+    tr[:, col["x_d"]], tr[:, col["y_d"]], tr[:, col["z_d"]] = -90 * np.cos(s), 90 * np.sin(s), 3 * s
+    d_e = 60.0 * np.exp(-t / 20.0) + 0.2 + 0.01 * np.sin(t)
+    tr[:, col["d_e"]] = d_e
+    tr[:, col["x"]] = tr[:, col["x_d"]] - d_e
+    tr[:, col["y"]], tr[:, col["z"]] = tr[:, col["y_d"]], tr[:, col["z_d"]]
+    tr[:, col["gamma1"]] = 0.3 * np.exp(-t / 10.0) * np.cos(t)
+    tr[:, col["gamma2"]] = -0.2 * np.exp(-t / 10.0)
+    tr[:, col["phi"]] = 0.01 * np.sin(0.5 * t)
+    tr[:, col["u"]], tr[:, col["u_d"]] = 5.0 - np.exp(-t), 5.0
+    tr[:, col["tau_u"]] = 50.0 - 300.0 * np.exp(-t)
+    tr[:, col["tau_p"]], tr[:, col["tau_q"]], tr[:, col["tau_r"]] = 1.5, -2.5, 3.5 * np.sin(t)
+    nominal = np.array([215.0, 1.0, 47.3, 0.5, 8.8, 0.0])
+    est = np.column_stack([t] + [v * (1 - 0.3 * np.exp(-t / 50.0)) for v in nominal])
+    return FakeResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est,
+                      t_end=float(t[-1]), steps=int(round(t[-1] / sim.step)))  # fmt: skip
+
+
+@pytest.fixture
+def short_mission(tmp_path) -> Path:
+    """missions/helix.yaml, 5 s long, saved every 0.1 s, with absolute config paths."""
+    return write_mission(tmp_path, helix_text(duration=5.0), "short.yaml")
+
+
+@pytest.fixture
+def fake_core(monkeypatch):
+    """Replace auvpf.simulate.run by the fake; ``calls`` records each (mission, progress)."""
+    calls = []
+
+    def run(mission, progress=None):
+        calls.append((mission, progress))
+        return fake_result(mission)
+
+    monkeypatch.setattr(simulate, "run", run)
+    return calls
+
+
+def header(path: Path) -> list[str]:
+    with open(path, encoding="utf-8") as fh:
+        return fh.readline().rstrip("\n").split(",")
+
+
+# --------------------------------------------------------------------------- report.py
+def test_csv_files_have_the_exact_header_and_ten_digit_values(tmp_path, short_mission):
+    result = fake_result(load_mission(short_mission))
+    report.write_outputs(result, tmp_path / "out", plots=False)
+    assert header(tmp_path / "out" / "trajectory.csv") == list(COLUMNS)
+    assert header(tmp_path / "out" / "estimates.csv") == ["t", *ESTIMATE_NAMES]
+    traj = np.loadtxt(tmp_path / "out" / "trajectory.csv", delimiter=",", skiprows=1)
+    est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
+    # %.10g keeps 10 significant digits: relative error <= 5e-10
+    np.testing.assert_allclose(traj, result.trajectory, rtol=1e-9, atol=1e-300,
+                               err_msg="trajectory.csv values")  # fmt: skip
+    np.testing.assert_allclose(est, result.estimates, rtol=1e-9, atol=1e-300, err_msg="estimates.csv values")
+
+
+def test_summary_metrics_on_known_signals(tmp_path):
+    mission = load_mission(HELIX)  # 400 s: the steady window is t >= 240 s
+    result = fake_result(mission)
+    summary = report.write_outputs(result, tmp_path, plots=False)
+    assert json.loads((tmp_path / "summary.json").read_text()) == summary
+    assert set(summary) == SUMMARY_KEYS and set(summary["steady"]) == STEADY_KEYS
+    assert summary["mission"] == "helix" and summary["status"] == "ok" and summary["reason"] == ""
+    assert summary["t_end"] == 400.0 and summary["wall_time_s"] == 0.5
+    assert summary["steps"] == mission.simulation.n_steps
+    t = result.trajectory[:, 0]
+    window = t >= 240.0
+    assert window.sum() == 1601, "samples 240.0, 240.1, ..., 400.0"
+    c = {name: result.trajectory[window, i] for i, name in enumerate(COLUMNS)}
+    st = summary["steady"]
+    assert st["from_t"] == 240.0
+    assert st["d_e_max"] == np.max(c["d_e"]) and st["d_e_mean"] == pytest.approx(np.mean(c["d_e"]), rel=1e-15)
+    assert 0.2 < st["d_e_mean"] < st["d_e_max"] <= 0.2 + 0.01 + 60 * np.exp(-12)
+    assert st["gamma1_abs_max"] == np.max(np.abs(c["gamma1"]))
+    assert st["gamma2_abs_max"] == pytest.approx(0.2 * np.exp(-24.0), rel=1e-12)
+    assert st["phi_abs_max"] == np.max(np.abs(c["phi"]))
+    tau_r = result.trajectory[:, COLUMNS.index("tau_r")]
+    assert summary["max_abs_tau"] == {"tau_u": 250.0, "tau_p": 1.5, "tau_q": 2.5, "tau_r": np.max(np.abs(tau_r))}
+    assert summary["tau_u_peak"] == {"value": -250.0, "t": 0.0}, "signed value at max |tau_u|"
+
+
+def test_steady_window_includes_the_sample_at_from_t_despite_round_off(tmp_path):
+    result = fake_result(load_mission(HELIX))
+    i = np.searchsorted(result.trajectory[:, 0], 240.0)
+    result.trajectory[i, 0] = 240.0 - 1e-12  # as t0 + n dt may land
+    result.trajectory[i, COLUMNS.index("d_e")] = 7.0
+    assert report.summarise(result)["steady"]["d_e_max"] == 7.0
+
+
+def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):
+    result = replace(fake_result(load_mission(HELIX), t_stop=10.0), status="failed",
+                     reason="d_e fell below d_e* = 0.01 m (13.40) at t = 10 s")  # fmt: skip
+    summary = report.write_outputs(result, tmp_path, plots=True)
+    assert summary["status"] == "failed" and summary["reason"].startswith("d_e fell below")
+    assert summary["steady"] == {"from_t": 240.0, "d_e_max": None, "d_e_mean": None,
+                                 "gamma1_abs_max": None, "gamma2_abs_max": None, "phi_abs_max": None}  # fmt: skip
+    assert summary["max_abs_tau"]["tau_u"] == 250.0
+    assert json.loads((tmp_path / "summary.json").read_text())["steady"]["d_e_max"] is None
+
+
+def test_plots_are_png_and_no_plots_removes_old_ones(tmp_path, short_mission):
+    result = fake_result(load_mission(short_mission))
+    out = tmp_path / "out"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # e.g. a division by the zero nominal value
+        report.write_outputs(result, out, plots=True)
+    for name in report.PLOT_FILES:
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    report.write_outputs(result, out, plots=False)
+    assert sorted(p.name for p in out.iterdir()) == sorted(report.DATA_FILES)
+
+
+def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, short_mission, monkeypatch):
+    result = fake_result(load_mission(short_mission))
+    out = tmp_path / "out"
+    report.write_outputs(result, out, plots=False)
+    before = (out / "trajectory.csv").read_bytes()
+
+    def broken_savetxt(fh, *args, **kwargs):
+        fh.write(b"t,x\n1,")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(report.np, "savetxt", broken_savetxt)
+    with pytest.raises(OSError):
+        report.write_outputs(replace(result, trajectory=result.trajectory * 2), out, plots=False)
+    assert (out / "trajectory.csv").read_bytes() == before
+    assert sorted(p.name for p in out.iterdir()) == sorted(report.DATA_FILES)
+
+
+def test_resolved_yaml_reloads_to_the_same_mission(tmp_path, short_mission):
+    mission = load_mission(short_mission)
+    report.write_outputs(fake_result(mission), tmp_path, plots=False)
+    again = load_mission(tmp_path / "resolved.yaml")
+    assert resolved_mission_dict(again) == resolved_mission_dict(mission)
+    text = (tmp_path / "resolved.yaml").read_text()
+    assert "../" not in text and "preset: null" in text, "files inlined, preset expanded"
+
+
+# --------------------------------------------------------------------------- cli.py
+def test_run_writes_every_file_and_prints_one_summary_line(tmp_path, short_mission, fake_core):
+    out = tmp_path / "out"
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in out.iterdir()) == sorted(report.DATA_FILES + report.PLOT_FILES)
+    assert res.stdout.count("\n") == 1
+    assert res.stdout.startswith("helix: ok, t_end 5 s,") and res.stdout.rstrip().endswith(f"-> {out}")
+    assert res.stderr == ""
+    (mission, progress), = fake_core
+    assert progress is None, "no progress bar when stderr is not a terminal"
+
+
+def test_progress_bar_follows_the_core_callbacks_on_a_terminal(tmp_path, short_mission, monkeypatch):
+    from auvpf import cli
+
+    seen = []
+
+    def run(mission, progress=None):
+        n = mission.simulation.n_steps
+        seen.append(progress)
+        for done in (n // 2, n):  # as the core calls it between chunks
+            if progress is not None:
+                progress(done, n)
+        return fake_result(mission)
+
+    monkeypatch.setattr(simulate, "run", run)
+    monkeypatch.setattr(cli, "_interactive", lambda: True)
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    assert callable(seen[0]) and "simulating" in res.stderr
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots", "-q"])
+    assert res.exit_code == 0 and res.stderr == "" and res.stdout == ""
+    assert seen[1] is None, "--quiet: no progress bar"
+
+
+def test_run_defaults_to_runs_name_under_the_current_directory(tmp_path, short_mission, fake_core, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    res = runner().invoke(main, ["run", str(short_mission), "--no-plots", "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert res.stdout == "" and res.stderr == ""
+    assert sorted(p.name for p in (tmp_path / "runs" / "helix").iterdir()) == sorted(report.DATA_FILES)
+
+
+def test_failed_run_exits_1_and_still_writes_outputs(tmp_path, short_mission, monkeypatch):
+    reason = "|gamma2| came within 0.01 rad of pi/2 (13.40) at t = 2 s"
+    monkeypatch.setattr(simulate, "run", lambda mission, progress=None: replace(
+        fake_result(mission, t_stop=2.0), status="failed", reason=reason))  # fmt: skip
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path), "--no-plots"])
+    assert res.exit_code == 1
+    assert res.stderr == f"auvpf: helix: run failed: {reason}\n"
+    assert res.stdout.startswith("helix: failed, t_end 2 s,")
+    assert json.loads((tmp_path / "summary.json").read_text())["status"] == "failed"
+
+
+def test_bad_mission_exits_2_with_one_line_per_problem(tmp_path, fake_core):
+    text = helix_text().replace("radius: 90.0", "radius: 0").replace("duration: 400.0", "duration: -1")
+    path = write_mission(tmp_path, text)
+    res = runner().invoke(main, ["run", str(path)])
+    assert res.exit_code == 2
+    assert res.stderr.splitlines() == [
+        f"{path}: path.radius: Input should be greater than 0 (got 0) (line {line_of(text, 'radius:')})",
+        f"{path}: simulation.duration: Input should be greater than 0 (got -1) (line {line_of(text, 'duration:')})",
+    ]
+    assert res.stdout == "" and "Traceback" not in res.output and fake_core == []
+
+
+def test_missing_mission_file_exits_2(tmp_path):
+    res = runner().invoke(main, ["run", str(tmp_path / "nope.yaml")])
+    assert res.exit_code == 2
+    assert res.stderr == f"{tmp_path / 'nope.yaml'}: file not found (expected an existing mission file)\n"
+
+
+def test_config_error_raised_by_the_core_exits_2(short_mission, monkeypatch):
+    def refuse(mission, progress=None):
+        raise ConfigError([f"{short_mission}: initial: d_e(t0) is below d_e* (expected a feasible start)"])
+
+    monkeypatch.setattr(simulate, "run", refuse)
+    res = runner().invoke(main, ["run", str(short_mission)])
+    assert res.exit_code == 2 and res.stderr.startswith(f"{short_mission}: initial: ")
+    assert "Traceback" not in res.output
+
+
+def test_validate_reports_ok_and_every_error(tmp_path, short_mission):
+    bad = write_mission(tmp_path, helix_text().replace("  radius: 90.0", "  radius: 90.0\n  colour: red"), "bad.yaml")
+    res = runner().invoke(main, ["validate", str(short_mission)])
+    assert (res.exit_code, res.stdout, res.stderr) == (0, f"{short_mission}: OK\n", "")
+    res = runner().invoke(main, ["validate", str(short_mission), str(bad)])
+    assert res.exit_code == 2
+    assert res.stdout == f"{short_mission}: OK\n"
+    n = line_of(bad.read_text(), "colour")
+    assert res.stderr == f"{bad}: path.colour: unknown key (not part of the schema) (line {n})\n"
+
+
+def test_schema_mission_is_json_with_the_mission_sections():
+    res = runner().invoke(main, ["schema", "mission"])
+    assert res.exit_code == 0
+    schema = json.loads(res.stdout)
+    assert set(schema["properties"]) == {"name", "kind", "vehicle", "nominal_vehicle", "gains", "path",
+                                         "initial", "speed", "disturbance", "simulation"}  # fmt: skip
+    assert "Surge mass" in schema["$defs"]["Vehicle"]["properties"]["m11"]["description"]
+
+
+def test_version_and_python_m():
+    from importlib.metadata import version
+
+    res = runner().invoke(main, ["--version"])
+    assert (res.exit_code, res.stdout) == (0, f"auvpf, version {version('auvpf')}\n")
+    proc = subprocess.run([sys.executable, "-m", "auvpf", "--version"], capture_output=True, text=True)
+    assert (proc.returncode, proc.stdout) == (0, f"auvpf, version {version('auvpf')}\n")
+
+
+# --------------------------------------------------------------------------- with the real core
+@pytest.fixture(scope="module")
+def real_runs(tmp_path_factory):
+    """The 5 s helix run, its rerun from resolved.yaml, and a --no-plots run."""
+    tmp = tmp_path_factory.mktemp("real")
+    mission = tmp / "short.yaml"
+    mission.write_text(helix_text(duration=5.0))
+    out = {}
+    for key, source, extra in (
+        ("first", mission, []),
+        ("rerun", tmp / "first" / "resolved.yaml", []),
+        ("no_plots", mission, ["--no-plots"]),
+    ):
+        res = runner().invoke(main, ["run", str(source), "-o", str(tmp / key), *extra])
+        out[key] = (res, tmp / key)
+    return out
+
+
+def test_real_run_exits_0_and_writes_the_documented_files(real_runs):
+    res, out = real_runs["first"]
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in out.iterdir()) == sorted(report.DATA_FILES + report.PLOT_FILES)
+    assert simulate.TRAJECTORY_COLUMNS[: len(COLUMNS)] == COLUMNS, "documented columns first"
+    assert header(out / "trajectory.csv") == list(simulate.TRAJECTORY_COLUMNS)
+    assert header(out / "estimates.csv") == ["t", *THETA_NAMES]
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary) == SUMMARY_KEYS and set(summary["steady"]) == STEADY_KEYS
+    assert summary["status"] == "ok"
+    assert summary["steps"] == load_mission(out / "resolved.yaml").simulation.n_steps
+    assert summary["t_end"] == pytest.approx(5.0, abs=1e-9) and summary["steady"]["from_t"] == 3.0
+    rows = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
+    assert rows.shape[0] == 51 and np.all(np.isfinite(rows)), "samples t = 0, 0.1, ..., 5 s"
+
+
+def test_rerun_of_resolved_yaml_is_bit_for_bit_identical(real_runs):
+    (first, a), (rerun, b) = real_runs["first"], real_runs["rerun"]
+    assert first.exit_code == 0 and rerun.exit_code == 0, rerun.output
+    for name in ("trajectory.csv", "estimates.csv", "resolved.yaml"):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
+def test_rerun_of_resolved_mission_gives_identical_arrays(tmp_path):
+    """Stronger than the 10-digit CSV: the float64 arrays themselves."""
+    path = tmp_path / "short.yaml"
+    path.write_text(helix_text(duration=2.0))
+    first = simulate.run(load_mission(path))
+    resolved = tmp_path / "resolved.yaml"
+    resolved.write_text(yaml.safe_dump(resolved_mission_dict(first.mission), sort_keys=False))
+    second = simulate.run(load_mission(resolved))
+    assert np.array_equal(first.trajectory, second.trajectory)
+    assert np.array_equal(first.estimates, second.estimates)
+
+
+def test_real_run_with_no_plots_writes_no_png(real_runs):
+    res, out = real_runs["no_plots"]
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in out.iterdir()) == sorted(report.DATA_FILES)
