@@ -15,13 +15,22 @@ code  meaning
 1     the run failed (status ``failed``, outputs still written), or its outputs could not
       be written
 2     bad input: a mission, vehicle or gains file (one line per problem on stderr, as
-      ``FILE: field.path: what is wrong (what was expected)``), or a bad command line
+      ``FILE: field.path: what is wrong (what was expected)``), a bad command line, or
+      an output folder that already holds a run (without ``--force``)
+130   interrupted by Ctrl-C (SIGINT) or ``kill`` (SIGTERM): what was computed is written
+      with status ``interrupted``
 ====  ===================================================================================
+
+Output folders: a simulating command refuses, before simulating, to write into a folder
+that already holds a run (any file of :data:`auvpf.report.OUTPUT_FILES`) unless
+``--force`` is given, which replaces that run's files.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import signal
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -29,11 +38,14 @@ from typing import Callable, Iterator
 
 import click
 
-from auvpf.config import ConfigError, Mission, load_mission, mission_schema
+from auvpf.config import ConfigError, Mission, load_file, load_mission, mission_schema
 
 __all__ = [
     "InputError",
+    "Interrupted",
     "RunFailed",
+    "check_output_folder",
+    "force_option",
     "main",
     "mission_argument",
     "output_option",
@@ -69,6 +81,12 @@ class RunFailed(click.ClickException):
         click.echo(f"auvpf: {self.message}", file=file, err=file is None)
 
 
+class Interrupted(RunFailed):
+    """Ctrl-C (SIGINT) or SIGTERM stopped the command: exit code 130 (128 + SIGINT)."""
+
+    exit_code = 130
+
+
 def _load(path: Path) -> Mission:
     try:
         return load_mission(path)
@@ -92,11 +110,17 @@ plots_option = click.option(
 quiet_option = click.option(
     "-q", "--quiet", is_flag=True, help="No progress bar and no summary line on stdout."
 )
+force_option = click.option(
+    "--force",
+    is_flag=True,
+    help="Replace the run already in the output folder (without it, such a folder is refused).",
+)
 
 
 def run_options(command: Callable) -> Callable:
-    """MISSION [-o DIR] [--no-plots] [--quiet]: the options of every simulating command."""
-    for option in reversed((mission_argument, output_option, plots_option, quiet_option)):
+    """MISSION [-o DIR] [--no-plots] [--quiet] [--force]: the options of every simulating
+    command (its function takes mission, outdir, plots, quiet, force)."""
+    for option in reversed((mission_argument, output_option, plots_option, quiet_option, force_option)):
         command = option(command)
     return command
 
@@ -143,24 +167,72 @@ def summary_line(summary: dict, outdir: Path) -> str:
     )
 
 
-def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quiet: bool) -> None:
-    """Simulate ``mission``, write its outputs into ``outdir`` (default runs/<name>/) and
-    print the summary line; raise :class:`RunFailed` if the run failed."""
-    from auvpf import report, simulate  # deferred: numba and matplotlib are slow to import
+def check_output_folder(outdir: Path, force: bool) -> None:
+    """Refuse (:class:`InputError`, exit code 2) an output folder that already holds a
+    run, unless ``force``, or a path that is not a folder."""
+    from auvpf.report import existing_outputs
 
+    if outdir.exists() and not outdir.is_dir():
+        raise InputError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
+    if not force and existing_outputs(outdir):
+        raise InputError(
+            [f"auvpf: output folder {outdir} already holds a run (use --force to replace it, or -o DIR)"]
+        )
+
+
+def _raise_interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+@contextmanager
+def _sigterm_interrupts() -> Iterator[None]:
+    """While the block runs, SIGTERM raises KeyboardInterrupt, as Ctrl-C (SIGINT) does;
+    the previous handler is restored after it. Outside the main thread, nothing changes."""
+    try:
+        previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    except (ValueError, OSError, AttributeError):  # not the main thread, or no SIGTERM
+        previous = _raise_interrupt
+    try:
+        yield
+    finally:
+        if previous is not _raise_interrupt:
+            signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
+
+
+def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quiet: bool,
+                        force: bool = False) -> None:  # fmt: skip
+    """Simulate ``mission``, write its outputs into ``outdir`` (default runs/<name>/) and
+    print the summary line.
+
+    The output folder is checked first (:func:`check_output_folder`). Ctrl-C or SIGTERM
+    during the run stops it: the core returns what was computed, with status
+    ``interrupted``, which is written like any result, then :class:`Interrupted` (exit
+    code 130). Interrupted while writing, no file is half-written (the writer stages
+    them); also exit code 130. A failed run raises :class:`RunFailed` after writing."""
     outdir = outdir if outdir is not None else Path("runs") / mission.name
-    bar = not quiet and _interactive()
-    try:
-        with _progress(mission.simulation.n_steps, bar) as progress:
-            result = simulate.run(mission, progress=progress)
-    except ConfigError as exc:
-        raise InputError(exc.messages) from None
-    try:
-        summary = report.write_outputs(result, outdir, plots=plots)
-    except OSError as exc:
-        raise RunFailed(f"{outdir}: cannot write the outputs: {exc.strerror or exc}") from None
+    check_output_folder(outdir, force)
+    stage = "before the simulation had a result: nothing written"
+    with _sigterm_interrupts():
+        try:
+            from auvpf import report, simulate  # deferred: numba and matplotlib are slow to import
+
+            bar = not quiet and _interactive()
+            try:
+                with _progress(mission.simulation.n_steps, bar) as progress:
+                    result = simulate.run(mission, progress=progress)
+            except ConfigError as exc:
+                raise InputError(exc.messages) from None
+            stage = f"while writing the outputs: no file in {outdir} is half-written"
+            try:
+                summary = report.write_outputs(result, outdir, plots=plots)
+            except OSError as exc:
+                raise RunFailed(f"{outdir}: cannot write the outputs: {exc.strerror or exc}") from None
+        except KeyboardInterrupt:
+            raise Interrupted(f"{mission.name}: interrupted {stage}") from None
     if not quiet:
         click.echo(summary_line(summary, outdir))
+    if result.status == "interrupted":
+        raise Interrupted(f"{mission.name}: {result.reason}; the outputs so far are in {outdir}")
     if result.status != "ok":
         raise RunFailed(f"{mission.name}: run failed: {result.reason}")
 
@@ -174,26 +246,30 @@ def main() -> None:
 
 @main.command()
 @run_options
-def run(mission: Path, outdir: Path | None, plots: bool, quiet: bool) -> None:
+def run(mission: Path, outdir: Path | None, plots: bool, quiet: bool, force: bool) -> None:
     """Simulate the path-following MISSION file and write its outputs."""
-    simulate_and_report(_load(mission), outdir, plots, quiet)
+    simulate_and_report(_load(mission), outdir, plots, quiet, force)
 
 
 @main.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
 @click.pass_context
 def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
-    """Check mission FILES: print 'FILE: OK', or every problem on stderr (exit code 2)."""
+    """Check mission, vehicle and gains FILES without running them: print
+    'FILE: OK (kind)', or every problem of every file on stderr (exit code 2).
+
+    A file with a 'kind' key is a mission; otherwise one with 'm11' is a vehicle and one
+    with 'k1' is gains."""
     ok = True
     for file in files:
         try:
-            load_mission(file)
+            kind, _ = load_file(file)
         except ConfigError as exc:
             ok = False
             for line in exc.messages:
                 click.echo(line, err=True)
         else:
-            click.echo(f"{file}: OK")
+            click.echo(f"{os.path.normpath(file)}: OK ({kind})")
     if not ok:
         ctx.exit(2)
 
@@ -203,3 +279,186 @@ def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
 def schema(what: str) -> None:
     """Print the JSON Schema of a WHAT file (mission: units and frames of every key)."""
     click.echo(json.dumps(mission_schema(), indent=2))
+
+
+@main.command()
+@click.argument("suite", type=click.Path(path_type=Path))
+@click.option("-o", "--output", "outdir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Output folder [default: runs/batch/<suite name>/ under the current directory].")
+@click.option("--junit", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="JUnit XML report [default: DIR/junit.xml].")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Local worker processes [default: the CPUs available].")
+@click.option("--scheduler", metavar="ADDRESS", default=None,
+              help="Run on the Dask distributed scheduler at ADDRESS (tcp://host:port) instead of local "
+                   "processes; needs pip install 'auvpf[distributed]'.")
+@click.option("--resume", is_flag=True, help="Keep the finished runs in DIR; run only the missing ones.")
+@plots_option
+@quiet_option
+@force_option
+@click.pass_context
+def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | None, workers: int | None,
+          scheduler: str | None, resume: bool, plots: bool, quiet: bool, force: bool) -> None:
+    """Run every scenario of the SUITE file and check its expectations (auvpf.batch):
+    exit code 0 when all hold, 1 when one fails, 2 for invalid input."""
+    from auvpf import batch as batch_  # deferred: numba is slow to import
+
+    if workers is not None and scheduler is not None:
+        raise click.UsageError("give --workers or --scheduler, not both")
+    with _sigterm_interrupts():
+        try:
+            with _progress(1, not quiet and _interactive()) as progress:
+                outcome = batch_.run_suite(suite, outdir, junit=junit, workers=workers, scheduler=scheduler,
+                                           resume=resume, force=force, plots=plots, progress=progress)
+        except ConfigError as exc:
+            raise InputError(exc.messages) from None
+        except batch_.BatchError as exc:
+            raise RunFailed(str(exc)) from None
+        except KeyboardInterrupt:
+            raise Interrupted(f"{suite}: batch interrupted; finished runs are kept (complete with --resume)") from None
+    if not quiet:
+        for line in outcome.lines():
+            click.echo(line)
+    if not outcome.passed:
+        ctx.exit(1)  # fmt: skip
+
+
+# --------------------------------------------------------------------------- check, park, waypoints
+@main.command()
+@click.argument("mission", type=click.Path(path_type=Path))
+@click.pass_context
+def check(ctx: click.Context, mission: Path) -> None:
+    """Print the start conditions of MISSION at t0 (13.40, 13.45, 13.77, 13.93, 13.95 and
+    the start rule of section 13.5), each with its value and its margin, the chosen s(t0)
+    and whether the run turns first. Exit code 0 either way; 2 for invalid input."""
+    from auvpf import feasibility, simulate  # deferred: numba is slow to import
+
+    m = _load(mission)
+    prob, conditions = feasibility.prepare(simulate.build_problem(m), m)
+    click.echo(feasibility.format_conditions(conditions, prob, m))
+
+
+def _save_mission(mapping: dict, path: Path) -> None:
+    import yaml
+
+    from auvpf.report import write_file_atomic
+
+    write_file_atomic(path, yaml.safe_dump(mapping, sort_keys=False).encode("utf-8"))
+
+
+def _built(mapping: dict, save: Path | None, where: Path) -> Mission:
+    """Validate a mission built from options (relative paths from the current folder)."""
+    from auvpf.config import mission_from_mapping
+
+    try:
+        m = mission_from_mapping(mapping, where)
+    except ConfigError as exc:
+        raise InputError(exc.messages) from None
+    if save is not None:
+        _save_mission(mapping, save)
+    return m
+
+
+def _vec(name: str, metavar: str, help_: str):
+    return click.option(name, type=(float, float, float), default=None, metavar=metavar, help=help_)
+
+
+vehicle_option = click.option("--vehicle", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                              help="Vehicle file [default: configs/vehicles/stand-in.yaml].")
+gains_option = click.option("--gains", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                            help="Gains file [default: configs/gains/stand-in.yaml].")
+save_option = click.option("--save-mission", "save", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                           help="Write the mission built from the options to FILE (rerun it with auvpf run).")
+start_option = _vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0].")
+attitude_option = _vec("--attitude", "PHI THETA PSI", "Start attitude, rad [default: 0 0 0].")
+
+
+def _mission_or_options(mission: Path | None, given: dict, kind: str) -> None:
+    if mission is not None and any(v is not None for v in given.values()):
+        names = ", ".join("--" + k.replace("_", "-") for k, v in given.items() if v is not None)
+        raise click.UsageError(f"give a {kind} MISSION file or the options that build one, not both ({names})")
+
+
+@main.command()
+@click.argument("mission", required=False, type=click.Path(path_type=Path))
+@start_option
+@attitude_option
+@_vec("--target", "X Y Z", "Parking position (x_p, y_p, z_p), m, NED.")
+@click.option("--heading", type=float, default=None, help="Parking heading psi_p, rad.")
+@click.option("--pitch", type=float, default=None, help="Parking pitch theta_p, rad [default: 0].")
+@vehicle_option
+@gains_option
+@save_option
+@click.option("-o", "--output", "outdir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Output folder [default: runs/<mission name>/ under the current directory].")
+@plots_option
+@quiet_option
+@force_option
+def park(mission: Path | None, start, attitude, target, heading, pitch, vehicle, gains, save, outdir, plots,
+         quiet, force) -> None:  # fmt: skip
+    """Park the vehicle (section 13.6.1): run the parking MISSION file, or build one from
+    --target and --heading (and the other options; defaults from configs/)."""
+    from auvpf.missions import parking_mission_mapping
+
+    opts = {"start": start, "attitude": attitude, "target": target, "heading": heading, "pitch": pitch,
+            "vehicle": vehicle, "gains": gains}  # fmt: skip
+    _mission_or_options(mission, opts, "parking")
+    if mission is not None:
+        m = _load(mission)
+        if m.kind != "parking":
+            raise InputError([f"{mission}: kind: is {m.kind!r} (expected 'parking' for auvpf park)"])
+    else:
+        if target is None or heading is None:
+            raise click.UsageError("without a MISSION file, --target and --heading are required")
+        try:
+            mapping = parking_mission_mapping(start or (0.0, 0.0, 0.0), attitude or (0.0, 0.0, 0.0), target,
+                                              heading, pitch or 0.0, vehicle, gains)  # fmt: skip
+        except FileNotFoundError as exc:
+            raise InputError([str(exc)]) from None
+        m = _built(mapping, save, Path.cwd() / "park-options.yaml")
+    simulate_and_report(m, outdir, plots, quiet, force)
+
+
+@main.command()
+@click.argument("mission", required=False, type=click.Path(path_type=Path))
+@click.option("--points", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Waypoints: a CSV file with the header x,y,z, or a YAML list of [x, y, z], m, NED.")
+@click.option("--radius", type=click.FloatRange(min=0.0), default=None,
+              help="Radius of the arcs at the corners, m [default: 4; 0: sharp corners].")
+@start_option
+@attitude_option
+@vehicle_option
+@gains_option
+@save_option
+@click.option("-o", "--output", "outdir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Output folder [default: runs/<mission name>/ under the current directory].")
+@plots_option
+@quiet_option
+@force_option
+def waypoints(mission: Path | None, points, radius, start, attitude, vehicle, gains, save, outdir, plots, quiet,
+              force) -> None:  # fmt: skip
+    """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
+    build one from --points (and the other options; defaults from configs/)."""
+    from auvpf.missions import load_points, waypoints_mission_mapping
+
+    opts = {"points": points, "radius": radius, "start": start, "attitude": attitude, "vehicle": vehicle,
+            "gains": gains}  # fmt: skip
+    _mission_or_options(mission, opts, "waypoints")
+    if mission is not None:
+        m = _load(mission)
+        if m.kind != "waypoints":
+            raise InputError([f"{mission}: kind: is {m.kind!r} (expected 'waypoints' for auvpf waypoints)"])
+    else:
+        if points is None:
+            raise click.UsageError("without a MISSION file, --points is required")
+        try:
+            pts = load_points(points)
+            mapping = waypoints_mission_mapping(start or pts[0], attitude or (0.0, 0.0, 0.0), pts,
+                                                4.0 if radius is None else radius, vehicle, gains)  # fmt: skip
+        except FileNotFoundError as exc:
+            raise InputError([f"{points}: file not found (expected a waypoints file)" if not Path(points).exists()
+                              else str(exc)]) from None  # fmt: skip
+        except ValueError as exc:
+            raise InputError([str(exc)]) from None
+        m = _built(mapping, save, Path.cwd() / "waypoints-options.yaml")
+    simulate_and_report(m, outdir, plots, quiet, force)

@@ -7,11 +7,21 @@ nose up, body frame x forward, y starboard, z down.
 
 Loading rules
 -------------
-* Unknown keys are rejected everywhere (``extra="forbid"``).
+* Unknown keys are rejected everywhere (``extra="forbid"``), and so is a key given
+  twice in one mapping.
+* Numbers are strict: an int or a float, finite; a boolean (``true``) or a string
+  (``'400'``) is not a number.
 * ``vehicle``, ``nominal_vehicle`` and ``gains`` are either an inline mapping or a
-  path to a YAML file, relative to the mission file.
-* Every problem is reported at once, as ``FILE: field.path: message (line N)``,
-  collected in a :class:`ConfigError`.
+  path to a YAML file, relative to the mission file. Problems inside a referenced
+  file are reported with that file's name and line numbers.
+* The physical conditions that the chapter's proof uses are checked here: positive
+  masses and inertias (13.3), positive linear damping (D20 > 0 in 13.64, d11 in
+  13.70, d22, d33 in 13.88), d_v3, d_w3 > 0 (13.87), and a regular path (13.14).
+* The run must fit: at most :data:`MAX_STEPS` RK4 steps, and the saved samples of
+  the trajectory and the estimates at most :data:`MEMORY_BUDGET` bytes.
+* Every problem is reported at once, one line each, as
+  ``FILE: field.path: what is wrong (what was expected) (line N)``, collected in a
+  :class:`ConfigError`. The line is that of the key in the YAML text, where known.
 
 The conversion from these models to the packed arrays of the numerical core happens
 in one place only: :func:`auvpf.simulate.build_problem`.
@@ -20,11 +30,25 @@ in one place only: :func:`auvpf.simulate.build_problem`.
 from __future__ import annotations
 
 import math
+import os
+import re
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Strict,
+    Tag,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
 
 __all__ = [
     "ConfigError",
@@ -34,21 +58,42 @@ __all__ = [
     "Line",
     "Initial",
     "Speed",
+    "ArrivalSpeed",
+    "Parking",
+    "Waypoints",
     "Sinusoid",
     "AxisDisturbance",
     "Disturbance",
     "Simulation",
     "Mission",
     "AXES",
+    "MAX_STEPS",
+    "MEMORY_BUDGET",
+    "OUTPUT_COLUMNS",
+    "file_kind",
+    "load_file",
     "load_mission",
     "load_vehicle",
     "load_gains",
+    "mission_from_mapping",
     "mission_schema",
     "resolved_mission_dict",
 ]
 
 AXES = ("u", "v", "w", "p", "q", "r")
 """The six body axes, in the order of tau_E = [tau_1E; tau_2E] (13.8)."""
+
+MAX_STEPS = 2e8
+"""Largest number of RK4 steps, duration/step, that a mission may ask for."""
+
+MEMORY_BUDGET = 4 * 2**30
+"""Bytes, 4 GiB: the largest size of the saved trajectory and estimate arrays."""
+
+OUTPUT_COLUMNS = 36 + 97
+"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: 36 trajectory
+columns (the 34 of :data:`auvpf.simulate.TRAJECTORY_COLUMNS` plus phase and segment)
+and 97 of the estimates (t and 96 estimates). An upper bound is enough here; the test
+suite checks that it is one."""
 
 
 class ConfigError(Exception):
@@ -59,22 +104,29 @@ class ConfigError(Exception):
         self.messages = list(messages)
 
 
+def _Check(message: str) -> PydanticCustomError:
+    """A problem found by one of the validators below; ``message`` is the whole
+    "what is wrong (what was expected)" text, shown as it is."""
+    return PydanticCustomError("auvpf_check", message)  # no context: the text is not formatted
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
 
 
-Pos = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Real = Annotated[float, Field(allow_inf_nan=False)]
-Vec3 = Annotated[list[Real], Field(min_length=3, max_length=3)]
+Num = Annotated[float, Strict(), Field(allow_inf_nan=False)]
+"""A finite number: an int or a float, not a boolean and not a string."""
+Pos = Annotated[Num, Field(gt=0)]
+NonNeg = Annotated[Num, Field(ge=0)]
+Vec3 = Annotated[list[Num], Field(min_length=3, max_length=3)]
 PosVec3 = Annotated[list[Pos], Field(min_length=3, max_length=3)]
+# Every list with a length constraint has an exact length (min_length == max_length):
+# the messages say "must have exactly N entries".
 
 
 # --------------------------------------------------------------------------- vehicle
 def _f(desc: str, positive: bool = True):
-    return Field(gt=0, allow_inf_nan=False, description=desc) if positive else Field(
-        ge=0, allow_inf_nan=False, description=desc
-    )
+    return Field(gt=0, description=desc) if positive else Field(ge=0, description=desc)
 
 
 class Vehicle(_Strict):
@@ -82,85 +134,97 @@ class Vehicle(_Strict):
     linear and nonlinear damping, restoring moments. Keys as in the chapter."""
 
     name: str = Field("vehicle", description="Free-text name of the vehicle.")
-    m11: float = _f("Surge mass incl. added mass, kg (13.3).")
-    m22: float = _f("Sway mass incl. added mass, kg (13.3).")
-    m33: float = _f("Heave mass incl. added mass, kg (13.3).")
-    m44: float = _f("Roll inertia incl. added inertia, kg m^2 (13.3).")
-    m55: float = _f("Pitch inertia incl. added inertia, kg m^2 (13.3).")
-    m66: float = _f("Yaw inertia incl. added inertia, kg m^2 (13.3).")
-    d11: float = _f("Linear surge damping, N s/m (13.5).")
-    d22: float = _f("Linear sway damping, N s/m (13.5); the proof needs it > 0.")
-    d33: float = _f("Linear heave damping, N s/m (13.5); the proof needs it > 0.")
-    d44: float = _f("Linear roll damping, N m s/rad (13.5).")
-    d55: float = _f("Linear pitch damping, N m s/rad (13.5).")
-    d66: float = _f("Linear yaw damping, N m s/rad (13.5).")
-    d_u2: float = _f("Quadratic surge damping, N s^2/m^2 (13.5).", False)
-    d_u3: float = _f("Cubic surge damping, N s^3/m^3 (13.5).", False)
-    d_v2: float = _f("Quadratic sway damping, N s^2/m^2 (13.5).", False)
-    d_v3: float = _f("Cubic sway damping, N s^3/m^3 (13.5); the proof (13.87) needs it > 0.")
-    d_w2: float = _f("Quadratic heave damping, N s^2/m^2 (13.5).", False)
-    d_w3: float = _f("Cubic heave damping, N s^3/m^3 (13.5); the proof (13.87) needs it > 0.")
-    d_p2: float = _f("Quadratic roll damping, N m s^2/rad^2 (13.5).", False)
-    d_p3: float = _f("Cubic roll damping, N m s^3/rad^3 (13.5).", False)
-    d_q2: float = _f("Quadratic pitch damping, N m s^2/rad^2 (13.5).", False)
-    d_q3: float = _f("Cubic pitch damping, N m s^3/rad^3 (13.5).", False)
-    d_r2: float = _f("Quadratic yaw damping, N m s^2/rad^2 (13.5).", False)
-    d_r3: float = _f("Cubic yaw damping, N m s^3/rad^3 (13.5).", False)
-    restoring_roll: float = _f("rho g Nabla GM_T, N m (13.6).", False)
-    restoring_pitch: float = _f("rho g Nabla GM_L, N m (13.6).", False)
+    m11: Num = _f("Surge mass incl. added mass, kg (13.3).")
+    m22: Num = _f("Sway mass incl. added mass, kg (13.3).")
+    m33: Num = _f("Heave mass incl. added mass, kg (13.3).")
+    m44: Num = _f("Roll inertia incl. added inertia, kg m^2 (13.3).")
+    m55: Num = _f("Pitch inertia incl. added inertia, kg m^2 (13.3).")
+    m66: Num = _f("Yaw inertia incl. added inertia, kg m^2 (13.3).")
+    d11: Num = _f("Linear surge damping, N s/m (13.5); the proof (13.70) needs it > 0.")
+    d22: Num = _f("Linear sway damping, N s/m (13.5); the proof (13.88) needs it > 0.")
+    d33: Num = _f("Linear heave damping, N s/m (13.5); the proof (13.88) needs it > 0.")
+    d44: Num = _f("Linear roll damping, N m s/rad (13.5); the proof (D20 in 13.64) needs it > 0.")
+    d55: Num = _f("Linear pitch damping, N m s/rad (13.5); the proof (D20 in 13.64) needs it > 0.")
+    d66: Num = _f("Linear yaw damping, N m s/rad (13.5); the proof (D20 in 13.64) needs it > 0.")
+    d_u2: Num = _f("Quadratic surge damping, N s^2/m^2 (13.5).", False)
+    d_u3: Num = _f("Cubic surge damping, N s^3/m^3 (13.5).", False)
+    d_v2: Num = _f("Quadratic sway damping, N s^2/m^2 (13.5).", False)
+    d_v3: Num = _f("Cubic sway damping, N s^3/m^3 (13.5); the proof (13.87) needs it > 0.")
+    d_w2: Num = _f("Quadratic heave damping, N s^2/m^2 (13.5).", False)
+    d_w3: Num = _f("Cubic heave damping, N s^3/m^3 (13.5); the proof (13.87) needs it > 0.")
+    d_p2: Num = _f("Quadratic roll damping, N m s^2/rad^2 (13.5).", False)
+    d_p3: Num = _f("Cubic roll damping, N m s^3/rad^3 (13.5).", False)
+    d_q2: Num = _f("Quadratic pitch damping, N m s^2/rad^2 (13.5).", False)
+    d_q3: Num = _f("Cubic pitch damping, N m s^3/rad^3 (13.5).", False)
+    d_r2: Num = _f("Quadratic yaw damping, N m s^2/rad^2 (13.5).", False)
+    d_r3: Num = _f("Cubic yaw damping, N m s^3/rad^3 (13.5).", False)
+    restoring_roll: Num = _f("rho g Nabla GM_T, N m (13.6).", False)
+    restoring_pitch: Num = _f("rho g Nabla GM_L, N m (13.6).", False)
 
 
 # --------------------------------------------------------------------------- gains
 class Gains(_Strict):
     """Design constants of the controller (13.42)-(13.61) and of its adaptation."""
 
-    k1: float = _f("Surge-loop gain k1 in u_d (13.42), 1/s.")
-    delta_e: float = _f("Look-ahead offset delta_e in u_d (13.42), m: d_e settles near it.")
-    c1: float = _f("Surge feedback gain c1 in tau_u (13.48), N s/m.")
+    k1: Num = _f("Surge-loop gain k1 in u_d (13.42), 1/s.")
+    delta_e: Num = _f("Look-ahead offset delta_e in u_d (13.42), m: d_e settles near it.")
+    c1: Num = _f("Surge feedback gain c1 in tau_u (13.48), N s/m.")
     K2: PosVec3 = Field(description="diag(k21, k22, k23) of v2d (13.55), 1/s, for (phi, gamma1, gamma2).")
     K3: PosVec3 = Field(description="diag(k31, k32, k33) of tau_2 (13.59), N m s/rad.")
-    gamma_theta1: float = _f("Adaptation gain of every theta1 estimate (13.49), Gamma_1 = diag(gamma).")
-    gamma_theta2: float = _f("Adaptation gain of every theta2 estimate (13.49), Gamma_2 = diag(gamma).")
-    gamma_theta3: float = _f("Adaptation gain of every theta3 estimate (13.60), Gamma_3 = diag(gamma).")
-    gamma_theta4: float = _f("Adaptation gain of every theta4 estimate (13.60), Gamma_4 = diag(gamma).")
+    gamma_theta1: Num = _f("Adaptation gain of every theta1 estimate (13.49), Gamma_1 = diag(gamma).")
+    gamma_theta2: Num = _f("Adaptation gain of every theta2 estimate (13.49), Gamma_2 = diag(gamma).")
+    gamma_theta3: Num = _f("Adaptation gain of every theta3 estimate (13.60), Gamma_3 = diag(gamma).")
+    gamma_theta4: Num = _f("Adaptation gain of every theta4 estimate (13.60), Gamma_4 = diag(gamma).")
     epsilon_2: PosVec3 = Field(
-        description="tanh widths epsilon_21..23 of the robust terms in tau_u (13.48), N (not printed in the chapter)."
+        description="tanh widths epsilon_21..23 of the robust terms in tau_u (13.48), W = N m/s (not printed in the chapter)."
     )
     epsilon_4: PosVec3 = Field(
-        description="tanh widths epsilon_41..43 of the robust terms in tau_2 (13.61), N m (not printed in the chapter)."
+        description="tanh widths epsilon_41..43 of the robust terms in tau_2 (13.61), N m/s (not printed in the chapter)."
     )
-    mu: float = _f(
+    mu: Num = _f(
         "Projection width (13.52) as a fraction of each estimate's bound: mu_i = mu * omega_M,i "
         "(dimensionless; the chapter's mu is not printed)."
     )
-    bound_spread: float = Field(
+    bound_spread: Num = Field(
         0.15,
         gt=0,
         lt=1,
         description="Relative spread of the true parameters about nominal: projection bound "
         "omega_M = (1 + spread)|nominal|, minimum values (1 - spread) nominal (section 13.7: 0.15).",
     )
-    initial_fraction: float = Field(
+    initial_fraction: Num = Field(
         0.7,
         ge=0,
         le=1.15,
-        description="Initial estimate = fraction * nominal value, for every theta (section 13.7: 0.7).",
+        description="Initial estimate = fraction * nominal value, for every theta (section 13.7: 0.7); "
+        "at most 1 + bound_spread, inside the projection's bound (13.52).",
     )
+
+    @model_validator(mode="after")
+    def _start_inside_bound(self) -> "Gains":
+        if self.initial_fraction > 1.0 + self.bound_spread:
+            raise ValueError(
+                f"initial_fraction {self.initial_fraction:g} puts the initial estimates outside the projection "
+                f"bound (1 + bound_spread) |nominal| = {1 + self.bound_spread:g} |nominal| (expected at most "
+                f"{1 + self.bound_spread:g}, 13.52)"
+            )
+        return self
 
 
 # --------------------------------------------------------------------------- paths
 class Helix(_Strict):
     """p_d(s) = centre + (R cos(a), R sin(a), dz_per_rad s), a = start_angle + sign s,
     where sign = +1 for a clockwise turn seen from above (north towards east) and -1
-    counterclockwise. s is in rad."""
+    counterclockwise. s is in rad. Regular (13.14) for every s when R > 0:
+    |dp_d/ds| = sqrt(R^2 + dz_per_rad^2) and its horizontal part is R."""
 
     type: Literal["helix"]
     centre: Vec3 = Field([0.0, 0.0, 0.0], description="Helix axis point at s = 0, earth frame NED, m.")
-    radius: float = _f("Helix radius R, m.")
-    dz_per_rad: Real = Field(
+    radius: Num = _f("Helix radius R, m; > 0, else the path is vertical (Assumption 13.1, 13.14).")
+    dz_per_rad: Num = Field(
         description="Change of z (down) per radian of s, m/rad: positive descends. Must be finite."
     )
-    start_angle: Real = Field(0.0, description="Angle of p_d(0) about the axis, from north towards east, rad.")
+    start_angle: Num = Field(0.0, description="Angle of p_d(0) about the axis, from north towards east, rad.")
     turn: Literal["clockwise", "counterclockwise"] = Field(
         "clockwise", description="Direction of travel for increasing s, seen from above (z down)."
     )
@@ -168,7 +232,7 @@ class Helix(_Strict):
 
 class Line(_Strict):
     """Straight line p_d(s) = start + s (end - start)/|end - start|; s is arc length, m,
-    and the line extends beyond both ends."""
+    and the line extends beyond both ends. Regular (13.14) unless it is vertical."""
 
     type: Literal["line"]
     start: Vec3 = Field(description="Point at s = 0, earth frame NED, m.")
@@ -177,10 +241,12 @@ class Line(_Strict):
     @model_validator(mode="after")
     def _regular(self) -> "Line":
         dx, dy, dz = (e - s for e, s in zip(self.end, self.start))
+        if not all(math.isfinite(d) for d in (dx, dy, dz)):
+            raise _Check("end - start overflows (expected coordinates below 1e300 m)")
         if math.hypot(dx, dy, dz) == 0.0:
-            raise ValueError("start and end coincide (a line needs two distinct points)")
+            raise _Check("start and end coincide (expected two distinct points)")
         if math.hypot(dx, dy) <= 1e-9 * max(1.0, abs(dz)):
-            raise ValueError(
+            raise _Check(
                 "the line is vertical, which breaks Assumption 13.1 (13.14) "
                 "(expected a horizontal component > 0)"
             )
@@ -194,45 +260,155 @@ Path_ = Annotated[Union[Helix, Line], Field(discriminator="type")]
 class Initial(_Strict):
     position: Vec3 = Field(description="eta_1(t0) = (x, y, z), earth frame NED, m.")
     attitude: Vec3 = Field(description="eta_2(t0) = (phi, theta, psi), rad; theta positive nose up.")
-    velocity: Annotated[list[Real], Field(min_length=6, max_length=6)] = Field(
+    velocity: Annotated[list[Num], Field(min_length=6, max_length=6)] = Field(
         [0.0] * 6, description="(u, v, w, p, q, r)(t0), body frame, m/s and rad/s."
     )
-    s: Real = Field(0.0, description="Path parameter s(t0) (rad for a helix, m for a line).")
+    s: Union[Num, Literal["auto"]] = Field(
+        "auto",
+        description="Path parameter s(t0) (rad for a helix, m along a line or a chain), or 'auto': "
+        "the s whose path point the vehicle heads towards best (section 13.5; docs/controller.md, "
+        "'Starting: s(t0), the start rule and the turn').",
+    )
+    cone_half_angle: Num = Field(
+        1.0,
+        gt=0,
+        lt=math.acos(0.5),
+        description="delta_0 of figure 13.2, rad: path following starts only while "
+        "|(phi, gamma1, gamma2)| <= delta_0 (13.93 requires < arccos(0.5)); otherwise the vehicle "
+        "first turns with surge off (section 13.5).",
+    )
+    a_e_min: Num = Field(
+        1.0, gt=0, description="a_e^0 of (13.95), m: the horizontal distance needed to start path following."
+    )
 
     @field_validator("attitude")
     @classmethod
     def _pitch(cls, v: list[float]) -> list[float]:
         if abs(v[1]) >= 0.5 * math.pi:
-            raise ValueError("|theta| must be < pi/2, where J2 (13.2) is singular (expected |theta| < 1.5708)")
+            raise _Check(
+                f"theta = {v[1]!r} rad is at or beyond pi/2, where J2 (13.2) is singular "
+                "(expected |theta| < 1.5708)"
+            )
         return v
 
 
 class Speed(_Strict):
     """u0(t, d_e) = u0_star (1 - chi1 exp(-chi2 (t - t0))) exp(-chi3 d_e)  (13.44)."""
 
-    u0_star: float = Field(description="Cruise speed of the virtual vessel u0*, m/s (non-zero).")
-    chi1: float = Field(gt=0, lt=1, description="Start-up fraction chi1, 0 < chi1 < 1 (dimensionless).")
-    chi2: float = _f("Start-up rate chi2, 1/s.")
-    chi3: float = _f("Wait-for-vehicle rate chi3, 1/m.")
+    law: Literal["13.44"] = Field("13.44", description="Speed law of the virtual vessel: (13.44).")
+
+    u0_star: Num = Field(description="Cruise speed of the virtual vessel u0*, m/s (non-zero).")
+    chi1: Num = Field(gt=0, lt=1, description="Start-up fraction chi1, 0 < chi1 < 1 (dimensionless).")
+    chi2: Num = _f("Start-up rate chi2, 1/s.")
+    chi3: Num = _f("Wait-for-vehicle rate chi3, 1/m.")
 
     @field_validator("u0_star")
     @classmethod
     def _nonzero(cls, v: float) -> float:
-        if v == 0.0 or not math.isfinite(v):
-            raise ValueError("must be a finite non-zero speed (13.44 requires u0* != 0)")
+        if v == 0.0:
+            raise _Check("must be non-zero (got 0) (13.44 needs u0* != 0)")
         return v
 
 
+class ArrivalSpeed(_Strict):
+    """u0 = u0_star (1 - exp(-chi1 d_ep)) exp(-chi2 d_e)  (13.96): the virtual vessel stops
+    at the end point. d_ep is |p_d(s) - p_p| for parking and the path length left to the
+    last waypoint for waypoints."""
+
+    law: Literal["13.96"] = Field(description="Speed law of the virtual vessel: (13.96).")
+    u0_star: Num = Field(gt=0, description="Cruise speed of the virtual vessel u0*, m/s (> 0: towards the end point).")
+    chi1: Num = Field(gt=0, description="Slow-down rate chi1 on d_ep, 1/m.")
+    chi2: Num = Field(gt=0, description="Wait-for-vehicle rate chi2 on d_e, 1/m.")
+
+
+def _speed_tag(v: Any) -> str:
+    if isinstance(v, dict):
+        return str(v.get("law", "13.44"))
+    return str(getattr(v, "law", "13.44"))
+
+
+SpeedLaw = Annotated[
+    Union[Annotated[Speed, Tag("13.44")], Annotated[ArrivalSpeed, Tag("13.96")]],
+    Discriminator(_speed_tag),
+]
+
+
+class Parking(_Strict):
+    """Parking pose of section 13.6.1 and how the approach is built (docs/controller.md,
+    'Parking')."""
+
+    position: Vec3 = Field(description="(x_p, y_p, z_p), earth frame NED, m.")
+    attitude: Vec3 = Field(
+        description="(phi_p, theta_p, psi_p), rad. phi_p must be 0: the controller drives roll to zero."
+    )
+    approach_length: Num = Field(
+        0.0,
+        ge=0,
+        description="Least length of straight approach before the parking point, m; 0: max(20 m, half the "
+        "start distance).",
+    )
+    calm_radius: Num = Field(
+        10.0,
+        gt=0,
+        description="The applied disturbance is scaled by 1 - exp(-(r/calm_radius)^4), r the distance to the "
+        "parking point, m: negligible at the point, as section 13.6.1 assumes.",
+    )
+
+    @field_validator("attitude")
+    @classmethod
+    def _roll_and_pitch(cls, v: list[float]) -> list[float]:
+        if v[0] != 0.0:
+            raise ValueError(f"parking roll phi_p must be 0 (got {v[0]:g}): the controller drives roll to zero")
+        if abs(v[1]) >= 0.5 * math.pi - 0.05:
+            raise ValueError(
+                f"parking pitch |theta_p| must be < pi/2 - 0.05 (got {v[1]:g}): a vertical approach line "
+                "breaks Assumption 13.1"
+            )
+        return v
+
+
+class Waypoints(_Strict):
+    """Point-to-point navigation of section 13.6.2 through ``points`` in order."""
+
+    points: Annotated[list[Vec3], Field(min_length=2)] = Field(
+        description="Waypoints (x, y, z), earth frame NED, m; at least two."
+    )
+    radius: NonNeg = Field(
+        0.0, description="Radius of the circular arc blended into every corner, m; 0: sharp corners."
+    )
+    calm_radius: Num = Field(
+        10.0,
+        gt=0,
+        description="The applied disturbance is scaled by 1 - exp(-(r/calm_radius)^4), r the distance to the "
+        "last waypoint, m: the vehicle stops there, which it cannot do against a steady disturbance "
+        "(Remark 13.4).",
+    )
+    turn_angle: Num = Field(
+        1.2,
+        gt=0,
+        lt=0.5 * math.pi,
+        description="After a corner, path following hands back to the section 13.5 turn when "
+        "|(phi, gamma1, gamma2)| exceeds this angle, rad (greater than initial.cone_half_angle).",
+    )
+
+    @model_validator(mode="after")
+    def _legs(self) -> "Waypoints":
+        from .paths import chain_from_waypoints
+
+        chain_from_waypoints(self.points, self.radius)  # raises ValueError naming the waypoint
+        return self
+
+
 class Sinusoid(_Strict):
-    amplitude: Real = Field(description="Amplitude, N (u, v, w) or N m (p, q, r).")
+    amplitude: Num = Field(description="Amplitude, N (u, v, w) or N m (p, q, r).")
     frequency: NonNeg = Field(description="Angular frequency, rad/s.")
-    phase: Real = Field(0.0, description="Phase, rad.")
+    phase: Num = Field(0.0, description="Phase, rad.")
 
 
 class AxisDisturbance(_Strict):
     """tau_E,axis(t) = bias + sum_k amplitude_k sin(frequency_k t + phase_k)."""
 
-    bias: Real = Field(0.0, description="Constant part, N or N m.")
+    bias: Num = Field(0.0, description="Constant part, N or N m.")
     sinusoids: list[Sinusoid] = Field(default_factory=list, description="Sinusoidal parts.")
 
     def bound(self) -> float:
@@ -251,7 +427,11 @@ class Disturbance(_Strict):
     preset: Literal["chapter", "none"] | None = Field(
         None, description="Named disturbance; excludes 'axes'."
     )
-    scale: float = Field(0.2, ge=0, description="Scale of the 'chapter' preset (section 13.7: 0.2), 1/s^2 * m.")
+    scale: NonNeg = Field(
+        0.2,
+        description="Scale of the 'chapter' preset, tau_E,i = scale m_ii d(t) (section 13.7: 0.2): "
+        "m/s^2 on u, v, w and rad/s^2 on p, q, r, so that scale m_ii is a force (N) or a moment (N m).",
+    )
     axes: dict[Literal["u", "v", "w", "p", "q", "r"], AxisDisturbance] = Field(
         default_factory=dict, description="Per-axis disturbance; missing axes are zero."
     )
@@ -264,26 +444,65 @@ class Disturbance(_Strict):
     @model_validator(mode="after")
     def _one_form(self) -> "Disturbance":
         if self.preset is not None and self.axes:
-            raise ValueError("give either 'preset' or 'axes', not both")
+            raise _Check("give either 'preset' or 'axes', not both")
         return self
+
+
+def _fmt_num(x: float) -> str:
+    return f"{x:.6g}"
 
 
 class Simulation(_Strict):
-    duration: float = _f("Simulated time, s.")
-    step: float = _f("Fixed RK4 step, s.")
-    output_step: float = _f("Interval between saved samples, s; a whole multiple of step.")
+    """Fixed-step integration. The fields are checked in this order, each against the
+    ones before it: output_step against step, duration against both."""
 
-    @model_validator(mode="after")
-    def _consistent(self) -> "Simulation":
-        ratio = self.output_step / self.step
-        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            raise ValueError(
-                f"output_step ({self.output_step:g} s) must be a whole multiple of step ({self.step:g} s)"
+    step: Num = _f("Fixed RK4 step, s.")
+    output_step: Num = _f("Interval between saved samples, s; a whole multiple of step.")
+    duration: Num = _f(
+        "Simulated time, s; at most 2e8 steps, and the saved samples must fit in 4 GiB."
+    )
+
+    @field_validator("output_step")
+    @classmethod
+    def _multiple(cls, v: float, info: ValidationInfo) -> float:
+        step = info.data.get("step")
+        if step is None:
+            return v
+        ratio = v / step
+        if not math.isfinite(ratio) or round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise _Check(
+                f"must be a whole multiple of step = {_fmt_num(step)} s (got {_fmt_num(v)} s)"
             )
-        n = self.duration / self.step
-        if n > 2e8:
-            raise ValueError(f"duration/step = {n:.3g} steps is too many (expected at most 2e8)")
-        return self
+        return v
+
+    @field_validator("duration")
+    @classmethod
+    def _fits(cls, v: float, info: ValidationInfo) -> float:
+        step = info.data.get("step")
+        if step is None:
+            return v
+        n = v / step
+        if not math.isfinite(n) or n > MAX_STEPS:
+            raise _Check(
+                f"duration/step = {n:.3g} RK4 steps is too many "
+                f"(expected at most {MAX_STEPS:.0e}: raise step or shorten duration)"
+            )
+        if round(n) < 1:
+            raise _Check(
+                f"must be at least one step (got {_fmt_num(v)} s with step = {_fmt_num(step)} s)"
+            )
+        out = info.data.get("output_step")
+        if out is None:
+            return v
+        rows = round(n) // round(out / step) + 2
+        size = rows * OUTPUT_COLUMNS * 8
+        if size > MEMORY_BUDGET:
+            raise _Check(
+                f"the saved samples need {rows} rows x {OUTPUT_COLUMNS} columns x 8 bytes = "
+                f"{size:.3g} bytes ({size / 2**30:.3g} GiB) "
+                f"(expected at most {MEMORY_BUDGET / 2**30:g} GiB: raise output_step or shorten duration)"
+            )
+        return v
 
     @property
     def n_steps(self) -> int:
@@ -297,18 +516,55 @@ class Simulation(_Strict):
 class Mission(_Strict):
     """A whole path-following run: plant, controller knowledge, path, start and timing."""
 
-    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="Run name; default output folder runs/<name>/.")
-    kind: Literal["path_following"] = Field(description="Mission kind.")
+    name: str = Field(
+        pattern=r"^[A-Za-z0-9_.-]+$",
+        max_length=100,
+        description="Run name (letters, digits, '_', '.', '-'; not only dots; at most 100 "
+        "characters); default output folder runs/<name>/.",
+    )
+    kind: Literal["path_following", "parking", "waypoints"] = Field(
+        description="Mission kind: path_following (a given path), parking (section 13.6.1) or "
+        "waypoints (section 13.6.2)."
+    )
     vehicle: Vehicle = Field(description="The true plant (13.1)-(13.9); a mapping or a file path.")
     nominal_vehicle: Vehicle | None = Field(
         None, description="What the controller believes; default: the plant itself."
     )
     gains: Gains = Field(description="Controller constants; a mapping or a file path.")
-    path: Path_ = Field(description="Reference path p_d(s) (13.13), regular (13.14).")
+    path: Path_ | None = Field(
+        None, description="Reference path p_d(s) (13.13), regular (13.14); path_following missions only."
+    )
+    parking: Parking | None = Field(None, description="Parking pose; parking missions only.")
+    waypoints: Waypoints | None = Field(None, description="Waypoints; waypoints missions only.")
     initial: Initial
-    speed: Speed
+    speed: SpeedLaw = Field(
+        description="Speed of the virtual vessel: (13.44), or (13.96) with law: '13.96' (parking, waypoints)."
+    )
     disturbance: Disturbance = Field(default_factory=lambda: Disturbance(preset="none"))
     simulation: Simulation
+
+    @field_validator("name")
+    @classmethod
+    def _not_dots(cls, v: str) -> str:
+        if set(v) == {"."}:
+            raise _Check(f"must not be only dots (got {v!r}) (expected a folder name)")
+        return v
+
+    @model_validator(mode="after")
+    def _sections_of_kind(self) -> "Mission":
+        need = {"path_following": "path", "parking": "parking", "waypoints": "waypoints"}[self.kind]
+        for section in ("path", "parking", "waypoints"):
+            present = getattr(self, section) is not None
+            if section == need and not present:
+                raise ValueError(f"a {self.kind} mission needs a '{section}' section")
+            if section != need and present:
+                raise ValueError(f"a {self.kind} mission takes no '{section}' section (expected '{need}')")
+        law = self.speed.law
+        if self.kind == "path_following" and law != "13.44":
+            raise ValueError("speed.law: path following uses (13.44) (expected law: '13.44')")
+        if self.kind != "path_following" and law != "13.96":
+            raise ValueError(f"speed.law: a {self.kind} mission stops at its end point (expected law: '13.96')")
+        return self
 
     @property
     def nominal(self) -> Vehicle:
@@ -337,169 +593,539 @@ class Mission(_Strict):
         return [axes[a].bound() for a in AXES]
 
 
-# --------------------------------------------------------------------------- loading
-class _LineLoader(yaml.SafeLoader):
-    """SafeLoader that remembers the line of every mapping key and sequence item."""
-
-
-def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> dict:
-    mapping = {}
-    lines = {}
-    for key_node, value_node in node.value:
-        key = loader.construct_object(key_node, deep=True)
-        mapping[key] = loader.construct_object(value_node, deep=True)
-        lines[key] = key_node.start_mark.line + 1
-    return _LinedDict(mapping, lines)
-
-
+# --------------------------------------------------------------------------- YAML reading
 class _LinedDict(dict):
-    def __init__(self, data: dict, lines: dict):
+    """A mapping read from YAML: ``lines[key]`` is the 1-based line of each key, and
+    ``duplicates`` lists (key, first line, repeated line) of keys given twice."""
+
+    def __init__(self, data: dict, lines: dict, duplicates: list):
+        super().__init__(data)
+        self.lines = lines
+        self.duplicates = duplicates
+
+
+class _LinedList(list):
+    """A sequence read from YAML: ``lines[i]`` is the 1-based line of item i."""
+
+    def __init__(self, data: list, lines: list):
         super().__init__(data)
         self.lines = lines
 
 
+class _LineLoader(yaml.SafeLoader):
+    """SafeLoader that remembers the line of every mapping key and sequence item, and
+    every key repeated within one mapping."""
+
+
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+
+
+def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> _LinedDict:
+    n_own = sum(1 for key_node, _ in node.value if key_node.tag != _MERGE_TAG)
+    loader.flatten_mapping(node)  # '<<' merge keys, as SafeLoader does; merged pairs come first
+    n_merged = len(node.value) - n_own
+    mapping: dict = {}
+    lines: dict = {}
+    own: dict = {}
+    duplicates = []
+    for i, (key_node, value_node) in enumerate(node.value):
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            hash(key)
+        except TypeError:
+            raise yaml.constructor.ConstructorError(
+                "while constructing a mapping", node.start_mark, "found a key that is a list or a mapping",
+                key_node.start_mark,
+            ) from None
+        line = key_node.start_mark.line + 1
+        if i >= n_merged:  # a key written in this mapping (merged keys may be overridden)
+            if key in own:
+                duplicates.append((key, own[key], line))
+            own[key] = line
+        mapping[key] = loader.construct_object(value_node, deep=True)
+        lines[key] = line
+    return _LinedDict(mapping, lines, duplicates)
+
+
+def _construct_sequence(loader: _LineLoader, node: yaml.SequenceNode) -> _LinedList:
+    items = [loader.construct_object(child, deep=True) for child in node.value]
+    return _LinedList(items, [child.start_mark.line + 1 for child in node.value])
+
+
 _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+# YAML 1.1 (PyYAML) reads 1e-9 and 1.0e6 as strings; YAML 1.2 and everyone writing a step
+# size mean a number. Numbers are strict, so read them as floats.
+_LineLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+.0123456789"),
+)
+
+_MAX_VALUES = 1_000_000  # values in one file once YAML aliases are expanded
 
 
-def _read_yaml(path: Path, what: str) -> Any:
+def _expanded_size(data: Any, memo: dict) -> int:
+    """Number of values in ``data`` with every alias expanded (memoised per object)."""
+    if not isinstance(data, (dict, list)):
+        return 1
+    key = id(data)
+    if key not in memo:
+        memo[key] = 0  # a recursive alias counts once
+        children = data.values() if isinstance(data, dict) else data
+        memo[key] = 1 + sum(_expanded_size(c, memo) for c in children)
+        memo[key] = min(memo[key], 10 * _MAX_VALUES)
+    return memo[key]
+
+
+def _display(path: Path) -> str:
+    """A path as shown in messages: as given, with ``a/../`` folded."""
+    return os.path.normpath(str(path))
+
+
+def _read_yaml(path: Path, what: str) -> _LinedDict:
+    """The top-level mapping of a YAML file; :class:`ConfigError` for a file that is
+    missing, unreadable, not YAML, empty or not a mapping. Duplicate keys are not
+    raised here: they are in ``duplicates`` of each mapping (see :func:`_duplicates`)."""
+    name = _display(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise ConfigError([f"{path}: file not found (expected an existing {what} file)"]) from None
+        raise ConfigError([f"{name}: file not found (expected an existing {what} file)"]) from None
     except IsADirectoryError:
-        raise ConfigError([f"{path}: is a directory (expected a {what} file)"]) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError([f"{path}: cannot read: {exc}"]) from None
+        raise ConfigError([f"{name}: is a directory (expected a {what} file)"]) from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError([f"{name}: not UTF-8 text: {exc.reason} (expected a YAML {what} file)"]) from None
+    except (OSError, ValueError) as exc:
+        raise ConfigError([f"{name}: cannot read: {getattr(exc, 'strerror', None) or exc}"]) from None
     try:
         data = yaml.load(text, Loader=_LineLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise ConfigError([f"{path}: YAML syntax error: {problem}{where}"]) from None
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        sort = "YAML error" if isinstance(exc, yaml.constructor.ConstructorError) else "YAML syntax error"
+        raise ConfigError([f"{name}: {sort}: {problem}{where}"]) from None
+    except RecursionError:
+        raise ConfigError([f"{name}: YAML nested too deeply (expected a plain {what} file)"]) from None
+    if data is None:
+        raise ConfigError([f"{name}: (top level): empty file (expected a mapping of keys)"])
     if not isinstance(data, dict):
-        raise ConfigError([f"{path}: top level must be a mapping of keys (got {type(data).__name__})"])
+        raise ConfigError([f"{name}: (top level): must be a mapping of keys (got {_show(data)})"])
+    if _expanded_size(data, {}) > _MAX_VALUES:
+        raise ConfigError(
+            [f"{name}: (top level): more than {_MAX_VALUES} values once YAML aliases are expanded "
+             f"(expected a plain {what} file)"]  # fmt: skip
+        )
     return data
 
 
+def _duplicates(data: Any, prefix: tuple = ()) -> list[tuple[tuple, int, str]]:
+    """(loc, line, text) of every key repeated within one mapping, at any depth."""
+    out = []
+    if isinstance(data, _LinedDict):
+        for key, first, again in data.duplicates:
+            out.append((prefix + (key,), again, f"key given twice, on lines {first} and {again} "
+                        "(expected each key once)"))  # fmt: skip
+        for key, value in data.items():
+            out.extend(_duplicates(value, prefix + (key,)))
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            out.extend(_duplicates(value, prefix + (i,)))
+    return out
+
+
 def _line_of(data: Any, loc: tuple) -> int | None:
+    """The line of the deepest key or item of ``loc`` found in ``data``."""
     line = None
     node = data
     for part in loc:
-        if isinstance(node, _LinedDict) and part in node:
-            line = node.lines.get(part, line)
+        if isinstance(node, dict):
+            try:
+                present = part in node
+            except TypeError:
+                break
+            if not present:
+                break
+            if isinstance(node, _LinedDict):
+                line = node.lines.get(part, line)
             node = node[part]
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            if isinstance(node, _LinedList):
+                line = node.lines[part]
             node = node[part]
         else:
             break
     return line
 
 
-def _describe(err: dict) -> str:
+# --------------------------------------------------------------------------- messages
+_MASS = "masses and inertias are positive, 13.3"
+_WHY = {
+    **{f"m{i}{i}": _MASS for i in range(1, 7)},
+    "d11": "the proof needs d11 > 0, 13.70",
+    "d22": "the proof needs d22 > 0, 13.88",
+    "d33": "the proof needs d33 > 0, 13.88",
+    **{f"d{i}{i}": "the proof needs D20 = diag(d44, d55, d66) > 0, 13.64" for i in (4, 5, 6)},
+    "d_v3": "the proof needs d_v3 > 0, 13.87",
+    "d_w3": "the proof needs d_w3 > 0, 13.87",
+    "radius": "R > 0 keeps the helix regular, Assumption 13.1, 13.14",
+}
+"""Why a field must be positive, for the fields where the reason is the chapter's proof
+or Assumption 13.1, keyed by field name (these names occur in one model only)."""
+
+_PARTS = {"vehicle": "vehicle", "nominal_vehicle": "vehicle", "gains": "gains"}
+"""Mission fields that are a mapping or the path of a file, and the kind of that file."""
+
+
+def _show(v: Any) -> str:
+    """A value as written in YAML, short: what a message says it got."""
+    if v is None:
+        return "nothing"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        text = str(v)
+        return text if len(text) <= 20 else f"an integer of {len(text)} digits"
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str):
+        return repr(v) if len(v) <= 60 else repr(v[:57] + "...")
+    if isinstance(v, dict):
+        return "a mapping"
+    if isinstance(v, list):
+        return f"a list of {len(v)} entries" if len(v) != 1 else "a list of 1 entry"
+    if isinstance(v, bytes):
+        return "binary data"
+    text = str(v)
+    return f"{type(v).__name__} {text[:40]}"
+
+
+def _key_text(key: Any) -> str:
+    """A key or list index as one part of a field path: plain keys as they are, any
+    other key (with spaces, dots, control characters, or not text) quoted."""
+    if isinstance(key, int) and not isinstance(key, bool):
+        return str(key)
+    if isinstance(key, str) and key and key.isprintable() and not any(c in key for c in " .:'\""):
+        return key
+    return repr(key) if isinstance(key, str) else _show(key)
+
+
+def _bound(x: Any) -> str:
+    x = float(x)
+    return str(int(x)) if x.is_integer() and abs(x) < 1e15 else repr(x)
+
+
+def _alternatives(expected: str) -> str:
+    """pydantic's "'a', 'b' or 'c'" as "'a', 'b', 'c'"."""
+    return expected.replace(" or ", ", ")
+
+
+def _either(expected: str) -> str:
+    """pydantic's "'a', 'b', 'c'" as "'a', 'b' or 'c'"."""
+    head, sep, last = expected.rpartition(", ")
+    return f"{head} or {last}" if sep else expected
+
+
+def _describe(err: dict, loc: tuple) -> str:
+    """The "what is wrong (what was expected)" part of a message for one pydantic error."""
     typ = err["type"]
-    msg = err["msg"]
+    ctx = err.get("ctx") or {}
     got = err.get("input")
+    shown = _show(got)
+    field = loc[-1] if loc else None
+    why = f" ({_WHY[field]})" if field in _WHY else ""
     if typ == "extra_forbidden":
         return "unknown key (not part of the schema)"
+    if typ == "invalid_key":
+        return f"key {'null' if got is None else _show(got)} is not text (expected a key name)"
     if typ == "missing":
         return "missing required field"
-    if msg.startswith("Value error, "):
-        msg = msg[len("Value error, ") :]
-    if typ in ("union_tag_invalid", "union_tag_not_found"):
+    if typ == "greater_than":
+        return f"must be > {_bound(ctx['gt'])} (got {shown}){why}"
+    if typ == "greater_than_equal":
+        return f"must be >= {_bound(ctx['ge'])} (got {shown})"
+    if typ == "less_than":
+        return f"must be < {_bound(ctx['lt'])} (got {shown})"
+    if typ == "less_than_equal":
+        return f"must be <= {_bound(ctx['le'])} (got {shown})"
+    if typ in ("float_type", "float_parsing", "int_type", "int_parsing", "int_from_float"):
+        return f"must be a number (got {shown})"
+    if typ == "finite_number":
+        return f"must be a finite number (got {shown})"
+    if typ in ("string_type", "string_unicode"):
+        return f"must be text (got {shown})"
+    if typ == "string_pattern_mismatch":
+        return f"must contain only letters, digits, '_', '.' and '-' (got {shown})"
+    if typ == "string_too_long":
+        return f"must be at most {ctx.get('max_length')} characters (got {len(got)})"
+    if typ == "string_too_short":
+        return f"must not be empty (got {shown})"
+    if typ == "literal_error":
+        expected = ctx.get("expected", "")
+        if " or " in expected or "," in expected:
+            return f"must be one of {_alternatives(expected)} (got {shown})"
+        return f"must be {expected} (got {shown})"
+    if typ in ("too_short", "too_long"):
+        n = ctx.get("min_length") if typ == "too_short" else ctx.get("max_length")
+        actual = ctx.get("actual_length")
+        if actual is None and isinstance(got, list):
+            actual = len(got)
+        entries = "entry" if n == 1 else "entries"
+        return f"must have exactly {n} {entries} (got {actual if actual is not None else 'more'})"
+    if typ in ("list_type", "tuple_type"):
+        return f"must be a list (got {shown})"
+    if typ in ("dict_type", "mapping_type"):
+        return f"must be a mapping of keys (got {shown})"
+    if typ in ("model_type", "model_attributes_type", "dataclass_type"):
+        if len(loc) == 1 and loc[0] in _PARTS:
+            what = _PARTS[loc[0]]
+            return f"must be a mapping of {what} keys or the path of a {what} file (got {shown})"
+        return f"must be a mapping of keys (got {shown})"
+    if typ == "union_tag_invalid":
+        tag = got.get(ctx.get("discriminator", "").strip("'")) if isinstance(got, dict) else ctx.get("tag")
+        return f"unknown path type {_show(tag)} (expected {_either(ctx.get('expected_tags', ''))})"
+    if typ == "union_tag_not_found":
+        return "missing required field (expected 'helix' or 'line')"
+    msg = err["msg"]
+    if typ == "auvpf_check":
         return msg
-    if not isinstance(got, (dict, list)):
-        msg = f"{msg} (got {got!r})"
-    return msg
+    for lead in ("Value error, ", "Assertion failed, "):
+        if msg.startswith(lead):  # a ValueError of another module's validator: add what it got
+            msg = msg[len(lead) :]
+            return msg if "(got " in msg or isinstance(got, (dict, list)) else f"{msg} (got {shown})"
+    return f"{msg[:1].lower()}{msg[1:]} (got {shown})"
 
 
-def _format_errors(exc: ValidationError, file: Path, data: Any, prefix: tuple = ()) -> list[str]:
-    out = []
-    for err in exc.errors():
-        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p in ("helix", "line")))
-        field = ".".join(str(p) for p in prefix + loc) or "(top level)"
-        line = _line_of(data, loc)
-        where = f" (line {line})" if line else ""
-        out.append(f"{file}: {field}: {_describe(err)}{where}")
+def _error_loc(err: dict, data: Any) -> tuple[tuple, tuple | None]:
+    """The field path of a pydantic error in the file's own terms, and where a union
+    member's tag was dropped from it (the path of the union field), or None.
+
+    pydantic's locations hold the tags of union members ('helix', 'float',
+    "literal['auto']", a model's name) and '[key]' markers for dict keys. Walking the
+    location along the data tells them apart from keys: a tag is a part that is not a
+    key of the mapping (unless it names a missing key), or any text part below a
+    scalar. A bad or missing path type points at ``type``."""
+    clean: list = []
+    union = None
+    node = data
+    parts = err["loc"][:-1] if err["type"] == "invalid_key" else err["loc"]  # the key's mapping
+    for i, part in enumerate(parts):
+        if isinstance(part, str) and part.startswith("["):
+            continue
+        if isinstance(node, dict):
+            try:
+                present = part in node
+            except TypeError:
+                present = False
+            if present:
+                clean.append(part)
+                node = node[part]
+            elif (i == len(parts) - 1 and err["type"] == "missing") or isinstance(part, int):
+                clean.append(part)
+                node = None
+            else:
+                union = tuple(clean)
+        elif isinstance(node, list) and isinstance(part, int):
+            clean.append(part)
+            node = node[part] if 0 <= part < len(node) else None
+        elif isinstance(part, str):
+            union = tuple(clean)
+        else:
+            clean.append(part)
+            node = None
+    if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
+        clean.append("type")
+    return tuple(clean), union
+
+
+_TYPE_ERRORS = {
+    "model_type", "model_attributes_type", "dict_type", "list_type", "float_type", "string_type",
+    "literal_error", "finite_number", "int_type", "bool_type", "none_required",
+}  # fmt: skip
+
+
+def _merge_unions(found: list[tuple[tuple, tuple | None, dict, str]]) -> list[tuple[tuple, dict, str]]:
+    """(loc, text) of the errors, with the members of each union merged: a member whose
+    only error is that the value has the wrong type is left out when another member
+    took the value and found deeper problems; if every member refused the value's
+    type, one "must be A or B (got V)" is left."""
+    out: list[tuple[tuple, dict, str]] = []
+    groups: dict[tuple, list] = {}
+    for loc, union, err, text in found:
+        if union is None:
+            out.append((loc, err, text))
+        else:
+            groups.setdefault(union, []).append((loc, err, text))
+    for union, items in groups.items():
+        shallow = [it for it in items if it[0] == union and it[1]["type"] in _TYPE_ERRORS]
+        deep = [it for it in items if it not in shallow]
+        if deep:
+            out.extend(deep)
+            continue
+        wants = [text.split(" (got ")[0] for _, _, text in shallow]
+        if all(w.startswith("must be ") for w in wants):
+            got = shallow[0][2].split(" (got ", 1)[1] if " (got " in shallow[0][2] else ""
+            merged = " or ".join(dict.fromkeys(w[len("must be ") :] for w in wants))
+            out.append((union, shallow[0][1], f"must be {merged}" + (f" (got {got}" if got else "")))
+        else:
+            out.extend(shallow)
     return out
 
 
-def _load_part(value: Any, base: Path, model: type[BaseModel], what: str, field: str, errors: list[str]):
-    """Validate an inline mapping or a referenced file as ``model``."""
-    if isinstance(value, str):
-        path = (base / value) if not Path(value).is_absolute() else Path(value)
-        try:
-            data = _read_yaml(path, what)
-        except ConfigError as exc:
-            errors.extend(exc.messages)
-            return None
-        try:
-            return model.model_validate(dict(data))
-        except ValidationError as exc:
-            errors.extend(_format_errors(exc, path, data))
-            return None
-    return value  # inline: validated with the mission
+def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: tuple = ()) -> list[str]:
+    """``FILE: field.path: text (line N)`` for each (loc, line, text), in line order
+    (problems without a line, such as missing top-level keys, last)."""
+    out = []
+    for loc, line, text in sorted(problems, key=lambda p: (p[1] is None, p[1] or 0)):
+        field = ".".join(_key_text(p) for p in prefix + tuple(loc)) or "(top level)"
+        where = f" (line {line})" if line else ""
+        out.append(f"{file}: {field}: {text}{where}")
+    return out
+
+
+def _problems(exc: ValidationError, data: Any, skip: Any = None) -> list[tuple[tuple, int | None, str]]:
+    """(loc, line, text) of every error of ``exc``; errors whose input is ``skip`` are left out."""
+    found = []
+    for err in exc.errors():
+        if skip is not None and err.get("input") is skip:
+            continue
+        loc, union = _error_loc(err, data)
+        found.append((loc, union, err, _describe(err, loc)))
+    lines = {  # a key that is not text: the line of that key
+        id(err): _line_of(data, loc + (err["input"],)) for loc, _, err, _ in found if err["type"] == "invalid_key"
+    }
+    return [
+        (loc, lines[id(err)] if id(err) in lines else _line_of(data, loc), text)
+        for loc, err, text in _merge_unions(found)
+    ]
+
+
+def _format_errors(exc: ValidationError, file: Path, data: Any, prefix: tuple = ()) -> list[str]:
+    """The messages of every error of ``exc`` for ``data`` read from ``file`` (for other
+    loaders built on this module, such as :mod:`auvpf.batch`)."""
+    return _messages(_problems(exc, data), _display(Path(file)), prefix)
+
+
+# --------------------------------------------------------------------------- loading
+def _load_model(path: Path, model: type[BaseModel], what: str) -> BaseModel:
+    """Read ``path`` and validate it as ``model``; :class:`ConfigError` lists every problem."""
+    data = _read_yaml(path, what)
+    problems = _duplicates(data)
+    try:
+        obj = model.model_validate(dict(data))
+    except ValidationError as exc:
+        problems += _problems(exc, data)
+        obj = None
+    if problems:
+        raise ConfigError(_messages(problems, _display(path)))
+    return obj
 
 
 def load_vehicle(path: str | Path) -> Vehicle:
-    path = Path(path)
-    data = _read_yaml(path, "vehicle")
-    try:
-        return Vehicle.model_validate(dict(data))
-    except ValidationError as exc:
-        raise ConfigError(_format_errors(exc, path, data)) from None
+    """Read and validate a vehicle file; raise :class:`ConfigError` listing every problem."""
+    return _load_model(Path(path), Vehicle, "vehicle")
 
 
 def load_gains(path: str | Path) -> Gains:
-    path = Path(path)
-    data = _read_yaml(path, "gains")
+    """Read and validate a gains file; raise :class:`ConfigError` listing every problem."""
+    return _load_model(Path(path), Gains, "gains")
+
+
+def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field: str,
+               line: int | None, mission_file: str) -> tuple[BaseModel | None, list[str]]:  # fmt: skip
+    """Validate the file that a mission's ``field`` refers to: (model or None, messages)."""
+    path = Path(value)
+    if not path.is_absolute():
+        path = base / path
+    where = f" (line {line})" if line else ""
+    shown = _display(path)
     try:
-        return Gains.model_validate(dict(data))
-    except ValidationError as exc:
-        raise ConfigError(_format_errors(exc, path, data)) from None
+        is_file = path.is_file()
+        exists = path.exists()
+    except (OSError, ValueError):
+        is_file = exists = False
+    if not exists:
+        return None, [f"{mission_file}: {field}: file not found: {shown} (expected an existing {what} file){where}"]
+    if not is_file:
+        return None, [f"{mission_file}: {field}: not a file: {shown} (expected a {what} file){where}"]
+    try:
+        return _load_model(path, model, what), []
+    except ConfigError as exc:
+        return None, exc.messages
+
+
+_Placeholder = object()  # stands in for a referenced file that could not be loaded
 
 
 def mission_from_mapping(data: dict, file: Path) -> Mission:
-    """Validate a mission mapping whose file references are relative to ``file``."""
+    """Validate a mission mapping whose file references are relative to ``file``;
+    raise :class:`ConfigError` listing every problem, those of referenced files first."""
+    file = Path(file)
+    shown = _display(file)
     errors: list[str] = []
     base = file.parent
     resolved = dict(data)
-    for key, model, what in (
-        ("vehicle", Vehicle, "vehicle"),
-        ("nominal_vehicle", Vehicle, "vehicle"),
-        ("gains", Gains, "gains"),
-    ):
-        if key in resolved and resolved[key] is not None:
-            got = _load_part(resolved[key], base, model, what, key, errors)
-            if got is None:
-                resolved.pop(key)
-                # keep the key present so that "missing" is not reported twice
-                resolved[key] = _Placeholder
-            else:
-                resolved[key] = got
+    lines = data.lines if isinstance(data, _LinedDict) else {}
+    for key, what in _PARTS.items():
+        value = resolved.get(key)
+        if isinstance(value, str):
+            model = Vehicle if what == "vehicle" else Gains
+            got, msgs = _load_part(value, base, model, what, key, lines.get(key), shown)
+            errors.extend(msgs)
+            # keep the key present so that "missing" is not reported on top
+            resolved[key] = _Placeholder if got is None else got
+    problems = _duplicates(data)
     try:
         mission = Mission.model_validate(resolved)
     except ValidationError as exc:
-        msgs = [
-            m
-            for m, err in zip(_format_errors(exc, file, data), exc.errors())
-            if not (err["loc"] and err["loc"][0] in ("vehicle", "nominal_vehicle", "gains") and err["input"] is _Placeholder)
-        ]
-        errors.extend(msgs)
-        raise ConfigError(errors) from None
+        problems += _problems(exc, data, skip=_Placeholder)
+        mission = None
+    errors.extend(_messages(problems, shown))
     if errors:
         raise ConfigError(errors)
     return mission
-
-
-_Placeholder = object()
 
 
 def load_mission(path: str | Path) -> Mission:
     """Read and validate a mission file; raise :class:`ConfigError` listing every problem."""
     path = Path(path)
     data = _read_yaml(path, "mission")
+    kind = file_kind(data)
+    if kind in ("vehicle", "gains"):
+        raise ConfigError([
+            f"{_display(path)}: (top level): this is a {kind} file, not a mission "
+            "(expected a mission file, with a 'kind' key)"
+        ])  # fmt: skip
     return mission_from_mapping(data, path)
+
+
+def file_kind(data: dict) -> str | None:
+    """What a top-level mapping is taken for: ``"mission"`` if it has a ``kind`` key,
+    else ``"vehicle"`` if it has ``m11``, ``"gains"`` if it has ``k1``, else None."""
+    if "kind" in data:
+        return "mission"
+    if "m11" in data:
+        return "vehicle"
+    if "k1" in data:
+        return "gains"
+    return None
+
+
+def load_file(path: str | Path) -> tuple[str, BaseModel]:
+    """Read a mission, vehicle or gains file, telling them apart by :func:`file_kind`:
+    (kind, validated model). :class:`ConfigError` lists every problem."""
+    path = Path(path)
+    data = _read_yaml(path, "mission, vehicle or gains")
+    kind = file_kind(data)
+    if kind == "mission":
+        return kind, mission_from_mapping(data, path)
+    if kind is None:
+        raise ConfigError([
+            f"{_display(path)}: (top level): cannot tell what kind of file this is "
+            "(expected a mission with a 'kind' key, a vehicle with 'm11' or gains with 'k1')"
+        ])  # fmt: skip
+    return kind, _load_model(path, Vehicle if kind == "vehicle" else Gains, kind)
 
 
 def resolved_mission_dict(mission: Mission) -> dict:
@@ -517,6 +1143,24 @@ def resolved_mission_dict(mission: Mission) -> dict:
     return d
 
 
+_FILE_FORM = {
+    "vehicle": "Path of a vehicle YAML file with the keys of Vehicle, relative to the mission file.",
+    "gains": "Path of a gains YAML file with the keys of Gains, relative to the mission file.",
+}
+
+
 def mission_schema() -> dict:
-    """JSON Schema of a mission file (inline vehicle and gains form)."""
-    return Mission.model_json_schema()
+    """JSON Schema of a mission file. ``vehicle``, ``nominal_vehicle`` and ``gains`` may
+    each be an inline mapping or the path of a YAML file (a string): the schema that
+    pydantic generates from :class:`Mission` is widened to say so."""
+    schema = Mission.model_json_schema()
+    props = schema["properties"]
+    for key, what in _PARTS.items():
+        prop = props[key]
+        options = prop.pop("anyOf", None) or [{"$ref": prop.pop("$ref")}]
+        string = {"type": "string", "description": _FILE_FORM[what]}
+        options = [o for o in options if o.get("type") != "null"] + [string] + [
+            o for o in options if o.get("type") == "null"
+        ]
+        prop["anyOf"] = options
+    return schema

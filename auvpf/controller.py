@@ -45,6 +45,7 @@ from .errors import error_coordinates, error_rates
 __all__ = [
     "N1", "N2", "N3", "N4", "NTH", "X_TH", "NX", "NCP", "NAUX",
     "THETA_NAMES", "THETA_EXPR", "theta_nominal", "proj", "u0_law", "control",
+    "U0_PATH", "U0_PARK", "U0_ARRIVE", "TURN", "FOLLOW",
 ]  # fmt: skip
 
 # --- sizes and offsets of the estimates in the closed-loop state x
@@ -64,7 +65,20 @@ CE4 = 12  # epsilon_41..43
 CG1, CG2, CG3, CG4 = 15, 16, 17, 18  # adaptation gains
 CU0, CCHI1, CCHI2, CCHI3, CT0 = 19, 20, 21, 22, 23
 CROB = 24  # 1.0: robust terms on; 0.0: off (used by the certainty-equivalence tests)
-NCP = 25
+CU0KIND = 25  # speed law: U0_PATH (13.44), U0_PARK (13.96), U0_ARRIVE (13.96 along the path)
+CPP = 26  # 3 entries: parking point p_p (U0_PARK), m
+CSEND = 29  # path parameter of the final point (U0_ARRIVE)
+NCP = 30
+
+U0_PATH, U0_PARK, U0_ARRIVE = 0, 1, 2
+"""Speed laws of the virtual vessel:
+U0_PATH   u0 = u0* (1 - chi1 exp(-chi2 (t - t0))) exp(-chi3 d_e)           (13.44)
+U0_PARK   u0 = u0* (1 - exp(-chi1 d_ep)) exp(-chi2 d_e), d_ep = |p_d(s) - p_p|  (13.96)
+U0_ARRIVE as U0_PARK with d_ep = max(s_end - s, 0), the path length left (waypoints)."""
+
+TURN, FOLLOW = 0, 1
+"""Phases: TURN is the section 13.5 manoeuvre (surge off, s frozen, attitude loop on);
+FOLLOW is the path-following controller."""
 
 # --- aux record written by control()
 (AU0, ASD, AUD, AUT, APD, AQD, ARD, ATU, ATP, ATQ, ATR,
@@ -121,7 +135,7 @@ def theta_nominal(vehicle, tau_max) -> np.ndarray:
 
 
 # --- the projection (13.52) --------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def proj(varpi, est, omega_m, mu):
     """Lipschitz projection (13.52) of the update direction ``varpi`` for the estimate
     ``est`` of a quantity with |omega| <= omega_m, width mu > 0:
@@ -139,25 +153,50 @@ def proj(varpi, est, omega_m, mu):
     return (1.0 - e) * varpi
 
 
-@njit(cache=True)
-def u0_law(t, de, cp):
-    """u0(t, d_e) (13.44), m/s, and its partials du0/dt (m/s^2) and du0/dd_e (1/s)."""
-    ex = math.exp(-cp[CCHI2] * (t - cp[CT0]))
-    ed = math.exp(-cp[CCHI3] * de)
-    u0 = cp[CU0] * (1.0 - cp[CCHI1] * ex) * ed
-    du0_dt = cp[CU0] * cp[CCHI1] * cp[CCHI2] * ex * ed
-    du0_dde = -cp[CCHI3] * u0
-    return u0, du0_dt, du0_dde
+@njit(cache=True, error_model="numpy")
+def u0_law(t, de, dep, cp):
+    """Speed of the virtual vessel u0 (m/s) and its partials du0/dt (m/s^2),
+    du0/dd_e (1/s) and du0/dd_ep (1/s), for the law cp[CU0KIND] (see U0_PATH)."""
+    ed = math.exp(-cp[CCHI3] * de) if cp[CU0KIND] == U0_PATH else math.exp(-cp[CCHI2] * de)
+    if cp[CU0KIND] == U0_PATH:
+        ex = math.exp(-cp[CCHI2] * (t - cp[CT0]))
+        u0 = cp[CU0] * (1.0 - cp[CCHI1] * ex) * ed  # (13.44)
+        return u0, cp[CU0] * cp[CCHI1] * cp[CCHI2] * ex * ed, -cp[CCHI3] * u0, 0.0
+    ep = math.exp(-cp[CCHI1] * dep)
+    u0 = cp[CU0] * (1.0 - ep) * ed  # (13.96)
+    return u0, 0.0, -cp[CCHI2] * u0, cp[CU0] * cp[CCHI1] * ep * ed
 
 
-@njit(cache=True)
-def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth):
-    """Evaluate the controller at time t (s) and closed-loop state x.
+@njit(cache=True, error_model="numpy")
+def distance_to_end(s, e, cp):
+    """d_ep of (13.96) and its derivative per unit s': for U0_PARK the distance from
+    p_d(s) to p_p, for U0_ARRIVE the path parameter left, s_end - s (0 past the end)."""
+    if cp[CU0KIND] == U0_PARK:
+        dx = e[E.PD] - cp[CPP]
+        dy = e[E.PD + 1] - cp[CPP + 1]
+        dz = e[E.PD + 2] - cp[CPP + 2]
+        dep = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if dep < 1e-12:
+            return 0.0, 0.0
+        return dep, (dx * e[E.PD + 3] + dy * e[E.PD + 4] + dz * e[E.PD + 5]) / dep
+    if cp[CU0KIND] == U0_ARRIVE:
+        left = cp[CSEND] - s
+        return (left, -1.0) if left > 0.0 else (0.0, 0.0)
+    return 0.0, 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
+    """Evaluate the controller at time t (s) and closed-loop state x, in ``phase``
+    (FOLLOW: the path-following controller; TURN: section 13.5's manoeuvre, with surge
+    off (tau_u = 0), the virtual vessel waiting (s' = 0), theta1 and theta2 frozen, and
+    the attitude loop (13.55)-(13.60) turning the vehicle towards p_d(s)).
 
     Writes: e and ed (error record and its rates, see :mod:`auvpf.errors`), F (3 x N3)
     and G (3 x N4) regressors, aux (virtual controls, inputs and diagnostics, indices
     A*), dth (the N1+N2+N3+N4 estimate rates of 13.49 and 13.60). Returns s' (13.43).
-    Requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0, |theta| < pi/2.
+    FOLLOW requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0,
+    |theta| < pi/2; TURN requires d_e, a_e > 0 and |theta| < pi/2.
     """
     phi, theta, psi = x[3], x[4], x[5]
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
@@ -169,73 +208,70 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth):
     x2, y2, z2 = e[E.PD + 6], e[E.PD + 7], e[E.PD + 8]
 
     # ---- surge loop -------------------------------------------------------------
-    u0, du0_dt, du0_dde = u0_law(t, de, cp)  # (13.44)
-    sd = a1 * u0 / (de * sig)  # s' (13.43)
+    follow = phase == FOLLOW
+    dep, ddep_ds = distance_to_end(x[X_S], e, cp)
+    u0, du0_dt, du0_dde, du0_ddep = u0_law(t, de, dep, cp)  # (13.44) or (13.96)
+    sd = a1 * u0 / (de * sig) if follow else 0.0  # s' (13.43); the virtual vessel waits in TURN
     # p_e' = p_d' s' - J1 v1 (from 13.10 and 13.1)
     qx = x1 * sd - (R[0] * u + R[1] * v + R[2] * w)
     qy = y1 * sd - (R[3] * u + R[4] * v + R[5] * w)
     qz = z1 * sd - (R[6] * u + R[7] * v + R[8] * w)
     error_rates(e, qx, qy, qz, p, q, r, sd, ed)
     dde = ed[E.DDE]
-    da1, da2, da3 = ed[E.DA1], ed[E.DA2], ed[E.DA3]
-    drho = ed[E.DRHO_P] + (e[E.XE] * x2 + e[E.YE] * y2 + e[E.ZE] * z2) * sd
-    dsig = ed[E.DSIG]
-    du0 = du0_dt + du0_dde * dde  # u0' with d_e's part lumped in (text after 13.47)
-    k1, delta = cp[CK1], cp[CDELTA]
-    lat = a2 * v + a3 * w
-    look = u0 * rho / (de * sig)
-    ud = k1 * (de - delta) - lat / a1 + look  # (13.42)
-    ut = u - ud  # (13.41)
-    dudv = -a2 / a1  # du_d/dv (reading-notes trap 6)
-    dudw = -a3 / a1  # du_d/dw
-    # known part of u_d': everything but (du_d/dv) v' + (du_d/dw) w'  (13.47)
-    dlook = (du0 * rho + u0 * drho) / (de * sig) - look * (dde / de + dsig / sig)
-    udk = k1 * dde - ((da2 * v + da3 * w) * a1 - lat * da1) / (a1 * a1) + dlook
-    # s'' along the same direction (needed by v2d')
-    dsd = (da1 * u0 + a1 * du0) / (de * sig) - sd * (dde / de + dsig / sig)
-
-    # regressor f1 (13.50), parameters theta1 (13.51)
-    au = abs(u)
-    th1 = x[O1 : O1 + N1]
-    f1_0 = v * r
-    f1_1 = -w * q
-    f1_2 = -ud
-    f1_3 = -au * ud
-    f1_4 = -u * u * ud
-    f1_5 = -udk
-    f1_6 = -dudv * w * p
-    f1_7 = dudv * u * r
-    f1_8 = dudv * v
-    f1_9 = dudv * abs(v) * v
-    f1_10 = dudv * v * v * v
-    f1_11 = -dudw * u * q
-    f1_12 = dudw * v * p
-    f1_13 = dudw * w
-    f1_14 = dudw * abs(w) * w
-    f1_15 = dudw * w * w * w
-    th1f1 = (th1[0] * f1_0 + th1[1] * f1_1 + th1[2] * f1_2 + th1[3] * f1_3 + th1[4] * f1_4
-             + th1[5] * f1_5 + th1[6] * f1_6 + th1[7] * f1_7 + th1[8] * f1_8 + th1[9] * f1_9
-             + th1[10] * f1_10 + th1[11] * f1_11 + th1[12] * f1_12 + th1[13] * f1_13
-             + th1[14] * f1_14 + th1[15] * f1_15)  # fmt: skip
     th21, th22, th23 = x[O2], x[O2 + 1], x[O2 + 2]
     rob = cp[CROB]
-    e21, e22, e23 = cp[CE2], cp[CE2 + 1], cp[CE2 + 2]
-    tau_u = (
-        -cp[CC1] * ut
-        - th1f1
-        - rob * th21 * math.tanh(ut * th21 / e21)
-        - rob * th22 * dudv * math.tanh(dudv * ut * th22 / e22)
-        - rob * th23 * dudw * math.tanh(dudw * ut * th23 / e23)
-    )  # (13.48)
-    # update laws (13.49) with projection (13.52)
-    g1, g2 = cp[CG1], cp[CG2]
-    f1 = (f1_0, f1_1, f1_2, f1_3, f1_4, f1_5, f1_6, f1_7, f1_8, f1_9, f1_10, f1_11, f1_12, f1_13, f1_14, f1_15)
-    for j in range(N1):
-        k = j
-        dth[k] = g1 * proj(ut * f1[j], th1[j], bound[k], mu[k])
-    dth[N1] = g2 * proj(abs(ut), th21, bound[N1], mu[N1])
-    dth[N1 + 1] = g2 * proj(abs(ut * dudv), th22, bound[N1 + 1], mu[N1 + 1])
-    dth[N1 + 2] = g2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
+    if follow:
+        da1, da2, da3 = ed[E.DA1], ed[E.DA2], ed[E.DA3]
+        drho = ed[E.DRHO_P] + (e[E.XE] * x2 + e[E.YE] * y2 + e[E.ZE] * z2) * sd
+        dsig = ed[E.DSIG]
+        # u0' with d_e's part lumped in (text after 13.47), and d_ep's for (13.96)
+        du0 = du0_dt + du0_dde * dde + du0_ddep * ddep_ds * sd
+        k1, delta = cp[CK1], cp[CDELTA]
+        lat = a2 * v + a3 * w
+        look = u0 * rho / (de * sig)
+        ud = k1 * (de - delta) - lat / a1 + look  # (13.42)
+        ut = u - ud  # (13.41)
+        dudv = -a2 / a1  # du_d/dv (reading-notes trap 6)
+        dudw = -a3 / a1  # du_d/dw
+        # known part of u_d': everything but (du_d/dv) v' + (du_d/dw) w'  (13.47)
+        dlook = (du0 * rho + u0 * drho) / (de * sig) - look * (dde / de + dsig / sig)
+        udk = k1 * dde - ((da2 * v + da3 * w) * a1 - lat * da1) / (a1 * a1) + dlook
+        # s'' along the same direction (needed by v2d')
+        dsd = (da1 * u0 + a1 * du0) / (de * sig) - sd * (dde / de + dsig / sig)
+
+        # regressor f1 (13.50), parameters theta1 (13.51)
+        au = abs(u)
+        th1 = x[O1 : O1 + N1]
+        f1 = (
+            v * r, -w * q, -ud, -au * ud, -u * u * ud, -udk,
+            -dudv * w * p, dudv * u * r, dudv * v, dudv * abs(v) * v, dudv * v * v * v,
+            -dudw * u * q, dudw * v * p, dudw * w, dudw * abs(w) * w, dudw * w * w * w,
+        )  # fmt: skip
+        th1f1 = 0.0
+        for j in range(N1):
+            th1f1 += th1[j] * f1[j]
+        e21, e22, e23 = cp[CE2], cp[CE2 + 1], cp[CE2 + 2]
+        tau_u = (
+            -cp[CC1] * ut
+            - th1f1
+            - rob * th21 * math.tanh(ut * th21 / e21)
+            - rob * th22 * dudv * math.tanh(dudv * ut * th22 / e22)
+            - rob * th23 * dudw * math.tanh(dudw * ut * th23 / e23)
+        )  # (13.48)
+        # update laws (13.49) with projection (13.52)
+        g1, g2 = cp[CG1], cp[CG2]
+        for j in range(N1):
+            dth[j] = g1 * proj(ut * f1[j], th1[j], bound[j], mu[j])
+        dth[N1] = g2 * proj(abs(ut), th21, bound[N1], mu[N1])
+        dth[N1 + 1] = g2 * proj(abs(ut * dudv), th22, bound[N1 + 1], mu[N1 + 1])
+        dth[N1 + 2] = g2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
+    else:
+        # TURN (section 13.5): surge off; u_d is undefined there (a1 may be <= 0) and is
+        # reported as 0; the surge-loop estimates are frozen.
+        ud = ut = udk = dudv = dudw = dsd = 0.0
+        tau_u = 0.0
+        for j in range(N1 + N2):
+            dth[j] = 0.0
 
     # ---- attitude loop ------------------------------------------------------------
     cf, sf, ct, st = e[E.CF], e[E.SF], e[E.CT], e[E.ST]

@@ -65,7 +65,7 @@ NED_ = 12
 _TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wrap_angle(a):
     """Wrap an angle to (-pi, pi], rad."""
     r = (a + math.pi) - _TWO_PI * math.floor((a + math.pi) / _TWO_PI)  # in [0, 2 pi)
@@ -74,7 +74,7 @@ def wrap_angle(a):
     return r - math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def error_coordinates(x, y, z, phi, theta, psi, s, pkind, pprm, e):
     """Fill the error record ``e`` at pose (x, y, z, phi, theta, psi) and parameter s."""
     P = path_eval(pkind, pprm, s)
@@ -111,7 +111,7 @@ def error_coordinates(x, y, z, phi, theta, psi, s, pkind, pprm, e):
     e[RHO] = xe * P[3] + ye * P[4] + ze * P[5]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def error_rates(e, qx, qy, qz, p, q, r, sdot, ed):
     """Exact time derivatives of the error record along p_e' = (qx, qy, qz) and body
     rates (p, q, r) (which give J1' = J1 S(v2)), with s' = sdot. Writes ``ed``.

@@ -6,7 +6,9 @@
 file                       content
 =========================  ==============================================================
 trajectory.csv             one header line (the names of ``result.columns``), then one row
-                           per saved sample of ``result.trajectory``; SI units, radians
+                           per saved sample of ``result.trajectory``; SI units, radians;
+                           ``phase`` as the text ``turn`` or ``follow``, ``segment`` as an
+                           integer
 estimates.csv              header ``t,<result.estimate_names...>``, rows of
                            ``result.estimates`` (column 0 is t, s)
 summary.json               status and the metrics of :func:`summarise`
@@ -24,8 +26,12 @@ The column layout of trajectory.csv is the one of ``SimResult.columns`` (defined
 :mod:`auvpf.simulate`). The CSV values are printed with ``%.10g``: ten significant
 digits, enough to plot and to compare two runs of the same build, not to restart one.
 
-Every file is written atomically: into a hidden temporary file in the output folder,
-then moved into place with :func:`os.replace`, so that a reader never sees half a file.
+Nothing is lost or mixed: :func:`write_outputs` first writes every file into a hidden
+temporary file in the output folder (``.NAME.PID.HEX.tmp``); only when all of them are
+complete are they moved into place with :func:`os.replace`, summary.json last, with
+SIGINT and SIGTERM held back meanwhile. An error or a KeyboardInterrupt before that
+removes the temporary files and leaves the folder as it was, so a reader never sees
+half a file, nor one run's CSV beside another run's summary.
 The figures are drawn with matplotlib's object-oriented API on the Agg canvas
 (:class:`matplotlib.figure.Figure`), never through pyplot, so no global figure state is
 kept and nothing needs closing; no display is needed.
@@ -37,9 +43,11 @@ import json
 import math
 import os
 import secrets
+import signal
+import threading
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Iterator, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
 import numpy as np
 import yaml
@@ -47,9 +55,12 @@ import yaml
 from auvpf.config import resolved_mission_dict
 
 __all__ = [
+    "write_file_atomic",
     "DATA_FILES",
+    "OUTPUT_FILES",
     "PLOT_FILES",
     "STEADY_FRACTION",
+    "existing_outputs",
     "summarise",
     "write_outputs",
     "write_plots",
@@ -60,6 +71,12 @@ DATA_FILES = ("trajectory.csv", "estimates.csv", "summary.json", "resolved.yaml"
 
 PLOT_FILES = ("path_3d.png", "horizontal_and_error.png", "controls.png", "errors.png")
 """Figures that :func:`write_outputs` writes unless ``plots`` is False."""
+
+OUTPUT_FILES = DATA_FILES + PLOT_FILES
+"""Every file that :func:`write_outputs` may write: a folder holding any of them holds a run."""
+
+PHASE_NAMES = ("turn", "follow")
+"""Text of the ``phase`` column codes 0 and 1 in trajectory.csv (section 13.5)."""
 
 STEADY_FRACTION = 0.4
 """The steady-state window is the last 40 % of the requested duration."""
@@ -87,12 +104,30 @@ def _abs_max(x: np.ndarray) -> float | None:
     return _num(np.max(np.abs(x))) if x.size else None
 
 
+def _jsonable(x: Any) -> Any:
+    """``x`` with numpy scalars and arrays as Python values, non-finite floats as None."""
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple, np.ndarray)):
+        return [_jsonable(v) for v in (x.tolist() if isinstance(x, np.ndarray) else x)]
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return _num(x)
+    if x is None or isinstance(x, str):
+        return x
+    return str(x)
+
+
 def summarise(result: Any) -> dict:
     """The content of summary.json, from a :class:`auvpf.simulate.SimResult`.
 
     Keys:
 
-    * ``mission``, ``status`` (``"ok"`` or ``"failed"``), ``reason`` (``""`` when ok),
+    * ``mission``, ``status`` (``"ok"``, ``"failed"`` or ``"interrupted"``), ``reason``
+      (``""`` when ok),
       ``t_end`` (s, ``result.t_end``: the time of the last saved sample), ``steps`` (RK4
       steps taken), ``wall_time_s`` (s, ``result.wall_time_s``: the simulation's wall time).
     * ``steady``: metrics over the samples with ``t >= from_t``, where
@@ -112,6 +147,24 @@ def summarise(result: Any) -> dict:
       N m, over every saved sample of the run (null if there is none).
     * ``tau_u_peak``: ``value`` (N), the signed tau_u at the sample of max |tau_u| (the
       first such sample), and ``t`` (s), its time.
+    * ``switch_time_s``: when the turn-first manoeuvre of section 13.5 handed over to
+      path following (s), null if the run started by following the path (or never
+      switched).
+    * ``feasibility``: the start conditions evaluated at t0, a list of mappings with
+      ``name``, ``equation``, ``value``, ``limit``, ``margin`` and ``holds``.
+    * ``guard``: for a failed run, the values involved when the run-time guard stopped
+      it (``result.guard``); null otherwise.
+
+    * ``parking`` (parking missions, :func:`auvpf.missions.parking_metrics`): at the last
+      sample, ``final_position_error`` |eta1 - p_p| (m), ``final_pitch_error``
+      theta - theta_p and ``final_heading_error`` psi - psi_p wrapped to (-pi, pi] (rad),
+      ``final_roll`` (rad), ``final_speed`` |v1| (m/s) and ``t`` (s).
+    * ``waypoints`` (waypoints missions, :func:`auvpf.missions.waypoint_metrics`): for each
+      waypoint its ``index``, ``closest_approach`` (m) and the time ``t`` (s) of it, sought
+      while the virtual vessel is between the neighbouring waypoints; ``in_order`` and
+      ``final_distance_to_last`` (m).
+
+    The last three are read with defaults (null, [], null) from results that lack them.
     """
     t = _column(result, "t")
     sim = result.mission.simulation
@@ -144,14 +197,33 @@ def summarise(result: Any) -> dict:
         "steady": steady,
         "max_abs_tau": max_abs_tau,
         "tau_u_peak": peak,
+        "switch_time_s": _num(switch) if (switch := getattr(result, "switch_time", None)) is not None else None,
+        "feasibility": _jsonable(list(getattr(result, "feasibility", None) or [])),
+        "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
+        **_kind_metrics(result),
     }
 
 
+def _kind_metrics(result: Any) -> dict:
+    kind = getattr(result.mission, "kind", "path_following")
+    if kind == "path_following" or not len(result.trajectory):
+        return {}
+    from auvpf import missions
+
+    if kind == "parking":
+        return {"parking": _jsonable(missions.parking_metrics(result))}
+    return {"waypoints": _jsonable(missions.waypoint_metrics(result))}
+
+
 # --------------------------------------------------------------------------- files
+def _temporary(path: Path) -> Path:
+    return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
+
+
 @contextmanager
 def _atomic(path: Path) -> Iterator[Any]:
     """Open a binary temporary file beside ``path``; move it onto ``path`` on success."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
+    tmp = _temporary(path)
     try:
         with open(tmp, "xb") as fh:
             yield fh
@@ -161,39 +233,155 @@ def _atomic(path: Path) -> Iterator[Any]:
         raise
 
 
-def _write_text(path: Path, text: str) -> None:
+def write_file_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     with _atomic(path) as fh:
-        fh.write(text.encode("utf-8"))
+        fh.write(data)
 
 
-def _write_csv(path: Path, names: Sequence[str], data: np.ndarray) -> None:
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold back SIGINT and SIGTERM while the block runs, then act on the first one that
+    came as its own handler would have (KeyboardInterrupt for Ctrl-C). Python runs
+    signal handlers in the main thread only; elsewhere this does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = {}
+    for name in ("SIGINT", "SIGTERM"):
+        sig = getattr(signal, name, None)
+        if sig is not None:
+            previous[sig] = signal.signal(sig, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        if caught:
+            handler = previous[caught[0]]
+            if callable(handler):
+                handler(caught[0], None)  # e.g. signal.default_int_handler: KeyboardInterrupt
+            elif handler == signal.SIG_DFL:
+                os.kill(os.getpid(), caught[0])
+
+
+class _Staging:
+    """Temporary files in ``outdir`` that :meth:`commit` moves into place together."""
+
+    def __init__(self, outdir: Path):
+        self.outdir = outdir
+        self.done: dict[str, Path] = {}  # final name -> complete temporary file
+
+    @contextmanager
+    def open(self, name: str) -> Iterator[Any]:
+        tmp = _temporary(self.outdir / name)
+        try:
+            with open(tmp, "xb") as fh:
+                yield fh
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
+        self.done[name] = tmp
+
+    def discard(self) -> None:
+        for tmp in self.done.values():
+            tmp.unlink(missing_ok=True)
+        self.done.clear()
+
+    def commit(self, remove: Sequence[str] = (), last: str | None = None) -> None:
+        """Remove the files ``remove`` and ``last`` of an earlier run, then move every
+        staged file into place, ``last`` at the end, with SIGINT and SIGTERM held."""
+        with _signals_held():
+            try:
+                for name in (last, *remove):
+                    if name is not None:
+                        (self.outdir / name).unlink(missing_ok=True)
+                order = [n for n in self.done if n != last] + ([last] if last in self.done else [])
+                for name in order:
+                    os.replace(self.done.pop(name), self.outdir / name)
+            finally:
+                self.discard()
+
+
+def existing_outputs(outdir: Path) -> list[str]:
+    """The files of :data:`OUTPUT_FILES` present in ``outdir`` (empty if it does not exist)."""
+    outdir = Path(outdir)
+    return [name for name in OUTPUT_FILES if (outdir / name).exists()]
+
+
+def _write_text(fh: Any, text: str) -> None:
+    fh.write(text.encode("utf-8"))
+
+
+def _cell_text(value: float, labels: Sequence[str] | None) -> str:
+    """A code as its label (``labels[code]``), or an integer column as an integer; a value
+    that is neither (not finite, not a whole number, no label) with ``%.10g``."""
+    if math.isfinite(value) and value == int(value):
+        code = int(value)
+        if labels is None:
+            return str(code)
+        if 0 <= code < len(labels):
+            return labels[code]
+    return "%.10g" % value
+
+
+_TEXT_COLUMNS = {"phase": PHASE_NAMES, "segment": None}
+"""Columns written as text (a label per code) or as integers (None) in trajectory.csv."""
+
+
+def _write_csv(fh: Any, name: str, names: Sequence[str], data: np.ndarray) -> None:
+    """One header line, then one ``%.10g`` row per sample; the columns of
+    :data:`_TEXT_COLUMNS` as labels or integers."""
     if data.ndim != 2 or data.shape[1] != len(names):
-        raise ValueError(f"{path.name}: data has shape {data.shape} (expected (n, {len(names)}))")
-    with _atomic(path) as fh:
+        raise ValueError(f"{name}: data has shape {data.shape} (expected (n, {len(names)}))")
+    special = {j: _TEXT_COLUMNS[c] for j, c in enumerate(names) if c in _TEXT_COLUMNS}
+    if not special:
         np.savetxt(fh, data, fmt="%.10g", delimiter=",", header=",".join(names), comments="")
+        return
+    fmt = ["%s" if j in special else "%.10g" for j in range(len(names))]
+    _write_text(fh, ",".join(names) + "\n")
+    block_rows = 4096  # rows converted to Python objects at a time
+    for start in range(0, data.shape[0], block_rows):
+        block = data[start : start + block_rows]
+        cells = block.astype(object)
+        for j, labels in special.items():
+            cells[:, j] = [_cell_text(v, labels) for v in block[:, j].tolist()]
+        np.savetxt(fh, cells, fmt=fmt, delimiter=",")
 
 
 def write_outputs(result: Any, outdir: Path, plots: bool = True) -> dict:
     """Write every output file of ``result`` (an :class:`auvpf.simulate.SimResult`) into
     ``outdir`` (created if needed) and return the summary (:func:`summarise`).
 
-    With ``plots=False`` no figure is drawn, and figures left in ``outdir`` by an earlier
-    run are removed so that the folder describes one run only. summary.json is written
-    last, so that once it is new every other file is too.
+    All files are staged as temporary files first and moved into place together (see
+    the module docstring): an exception, KeyboardInterrupt included, leaves ``outdir``
+    as it was. With ``plots=False`` no figure is drawn, and figures left in ``outdir``
+    by an earlier run are removed so that the folder describes one run only.
+    summary.json is moved last, so that once it is new every other file is too.
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     summary = summarise(result)
     resolved = yaml.safe_dump(resolved_mission_dict(result.mission), sort_keys=False)
-    _write_text(outdir / "resolved.yaml", resolved)
-    _write_csv(outdir / "trajectory.csv", result.columns, result.trajectory)
-    _write_csv(outdir / "estimates.csv", ("t", *result.estimate_names), result.estimates)
-    if plots:
-        write_plots(result, outdir)
-    else:
-        for name in PLOT_FILES:
-            (outdir / name).unlink(missing_ok=True)
-    _write_text(outdir / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")
+    stage = _Staging(outdir)
+    try:
+        with stage.open("resolved.yaml") as fh:
+            _write_text(fh, resolved)
+        with stage.open("trajectory.csv") as fh:
+            _write_csv(fh, "trajectory.csv", result.columns, result.trajectory)
+        with stage.open("estimates.csv") as fh:
+            _write_csv(fh, "estimates.csv", ("t", *result.estimate_names), result.estimates)
+        if plots:
+            _draw_plots(result, stage.open)
+        with stage.open("summary.json") as fh:
+            _write_text(fh, json.dumps(summary, indent=2, allow_nan=False) + "\n")
+    except BaseException:
+        stage.discard()
+        raise
+    stage.commit(remove=() if plots else PLOT_FILES, last="summary.json")
     return summary
 
 
@@ -208,8 +396,8 @@ def _figure(size: tuple[float, float], **margins: float):
     return fig
 
 
-def _save(fig: Any, path: Path) -> None:
-    with _atomic(path) as fh:
+def _save(fig: Any, opener: Callable[[str], Any], name: str) -> None:
+    with opener(name) as fh:
         fig.savefig(fh, format="png")
 
 
@@ -235,18 +423,36 @@ def _relative_estimates(result: Any) -> np.ndarray:
 
 
 def write_plots(result: Any, outdir: Path) -> None:
-    """Draw the four figures of :data:`PLOT_FILES` into ``outdir``.
+    """Draw the four figures of :data:`PLOT_FILES` into ``outdir``, each atomically.
 
     Figures 13.3-13.5 of the chapter, plus errors.png. Figure 13.5's caption swaps two
     names; here tau_p is the roll moment and tau_q the pitch moment, as in (13.8).
     In errors.png each estimate is drawn divided by its nominal value (an estimate whose
-    nominal value is zero: by its final value), with a dotted line at 1 and dashed lines at
-    1 -+ bound_spread, the range in which the true values are assumed to lie (section
-    13.7). The projection (13.52) bounds |estimate| by (1 + bound_spread) |nominal| plus
-    the projection width, so an estimate may settle outside the dashed lines.
+    nominal value is zero: by its final value), with a dotted line at 1 and the bounds
+    of the projection (13.52), which is symmetric: |estimate| <= omega_M + mu_i with
+    omega_M = (1 + bound_spread)|nominal| and mu_i = mu omega_M, so dashed lines at
+    +-(1 + bound_spread) and dash-dotted lines at +-(1 + bound_spread)(1 + mu), with
+    bound_spread and mu from the mission's gains.
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
+    _draw_plots(result, lambda name: _atomic(outdir / name))
+
+
+def _marks(result: Any):
+    """(points (N x 3), label) to mark in the path figures: the waypoints, or the
+    parking point; None for path following."""
+    m = result.mission
+    if getattr(m, "kind", "path_following") == "waypoints":
+        return np.asarray(m.waypoints.points, dtype=float), "waypoints"
+    if getattr(m, "kind", "path_following") == "parking":
+        return np.asarray([m.parking.position], dtype=float), "parking point"
+    return None
+
+
+def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
+    """Draw the figures of :func:`write_plots`; ``opener(name)`` is a context manager
+    giving the binary file to write each one into."""
     c = dict(zip(result.columns, result.trajectory.T, strict=True))
     t = c["t"]
 
@@ -255,13 +461,17 @@ def write_plots(result: Any, outdir: Path) -> None:
     ax = fig.add_subplot(projection="3d")
     ax.plot(c["x"], c["y"], c["z"], "-", lw=1.2, label="vehicle (x, y, z)")
     ax.plot(c["x_d"], c["y_d"], c["z_d"], ":", lw=1.2, color="k", label="path (x_d, y_d, z_d)")
+    marks = _marks(result)
+    if marks is not None:
+        pts, label = marks
+        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], marker="x", color="r", s=40, label=label)
     ax.invert_zaxis()
     ax.set_xlabel("x, north [m]")
     ax.set_ylabel("y, east [m]")
     ax.set_zlabel("z, down [m]")
     ax.set_title("Path following in 3-D (figure 13.3)")
     ax.legend(loc="upper left")
-    _save(fig, outdir / "path_3d.png")
+    _save(fig, opener, "path_3d.png")
 
     # Figure 13.4: a) horizontal plane, b) d_e(t).
     fig = _figure((10.0, 4.2), bottom=0.12, top=0.9, wspace=0.25)
@@ -270,6 +480,8 @@ def write_plots(result: Any, outdir: Path) -> None:
     a.plot(c["x_d"], c["y_d"], ":", lw=1.2, color="k", label="path")
     a.set_xlabel("x, north [m]")
     a.set_ylabel("y, east [m]")
+    if marks is not None:
+        a.plot(marks[0][:, 0], marks[0][:, 1], "x", color="r", ms=7, label=marks[1])
     a.set_aspect("equal", adjustable="datalim")
     a.set_title("a) horizontal plane")
     a.legend()
@@ -279,7 +491,7 @@ def write_plots(result: Any, outdir: Path) -> None:
     b.set_title("b) path-following error d_e")
     for axis in (a, b):
         axis.grid(True, alpha=0.3)
-    _save(fig, outdir / "horizontal_and_error.png")
+    _save(fig, opener, "horizontal_and_error.png")
 
     # Figure 13.5: control inputs, in the chapter's panel order, with the right names.
     fig = _figure((10.0, 6.4), left=0.1, hspace=0.45, wspace=0.3)
@@ -296,7 +508,7 @@ def write_plots(result: Any, outdir: Path) -> None:
         axis.set_xlabel("t [s]")
         axis.set_ylabel(f"{name} [{unit}]")
         axis.grid(True, alpha=0.3)
-    _save(fig, outdir / "controls.png")
+    _save(fig, opener, "controls.png")
 
     # Errors and the convergence of the adaptive estimates.
     fig = _figure((10.0, 9.0), top=0.95, bottom=0.06, hspace=0.45, wspace=0.25)
@@ -313,13 +525,20 @@ def write_plots(result: Any, outdir: Path) -> None:
     axes[1].set_title("surge error u~ = u - u_d (13.41)")
     t_est = np.asarray(result.estimates)[:, 0]
     rel = _relative_estimates(result)
-    spread = result.mission.gains.bound_spread  # true values within +-spread of nominal
+    gains = result.mission.gains
+    omega = 1.0 + gains.bound_spread  # omega_M / |nominal| (13.52)
+    limit = omega * (1.0 + gains.mu)  # (omega_M + mu_i) / |nominal|: the projection's limit
     groups = list(_estimate_groups(result.estimate_names).items())[:4]
     for axis, (group, idx) in zip(axes[2:], groups):
         axis.plot(t_est, rel[:, idx], lw=0.9)
-        axis.axhline(1.0, color="k", ls=":", lw=0.8)
-        for bound in (1.0 - spread, 1.0 + spread):
-            axis.axhline(bound, color="0.5", ls="--", lw=0.8)
+        marks = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
+        for sign in (1.0, -1.0):
+            a = axis.axhline(sign * omega, color="0.45", ls="--", lw=0.8,
+                             label=f"+-(1 + spread) = +-{omega:.4g}: omega_M")  # fmt: skip
+            b = axis.axhline(sign * limit, color="0.45", ls="-.", lw=0.8,
+                             label=f"+-(1 + spread)(1 + mu) = +-{limit:.4g}: projection limit (13.52)")  # fmt: skip
+        marks += [a, b]
+        axis.legend(handles=marks, loc="lower right", fontsize="x-small")
         axis.set_ylabel("estimate / nominal [-]")
         axis.set_title(f"{group} estimates ({len(idx)})")
     for axis in axes[2 + len(groups) :]:
@@ -327,4 +546,4 @@ def write_plots(result: Any, outdir: Path) -> None:
     for axis in axes[: 2 + len(groups)]:
         axis.set_xlabel("t [s]")
         axis.grid(True, alpha=0.3)
-    _save(fig, outdir / "errors.png")
+    _save(fig, opener, "errors.png")

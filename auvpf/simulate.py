@@ -36,7 +36,7 @@ from .errors import PD as E_PD
 from .errors import RJ as E_RJ
 from .errors import SF as E_SF
 from .errors import ST as E_ST
-from .paths import pack_path
+from .paths import path_segment
 from .vehicle import disturbance, pack_vehicle, plant_rhs_trig
 
 __all__ = [
@@ -84,10 +84,12 @@ TRAJECTORY_COLUMNS = (
     "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "s",
     "x_d", "y_d", "z_d", "d_e", "gamma1", "gamma2", "u_d", "p_d", "q_d", "r_d",
     "tau_u", "tau_p", "tau_q", "tau_r",
-    "tau_Eu", "tau_Ev", "tau_Ew", "tau_Ep", "tau_Eq", "tau_Er",
+    "tau_Eu", "tau_Ev", "tau_Ew", "tau_Ep", "tau_Eq", "tau_Er", "phase", "segment",
 )  # fmt: skip
 """Columns of trajectory.csv: SI units and rad; u_d, p_d, q_d, r_d are the virtual
-controls (13.42), (13.55); tau_E* are the disturbances actually applied (13.8)."""
+controls (13.42), (13.55) (u_d is 0 in the TURN phase, where it is not defined);
+tau_E* are the disturbances actually applied (13.8); phase is 0 (turn, section 13.5)
+or 1 (follow); segment is the index of the path segment that holds s (waypoints)."""
 NCOL = len(TRAJECTORY_COLUMNS)
 
 GUARD_REASONS = {
@@ -99,6 +101,12 @@ GUARD_REASONS = {
     6: "|gamma| came within {margin:g} rad of pi/2 (13.45): a1/d_e too small",
     7: "|theta| came within {margin:g} rad of pi/2 (J2 singular, 13.2)",
 }
+INTERRUPTED = -1
+
+# indices of the guard/start array gp
+G_DE, G_AE, G_MARGIN, G_CONE, G_AE0, G_RETURN = range(6)
+# indices of the integer state istate
+I_PHASE, I_SWITCH, I_PREV = range(3)
 
 
 class Problem(NamedTuple):
@@ -115,16 +123,24 @@ class Problem(NamedTuple):
     da: np.ndarray  # (6, K) amplitudes
     dw: np.ndarray  # (6, K) angular frequencies, rad/s
     dph: np.ndarray  # (6, K) phases, rad
-    gp: np.ndarray  # guards: d_e*, a_e*, margin
+    calm: np.ndarray  # (4,) disturbance fades near (x, y, z) within radius calm[3] (0: never)
+    gp: np.ndarray  # guards and start rule: d_e*, a_e*, margin, delta_0, a_e^0, turn-again angle
     t0: float
     dt: float
     n_steps: int
     every: int
     nominal: np.ndarray  # (NTH,) nominal value of each estimated quantity
+    phase0: int  # controller.FOLLOW or controller.TURN
 
 
 def build_problem(mission: Mission) -> Problem:
-    """The one conversion from validated models to packed arrays."""
+    """The one conversion from validated models to packed arrays.
+
+    The path and speed law come from :func:`auvpf.missions.mission_path`. With
+    ``initial.s: auto`` the returned x0 holds s = 0 and phase0 = FOLLOW; call
+    :func:`auvpf.feasibility.prepare` (as :func:`run` does) to choose s(t0) and the phase."""
+    from .missions import mission_path
+
     g = mission.gains
     nominal = theta_nominal(mission.nominal, mission.disturbance_bound())
     bound = (1.0 + g.bound_spread) * np.abs(nominal)
@@ -138,10 +154,17 @@ def build_problem(mission: Mission) -> Problem:
     cp[C.CE4 : C.CE4 + 3] = g.epsilon_4
     cp[C.CG1], cp[C.CG2], cp[C.CG3], cp[C.CG4] = g.gamma_theta1, g.gamma_theta2, g.gamma_theta3, g.gamma_theta4
     sp = mission.speed
-    cp[C.CU0], cp[C.CCHI1], cp[C.CCHI2], cp[C.CCHI3] = sp.u0_star, sp.chi1, sp.chi2, sp.chi3
+    mp = mission_path(mission)
+    cp[C.CU0] = sp.u0_star
+    if sp.law == "13.44":
+        cp[C.CCHI1], cp[C.CCHI2], cp[C.CCHI3] = sp.chi1, sp.chi2, sp.chi3
+    else:
+        cp[C.CCHI1], cp[C.CCHI2] = sp.chi1, sp.chi2
+    cp[C.CU0KIND] = mp.u0_kind
+    cp[C.CPP : C.CPP + 3] = mp.end_point
+    cp[C.CSEND] = mp.s_end
     cp[C.CT0] = 0.0
     cp[C.CROB] = 1.0
-    pkind, pprm = pack_path(mission.path)
     axes = mission.disturbance_axes()
     k = max(1, max(len(axes[a].sinusoids) for a in AXES))
     db = np.zeros(6)
@@ -151,30 +174,40 @@ def build_problem(mission: Mission) -> Problem:
         for j, sn in enumerate(axes[a].sinusoids):
             da[i, j], dw[i, j], dph[i, j] = sn.amplitude, sn.frequency, sn.phase
     ini = mission.initial
-    x0 = np.concatenate([ini.position, ini.attitude, ini.velocity, [ini.s], theta0]).astype(np.float64)
+    s0 = mp.s0 if mp.s0 is not None else (0.0 if ini.s == "auto" else float(ini.s))
+    x0 = np.concatenate([ini.position, ini.attitude, ini.velocity, [s0], theta0]).astype(np.float64)
     sim = mission.simulation
+    back = mission.waypoints.turn_angle if mission.kind == "waypoints" else 0.0
+    gp = np.array([DE_STAR, AE_STAR, GUARD_MARGIN, ini.cone_half_angle, ini.a_e_min, back])
     return Problem(
-        x0=x0, vp=pack_vehicle(mission.vehicle), cp=cp, pkind=pkind, pprm=pprm, bound=bound, mu=mu,
-        db=db, da=da, dw=dw, dph=dph, gp=np.array([DE_STAR, AE_STAR, GUARD_MARGIN]),
-        t0=0.0, dt=sim.step, n_steps=sim.n_steps, every=sim.every, nominal=nominal,
+        x0=x0, vp=pack_vehicle(mission.vehicle), cp=cp, pkind=mp.kind, pprm=mp.prm, bound=bound, mu=mu,
+        db=db, da=da, dw=dw, dph=dph, calm=np.asarray(mp.calm, dtype=np.float64), gp=gp,
+        t0=0.0, dt=sim.step, n_steps=sim.n_steps, every=sim.every, nominal=nominal, phase0=C.FOLLOW,
     )  # fmt: skip
 
 
 # --------------------------------------------------------------------------- compiled core
-@njit(cache=True)
-def closed_loop_rhs(t, x, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, e, ed, F, G, aux, tau_e, dx):
-    """dx = f(t, x) of the whole closed loop; fills e, ed, F, G, aux, tau_e on the way."""
+@njit(cache=True, error_model="numpy")
+def closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                    e, ed, F, G, aux, tau_e, dx):  # fmt: skip
+    """dx = f(t, x) of the whole closed loop in ``phase``; fills e, ed, F, G, aux, tau_e."""
     disturbance(t, db, da, dw, dph, tau_e)  # (13.8)
-    sd = control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dx[C.X_TH :])
+    if calm[3] > 0.0:  # negligible disturbance near the parking point (section 13.6.1)
+        rx, ry, rz = x[0] - calm[0], x[1] - calm[1], x[2] - calm[2]
+        r2 = (rx * rx + ry * ry + rz * rz) / (calm[3] * calm[3])
+        fade = 1.0 - math.exp(-r2 * r2)  # 1 - exp(-(r/R)^4): ~(r/R)^4 near the point
+        for i in range(6):
+            tau_e[i] *= fade
+    sd = control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dx[C.X_TH :], phase)
     plant_rhs_trig(vp, x, e[E_CF], e[E_SF], e[E_CT], e[E_ST], e[E_RJ : E_RJ + 9],
                    aux[C.ATU], aux[C.ATP], aux[C.ATQ], aux[C.ATR], tau_e, dx)  # (13.1)
     dx[C.X_S] = sd  # (13.43)
 
 
-@njit(cache=True)
-def _guard(x, dx, e, aux, gp):
+@njit(cache=True, error_model="numpy")
+def _guard(x, dx, aux, gp, phase):
     """0 if the state is inside the region where the controller is defined, else a code
-    of GUARD_REASONS."""
+    of GUARD_REASONS. In the TURN phase the gamma conditions do not apply."""
     acc = 0.0  # a NaN or an infinity anywhere makes the sum non-finite
     for i in range(x.shape[0]):
         acc += x[i] + dx[i]
@@ -182,24 +215,49 @@ def _guard(x, dx, e, aux, gp):
         acc += aux[i]
     if not math.isfinite(acc):
         return 1
-    lim = 0.5 * math.pi - gp[2]
-    if aux[C.ADE] < gp[0]:
+    lim = 0.5 * math.pi - gp[G_MARGIN]
+    if aux[C.ADE] < gp[G_DE]:
         return 2
-    if aux[C.AAE] < gp[1]:
+    if aux[C.AAE] < gp[G_AE]:
         return 3
-    if abs(aux[C.AG1]) >= lim:
-        return 4
-    if abs(aux[C.AG2]) >= lim:
-        return 5
-    if aux[C.ACG] <= math.cos(lim):
-        return 6
+    if phase == C.FOLLOW:
+        if abs(aux[C.AG1]) >= lim:
+            return 4
+        if abs(aux[C.AG2]) >= lim:
+            return 5
+        if aux[C.ACG] <= math.cos(lim):
+            return 6
     if abs(x[4]) >= lim:
         return 7
     return 0
 
 
-@njit(cache=True)
-def _record(row, t, x, e, aux, tau_e, traj, est):
+@njit(cache=True, error_model="numpy")
+def start_ok(x, aux, gp):
+    """The start rule of section 13.5 (docs/controller.md): |(phi, gamma1, gamma2)| <=
+    delta_0 (the orientation part of 13.93), a1 > 0 (13.45), a_e >= a_e^0 (13.95),
+    d_e >= d_e* (13.40) and |theta| within the margin of pi/2."""
+    n2 = x[3] * x[3] + aux[C.AG1] * aux[C.AG1] + aux[C.AG2] * aux[C.AG2]
+    return (
+        n2 <= gp[G_CONE] * gp[G_CONE]
+        and aux[C.ACG] > 0.0
+        and aux[C.AAE] >= gp[G_AE0]
+        and aux[C.ADE] >= gp[G_DE]
+        and abs(x[4]) < 0.5 * math.pi - gp[G_MARGIN]
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def turn_again(x, aux, gp):
+    """Waypoints (section 13.6.2): after a sharp corner the new segment may lie outside
+    the feasible cone; path following hands back to the section 13.5 turn when
+    |(phi, gamma1, gamma2)| > gp[G_RETURN] or a1 <= 0 (|gamma| >= pi/2, 13.45)."""
+    n2 = x[3] * x[3] + aux[C.AG1] * aux[C.AG1] + aux[C.AG2] * aux[C.AG2]
+    return n2 > gp[G_RETURN] * gp[G_RETURN] or aux[C.ACG] <= 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est):
     traj[row, 0] = t
     for i in range(13):
         traj[row, 1 + i] = x[i]
@@ -209,12 +267,14 @@ def _record(row, t, x, e, aux, tau_e, traj, est):
     traj[row, 24], traj[row, 25], traj[row, 26], traj[row, 27] = aux[C.ATU], aux[C.ATP], aux[C.ATQ], aux[C.ATR]
     for i in range(6):
         traj[row, 28 + i] = tau_e[i]
+    traj[row, 34] = phase
+    traj[row, 35] = path_segment(pkind, pprm, x[C.X_S])
     est[row, 0] = t
     for i in range(NTH):
         est[row, 1 + i] = x[C.X_TH + i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _clip_estimates(x, bound, mu):
     """Keep every estimate inside the set |est| <= omega_M + mu that the exact flow of
     the projection (13.52) never leaves (property 1 after 13.52)."""
@@ -227,35 +287,74 @@ def _clip_estimates(x, bound, mu):
             x[C.X_TH + i] = -lim
 
 
-@njit(cache=True)
-def _stop(code, row, t, x, e, aux, tau_e, traj, est):
-    """Record the last accepted state (if it can be written) and return the row count."""
-    if code != 1 or _all_finite(x, aux, e):
-        _record(row, t, x, e, aux, tau_e, traj, est)
-        row += 1
-    return row
+@njit(cache=True, error_model="numpy")
+def _all_finite(x, aux, e):
+    acc = e[E_PD] + e[E_PD + 1] + e[E_PD + 2]
+    for i in range(x.shape[0]):
+        acc += x[i]
+    for i in range(C.AUD, C.ATR + 1):
+        acc += aux[i]
+    return math.isfinite(acc)
 
 
-@njit(cache=True)
-def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, vp, cp, pkind, pprm, bound, mu,
-              db, da, dw, dph, gp, A, b, c, traj, est, k, xs, e, ed, F, G, aux, tau_e):  # fmt: skip
+@njit(cache=True, error_model="numpy")
+def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, vp, cp, pkind, pprm, bound, mu,
+              db, da, dw, dph, calm, gp, A, b, c, traj, est, k, xs, xprev, e, ed, F, G, aux, tau_e):  # fmt: skip
     """Advance x in place by the steps n_begin .. n_end - 1 (t = t0 + n dt), recording a
     row at every step start n with n % every == 0, and the final state when
-    n_end == n_total. All arrays are preallocated by the caller.
+    n_end == n_total. ``istate`` holds the phase, the step of the TURN -> FOLLOW switch
+    (-1: none) and whether xprev holds the previous state. All arrays are preallocated.
 
     Returns (status, n, row): status 0, or a guard code of GUARD_REASONS with n the step
-    whose (last accepted) state tripped it; that state is recorded as the final row."""
+    of the last state that could be recorded (recorded as the final row)."""
     ns = b.shape[0]
     nx = x.shape[0]
-    for n in range(n_begin, n_end):
+    for n in range(n_begin, n_end + 1):
         t = t0 + n * dt
-        closed_loop_rhs(t, x, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, e, ed, F, G, aux, tau_e, k[0])
-        code = _guard(x, k[0], e, aux, gp)
+        phase = istate[I_PHASE]
+        closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                        e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+        if phase == C.TURN and start_ok(x, aux, gp):
+            # section 13.5: the turn is over; path following starts here, t0 := t (13.44)
+            phase = C.FOLLOW
+            istate[I_PHASE] = phase
+            if istate[I_SWITCH] < 0:
+                istate[I_SWITCH] = n
+            cp[C.CT0] = t
+            closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                            e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+        elif phase == C.FOLLOW and gp[G_RETURN] > 0.0 and turn_again(x, aux, gp):
+            # waypoints: a corner has put the virtual vessel outside the cone; turn again
+            phase = C.TURN
+            istate[I_PHASE] = phase
+            closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                            e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+        code = _guard(x, k[0], aux, gp, phase)
         if code != 0:
-            return code, n, _stop(code, row, t, x, e, aux, tau_e, traj, est)
+            if not _all_finite(x, aux, e):
+                if istate[I_PREV] == 0:
+                    return code, n, row
+                for m in range(nx):
+                    x[m] = xprev[m]
+                n -= 1
+                t = t0 + n * dt
+                closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                                e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+                if not _all_finite(x, aux, e):
+                    return code, n, row
+            _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
+            return code, n, row + 1
+        if n == n_end:
+            if n_end == n_total:
+                _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
+                row += 1
+            break
         if n % every == 0:
-            _record(row, t, x, e, aux, tau_e, traj, est)
+            _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
             row += 1
+        for m in range(nx):
+            xprev[m] = x[m]
+        istate[I_PREV] = 1
         for i in range(1, ns):
             for m in range(nx):
                 xs[m] = x[m]
@@ -264,40 +363,25 @@ def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, vp, cp, pkind, ppr
                 if a != 0.0:
                     for m in range(nx):
                         xs[m] += a * k[j, m]
-            closed_loop_rhs(t + c[i] * dt, xs, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph,
+            closed_loop_rhs(t + c[i] * dt, xs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
                             e, ed, F, G, aux, tau_e, k[i])  # fmt: skip
         for i in range(ns):
             bi = dt * b[i]
             for m in range(nx):
                 x[m] += bi * k[i, m]
         _clip_estimates(x, bound, mu)
-    if n_end == n_total:
-        t = t0 + n_total * dt
-        closed_loop_rhs(t, x, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, e, ed, F, G, aux, tau_e, k[0])
-        code = _guard(x, k[0], e, aux, gp)
-        if code != 0:
-            return code, n_total, _stop(code, row, t, x, e, aux, tau_e, traj, est)
-        _record(row, t, x, e, aux, tau_e, traj, est)
-        row += 1
     return 0, n_end, row
-
-
-@njit(cache=True)
-def _all_finite(x, aux, e):
-    for i in range(x.shape[0]):
-        if not math.isfinite(x[i]):
-            return False
-    for i in range(C.AUD, C.ATR + 1):
-        if not math.isfinite(aux[i]):
-            return False
-    return math.isfinite(e[E_PD]) and math.isfinite(e[E_PD + 1]) and math.isfinite(e[E_PD + 2])
 
 
 # --------------------------------------------------------------------------- Python side
 @dataclass
 class SimResult:
     """The outcome of one run; ``trajectory`` rows follow :data:`TRAJECTORY_COLUMNS`,
-    ``estimates`` has t first, then :data:`auvpf.controller.THETA_NAMES`."""
+    ``estimates`` has t first, then :data:`auvpf.controller.THETA_NAMES`.
+
+    status is "ok", "failed" (a run-time guard tripped: ``reason`` and ``guard`` say
+    which and the values involved) or "interrupted" (Ctrl-C or SIGTERM); in every case
+    the arrays hold everything computed up to the end, and nothing non-finite."""
 
     mission: Mission
     columns: tuple[str, ...]
@@ -311,70 +395,121 @@ class SimResult:
     steps: int
     wall_time_s: float
     guard: dict = field(default_factory=dict)
+    switch_time: float | None = None
+    feasibility: list = field(default_factory=list)
+    initial_s: float = 0.0
+    compile_time_s: float = 0.0
 
 
 def new_work(nx: int = NX, stages: int = 4):
-    """Scratch arrays for :func:`integrate` and :func:`closed_loop_rhs`."""
+    """Scratch arrays for :func:`integrate` (k, xs, xprev, e, ed, F, G, aux, tau_e)."""
     return (
-        np.zeros((stages, nx)), np.zeros(nx), np.zeros(NE), np.zeros(NED_),
+        np.zeros((stages, nx)), np.zeros(nx), np.zeros(nx), np.zeros(NE), np.zeros(NED_),
         np.zeros((3, C.N3)), np.zeros((3, C.N4)), np.zeros(NAUX), np.zeros(6),
     )  # fmt: skip
 
 
+def evaluate(prob: Problem, t: float, x: np.ndarray, phase: int | None = None):
+    """The closed loop at (t, x): returns (dx, aux, e) as new arrays (not for loops)."""
+    k, xs, xprev, e, ed, F, G, aux, tau_e = new_work(x.shape[0])
+    dx = np.zeros_like(x)
+    closed_loop_rhs(t, x, prob.phase0 if phase is None else phase, prob.vp, prob.cp, prob.pkind, prob.pprm,
+                    prob.bound, prob.mu, prob.db, prob.da, prob.dw, prob.dph, prob.calm,
+                    e, ed, F, G, aux, tau_e, dx)  # fmt: skip
+    return dx, aux, e
+
+
+class Integration(NamedTuple):
+    traj: np.ndarray
+    est: np.ndarray
+    code: int  # 0 ok, > 0 guard code, INTERRUPTED
+    n: int  # steps taken
+    wall: float  # s, excluding compilation
+    switch_step: int  # -1: no TURN -> FOLLOW switch
+    compile_time: float  # s, first call (compile or cache load)
+
+
 def simulate_problem(prob: Problem, tableau: Tableau = RK4, progress: Callable[[int, int], None] | None = None,
-                     chunk: int = 2000):  # fmt: skip
-    """Integrate a packed problem. Returns (traj, est, status_code, n_done, wall_s)."""
+                     chunk: int = 2000) -> Integration:  # fmt: skip
+    """Integrate a packed problem, in chunks of ``chunk`` steps (progress is called
+    between chunks; Ctrl-C is honoured between chunks)."""
     n_rows = prob.n_steps // prob.every + 2
     traj = np.zeros((n_rows, NCOL))
     est = np.zeros((n_rows, 1 + NTH))
     x = prob.x0.copy()
+    cp = prob.cp.copy()  # the loop sets t0 of (13.44) at the switch
     work = new_work(x.shape[0], tableau.b.shape[0])
-    row = 0
-    n = 0
-    code = 0
-    start = time.perf_counter()
-    while True:
-        n_end = min(n + chunk, prob.n_steps)
-        code, n, row = integrate(
-            x, prob.t0, prob.dt, n, n_end, prob.n_steps, prob.every, row, prob.vp, prob.cp, prob.pkind,
-            prob.pprm, prob.bound, prob.mu, prob.db, prob.da, prob.dw, prob.dph, prob.gp,
-            tableau.a, tableau.b, tableau.c, traj, est, *work,
+    istate = np.array([prob.phase0, -1, 0], dtype=np.int64)
+
+    def call(n_begin, n_end, row):
+        return integrate(
+            x, prob.t0, prob.dt, n_begin, n_end, prob.n_steps, prob.every, row, istate, prob.vp, cp,
+            prob.pkind, prob.pprm, prob.bound, prob.mu, prob.db, prob.da, prob.dw, prob.dph, prob.calm,
+            prob.gp, tableau.a, tableau.b, tableau.c, traj, est, *work,
         )  # fmt: skip
-        if progress is not None:
-            progress(n, prob.n_steps)
-        if code != 0 or n >= prob.n_steps:
-            break
+
+    start = time.perf_counter()
+    if prob.n_steps > 0:
+        call(0, 0, 0)  # compile (or load the cache) without stepping: records nothing
+    compile_time = time.perf_counter() - start
+    row, n, code = 0, 0, 0
+    start = time.perf_counter()
+    try:
+        while True:
+            n_end = min(n + chunk, prob.n_steps)
+            code, n, row = call(n, n_end, row)
+            if progress is not None:
+                progress(n, prob.n_steps)
+            if code != 0 or n >= prob.n_steps:
+                break
+    except KeyboardInterrupt:
+        code = INTERRUPTED
     wall = time.perf_counter() - start
-    return traj[:row], est[:row], code, n, wall
+    return Integration(traj[:row], est[:row], code, n, wall, int(istate[I_SWITCH]), compile_time)
 
 
 def run(mission: Mission, progress: Callable[[int, int], None] | None = None) -> SimResult:
-    """Simulate a mission end to end."""
-    prob = build_problem(mission)
-    traj, est, code, n, wall = simulate_problem(prob, progress=progress)
-    guard = {}
-    if code == 0:
+    """Simulate a mission end to end: pack it, choose the start (section 13.5), integrate."""
+    from .feasibility import prepare
+
+    prob, conditions = prepare(build_problem(mission), mission)
+    res = simulate_problem(prob, progress=progress)
+    traj = res.traj
+    t_end = float(traj[-1, 0]) if len(traj) else prob.t0
+    guard: dict = {}
+    if res.code == 0:
         status, reason = "ok", ""
+    elif res.code == INTERRUPTED:
+        status, reason = "interrupted", f"interrupted by the user at t = {t_end:.6g} s"
     else:
         status = "failed"
-        t = prob.t0 + n * prob.dt
-        reason = GUARD_REASONS[code].format(de_star=DE_STAR, ae_star=AE_STAR, margin=GUARD_MARGIN)
-        reason = f"{reason} at t = {t:.6g} s"
+        gp = prob.gp
+        what = GUARD_REASONS[res.code].format(de_star=gp[G_DE], ae_star=gp[G_AE], margin=gp[G_MARGIN])
+        if res.code == 1:
+            reason = f"{what} in the step after t = {t_end:.6g} s"
+        else:
+            reason = f"{what} at t = {t_end:.6g} s"
+        guard = {"code": int(res.code), "what": what, "t": t_end}
         if len(traj):
             last = traj[-1]
-            guard = {name: float(last[TRAJECTORY_COLUMNS.index(name)])
-                     for name in ("t", "d_e", "gamma1", "gamma2", "theta")}  # fmt: skip
+            for name in ("d_e", "gamma1", "gamma2", "theta", "phi", "u", "tau_u"):
+                guard[name] = float(last[TRAJECTORY_COLUMNS.index(name)])
+    switch = None if res.switch_step < 0 else prob.t0 + res.switch_step * prob.dt
     return SimResult(
         mission=mission,
         columns=TRAJECTORY_COLUMNS,
         trajectory=traj,
         estimate_names=THETA_NAMES,
         estimate_nominal=prob.nominal,
-        estimates=est,
+        estimates=res.est,
         status=status,
         reason=reason,
-        t_end=float(traj[-1, 0]) if len(traj) else prob.t0,
-        steps=int(n),
-        wall_time_s=wall,
+        t_end=t_end,
+        steps=int(res.n),
+        wall_time_s=res.wall,
         guard=guard,
+        switch_time=switch,
+        feasibility=conditions,
+        initial_s=float(prob.x0[C.X_S]),
+        compile_time_s=res.compile_time,
     )

@@ -60,7 +60,7 @@ def pack_vehicle(vehicle) -> np.ndarray:
     return np.array([float(get(k)) for k in VEHICLE_KEYS], dtype=np.float64)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def j1(phi, theta, psi):
     """J1(eta2) of (13.2), body to earth (NED), as a row-major 9-tuple.
 
@@ -69,7 +69,7 @@ def j1(phi, theta, psi):
     return j1_trig(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def j1_trig(cf, sf, ct, st, cp, sp):
     """J1 of (13.2) from cos/sin of phi, theta, psi (row-major 9-tuple)."""
     return (
@@ -79,7 +79,7 @@ def j1_trig(cf, sf, ct, st, cp, sp):
     )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def j2(phi, theta):
     """J2(eta2) of (13.2): eta2' = J2 v2, row-major 9-tuple; singular at theta = +-pi/2."""
     cf, sf = math.cos(phi), math.sin(phi)
@@ -87,7 +87,7 @@ def j2(phi, theta):
     return (1.0, sf * tt, cf * tt, 0.0, cf, -sf, 0.0, sf / ct, cf / ct)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def j2_inv(phi, theta):
     """J2(eta2)^-1, row-major 9-tuple (used by v2d, 13.55, and r_d, q_d, 13.85)."""
     cf, sf = math.cos(phi), math.sin(phi)
@@ -95,7 +95,7 @@ def j2_inv(phi, theta):
     return (1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def disturbance(t, db, da, dw, dph, out):
     """tau_E(t) = (tau_Eu, tau_Ev, tau_Ew, tau_Ep, tau_Eq, tau_Er) (13.8), N and N m:
     per axis i, bias db[i] + sum_k da[i,k] sin(dw[i,k] t + dph[i,k]). Writes ``out``."""
@@ -106,7 +106,7 @@ def disturbance(t, db, da, dw, dph, out):
         out[i] = acc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def plant_rhs(vp, x, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
     """Right-hand side of (13.1) for the 12 plant states x = (eta1, eta2, v1, v2).
 
@@ -117,7 +117,7 @@ def plant_rhs(vp, x, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
     plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau_u, tau_p, tau_q, tau_r, tau_e, dx)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
     """:func:`plant_rhs` with cos/sin of phi and theta and J1 (9 entries) given."""
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]

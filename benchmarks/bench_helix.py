@@ -28,18 +28,18 @@ def main() -> None:
     from auvpf.config import load_mission
 
     t_import = time.perf_counter() - t0
-    mission = load_mission(args.mission)
-    prob = S.build_problem(mission)
+    from auvpf.feasibility import prepare
 
-    short = prob._replace(n_steps=10, every=10)
-    t0 = time.perf_counter()
-    S.simulate_problem(short)
-    t_first = time.perf_counter() - t0
+    mission = load_mission(args.mission)
+    prob, _ = prepare(S.build_problem(mission), mission)
+
+    t_first = S.simulate_problem(prob._replace(n_steps=10, every=10)).compile_time
 
     walls = []
     for _ in range(args.repeat):
-        _, _, code, n, wall = S.simulate_problem(prob)
-        walls.append(wall)
+        res = S.simulate_problem(prob)
+        walls.append(res.wall)
+        code, n = res.code, res.n
     best = min(walls)
     sim_time = n * prob.dt
     print(f"mission            {mission.name} ({args.mission})")

@@ -36,12 +36,12 @@ def ce_problem(mission=None):
     return p
 
 
-def evaluate(p, t, x):
+def evaluate(p, t, x, phase=C.FOLLOW):
     """(dx, aux, e, ed, F, G, tau_e) of the closed loop at (t, x), as copies."""
-    k, xs, e, ed, F, G, aux, tau_e = S.new_work()
+    k, xs, xprev, e, ed, F, G, aux, tau_e = S.new_work()
     dx = np.zeros_like(x)
-    S.closed_loop_rhs(t, x, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
-                      e, ed, F, G, aux, tau_e, dx)  # fmt: skip
+    S.closed_loop_rhs(t, x, phase, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
+                      p.calm, e, ed, F, G, aux, tau_e, dx)  # fmt: skip
     return dx, aux.copy(), e.copy(), ed.copy(), F.copy(), G.copy(), tau_e.copy()
 
 

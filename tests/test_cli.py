@@ -24,15 +24,15 @@ from auvpf import report, simulate
 from auvpf.cli import main
 from auvpf.config import ConfigError, Mission, load_mission, resolved_mission_dict
 from auvpf.controller import THETA_NAMES
-from helpers import HELIX
-from mission_files import helix_text, line_of, write_mission
+from helpers import HELIX, ROOT
+from mission_files import VEHICLE, helix_text, line_of, write_mission
 
 COLUMNS = tuple(
     "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,s,x_d,y_d,z_d,d_e,gamma1,gamma2,u_d,p_d,q_d,r_d,"
     "tau_u,tau_p,tau_q,tau_r,tau_Eu,tau_Ev,tau_Ew,tau_Ep,tau_Eq,tau_Er".split(",")
 )
 SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "steady",
-                "max_abs_tau", "tau_u_peak"}  # fmt: skip
+                "max_abs_tau", "tau_u_peak", "switch_time_s", "feasibility", "guard"}  # fmt: skip
 STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "gamma1_abs_max", "gamma2_abs_max", "phi_abs_max"}
 
 
@@ -246,7 +246,8 @@ def test_progress_bar_follows_the_core_callbacks_on_a_terminal(tmp_path, short_m
     res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots"])
     assert res.exit_code == 0, res.output
     assert callable(seen[0]) and "simulating" in res.stderr
-    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots", "-q"])
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots", "-q",
+                                 "--force"])  # fmt: skip
     assert res.exit_code == 0 and res.stderr == "" and res.stdout == ""
     assert seen[1] is None, "--quiet: no progress bar"
 
@@ -276,8 +277,9 @@ def test_bad_mission_exits_2_with_one_line_per_problem(tmp_path, fake_core):
     res = runner().invoke(main, ["run", str(path)])
     assert res.exit_code == 2
     assert res.stderr.splitlines() == [
-        f"{path}: path.radius: Input should be greater than 0 (got 0) (line {line_of(text, 'radius:')})",
-        f"{path}: simulation.duration: Input should be greater than 0 (got -1) (line {line_of(text, 'duration:')})",
+        f"{path}: path.radius: must be > 0 (got 0) (R > 0 keeps the helix regular, Assumption 13.1, 13.14) "
+        f"(line {line_of(text, 'radius:')})",
+        f"{path}: simulation.duration: must be > 0 (got -1) (line {line_of(text, 'duration:')})",
     ]
     assert res.stdout == "" and "Traceback" not in res.output and fake_core == []
 
@@ -301,19 +303,229 @@ def test_config_error_raised_by_the_core_exits_2(short_mission, monkeypatch):
 def test_validate_reports_ok_and_every_error(tmp_path, short_mission):
     bad = write_mission(tmp_path, helix_text().replace("  radius: 90.0", "  radius: 90.0\n  colour: red"), "bad.yaml")
     res = runner().invoke(main, ["validate", str(short_mission)])
-    assert (res.exit_code, res.stdout, res.stderr) == (0, f"{short_mission}: OK\n", "")
+    assert (res.exit_code, res.stdout, res.stderr) == (0, f"{short_mission}: OK (mission)\n", "")
     res = runner().invoke(main, ["validate", str(short_mission), str(bad)])
     assert res.exit_code == 2
-    assert res.stdout == f"{short_mission}: OK\n"
+    assert res.stdout == f"{short_mission}: OK (mission)\n"
     n = line_of(bad.read_text(), "colour")
     assert res.stderr == f"{bad}: path.colour: unknown key (not part of the schema) (line {n})\n"
+
+
+def test_validate_takes_vehicle_and_gains_files_and_says_which_kind(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    files = ["missions/helix.yaml", "configs/vehicles/stand-in.yaml", "configs/gains/section-13.7.yaml"]
+    res = runner().invoke(main, ["validate", *files])
+    assert (res.exit_code, res.stderr) == (0, "")
+    assert res.stdout.splitlines() == [
+        "missions/helix.yaml: OK (mission)",
+        "configs/vehicles/stand-in.yaml: OK (vehicle)",
+        "configs/gains/section-13.7.yaml: OK (gains)",
+    ]
+
+
+def test_validate_prints_every_problem_of_every_file(tmp_path):
+    vehicle = tmp_path / "v.yaml"
+    vehicle.write_text(VEHICLE.read_text().replace("m11: 215.0", "m11: 0"))
+    gains = tmp_path / "g.yaml"
+    gains.write_text("k1: -1\n")
+    other = tmp_path / "o.yaml"
+    other.write_text("")
+    res = runner().invoke(main, ["validate", str(vehicle), str(gains), str(other)])
+    assert res.exit_code == 2 and res.stdout == ""
+    errs = res.stderr.splitlines()
+    n = line_of(vehicle.read_text(), "m11:")
+    assert errs[0] == f"{vehicle}: m11: must be > 0 (got 0) (masses and inertias are positive, 13.3) (line {n})"
+    assert errs[1] == f"{gains}: k1: must be > 0 (got -1) (line 1)"
+    assert errs[2] == f"{gains}: delta_e: missing required field"
+    assert errs[-1] == f"{other}: (top level): empty file (expected a mapping of keys)"
+    assert "Traceback" not in res.output and "NoneType" not in res.output
+
+
+def test_output_folder_holding_a_run_is_refused_before_simulating(tmp_path, short_mission, fake_core):
+    out = tmp_path / "out"
+    assert runner().invoke(main, ["run", str(short_mission), "-o", str(out), "--no-plots"]).exit_code == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(out)])
+    assert res.exit_code == 2
+    assert res.stderr == f"auvpf: output folder {out} already holds a run (use --force to replace it, or -o DIR)\n"
+    assert len(fake_core) == 1, "refused before simulating"
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_force_replaces_the_run_in_the_folder(tmp_path, short_mission, fake_core):
+    out = tmp_path / "out"
+    assert runner().invoke(main, ["run", str(short_mission), "-o", str(out)]).exit_code == 0
+    (out / "notes.txt").write_text("mine")
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(out), "--no-plots", "--force"])
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in out.iterdir()) == sorted((*report.DATA_FILES, "notes.txt"))
+
+
+@pytest.mark.parametrize("ours", ["summary.json", "errors.png", "resolved.yaml"])
+def test_any_one_of_our_files_counts_as_a_run(tmp_path, short_mission, fake_core, ours):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("not ours")
+    assert runner().invoke(main, ["run", str(short_mission), "-o", str(out), "-q"]).exit_code == 0
+    out2 = tmp_path / "out2"
+    out2.mkdir()
+    (out2 / ours).write_text("x")
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(out2), "-q"])
+    assert res.exit_code == 2 and "already holds a run" in res.stderr
+
+
+def test_output_path_that_is_a_file_is_refused(tmp_path, short_mission, fake_core):
+    target = tmp_path / "runs"
+    target.mkdir()
+    (target / "helix").write_text("a file")
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(target / "helix")])
+    assert res.exit_code == 2 and fake_core == []
+    assert "is not a folder" in res.stderr or "is a file" in res.stderr
+
+
+def test_interrupted_run_writes_what_was_computed_and_exits_130(tmp_path, short_mission, monkeypatch):
+    reason = "interrupted by the user at t = 2 s"
+    monkeypatch.setattr(simulate, "run", lambda mission, progress=None: replace(
+        fake_result(mission, t_stop=2.0), status="interrupted", reason=reason))  # fmt: skip
+    out = tmp_path / "out"
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(out), "--no-plots"])
+    assert res.exit_code == 130
+    assert res.stderr == f"auvpf: helix: {reason}; the outputs so far are in {out}\n"
+    assert res.stdout.startswith("helix: interrupted, t_end 2 s,")
+    summary = json.loads((out / "summary.json").read_text())
+    assert (summary["status"], summary["reason"], summary["t_end"]) == ("interrupted", reason, 2.0)
+    assert np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1).shape[0] == 21
+
+
+def test_interrupt_before_a_result_exits_130_and_writes_nothing(tmp_path, short_mission, monkeypatch):
+    def stop(mission, progress=None):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(simulate, "run", stop)
+    out = tmp_path / "out"
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(out)])
+    assert res.exit_code == 130
+    assert res.stderr == "auvpf: helix: interrupted before the simulation had a result: nothing written\n"
+    assert not out.exists()
+
+
+def test_interrupt_while_writing_leaves_the_old_run_whole(tmp_path, short_mission, fake_core, monkeypatch):
+    out = tmp_path / "out"
+    assert runner().invoke(main, ["run", str(short_mission), "-o", str(out), "--no-plots"]).exit_code == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    real_savetxt = report.np.savetxt
+
+    def interrupted_savetxt(fh, *args, **kwargs):
+        real_savetxt(fh, *args, **kwargs)
+        if kwargs.get("header", "").startswith("t,theta"):  # estimates.csv, after trajectory.csv
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(report.np, "savetxt", interrupted_savetxt)
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(out), "--force"])
+    assert res.exit_code == 130
+    assert res.stderr == f"auvpf: helix: interrupted while writing the outputs: no file in {out} is half-written\n"
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before, "old run intact, no temporary file"
+
+
+def test_an_interrupt_during_the_renames_waits_until_the_run_is_whole(tmp_path, short_mission, monkeypatch):
+    import os
+    import signal
+
+    result = fake_result(load_mission(short_mission))
+    real_replace, sent = os.replace, []
+
+    def replace_and_interrupt(src, dst):
+        if not sent:
+            sent.append(dst)
+            os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C between two renames
+        real_replace(src, dst)
+
+    monkeypatch.setattr(report.os, "replace", replace_and_interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        report.write_outputs(result, tmp_path / "out", plots=False)
+    assert sent, "the renames ran"
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == sorted(report.DATA_FILES)
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["status"] == "ok"
+
+
+def test_sigterm_raises_keyboardinterrupt_during_the_run_only(tmp_path, short_mission, monkeypatch):
+    import signal
+
+    from auvpf import cli
+
+    seen = []
+
+    def run(mission, progress=None):
+        seen.append(signal.getsignal(signal.SIGTERM))
+        return fake_result(mission)
+
+    monkeypatch.setattr(simulate, "run", run)
+    before = signal.getsignal(signal.SIGTERM)
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    assert seen == [cli._raise_interrupt]
+    assert signal.getsignal(signal.SIGTERM) == before
+
+
+def with_phase(result: FakeResult, switch: float = 1.0) -> FakeResult:
+    """The fake result with the phase (0 turn, 1 follow) and segment columns at the end."""
+    t = result.trajectory[:, 0]
+    phase = (t >= switch).astype(float)
+    segment = np.where(t >= 3.0, 2.0, 0.0)
+    return replace(result, columns=(*result.columns, "phase", "segment"),
+                   trajectory=np.column_stack([result.trajectory, phase, segment]))  # fmt: skip
+
+
+def test_phase_is_written_as_text_and_segment_as_an_integer(tmp_path, short_mission):
+    result = with_phase(fake_result(load_mission(short_mission)))
+    report.write_outputs(result, tmp_path, plots=False)
+    lines = (tmp_path / "trajectory.csv").read_text().splitlines()
+    assert lines[0].split(",")[-2:] == ["phase", "segment"]
+    rows = [line.split(",") for line in lines[1:]]
+    assert [r[-2:] for r in rows[:1]] == [["turn", "0"]]
+    assert rows[10][-2:] == ["follow", "0"] and rows[-1][-2:] == ["follow", "2"]
+    values = np.array([[float(v) for v in r[:-2]] for r in rows])
+    np.testing.assert_allclose(values, result.trajectory[:, :-2], rtol=1e-9, atol=1e-300,
+                               err_msg="the numeric columns as before")  # fmt: skip
+
+
+def test_summary_has_feasibility_switch_time_and_guard(tmp_path, short_mission):
+    mission = load_mission(short_mission)
+    conditions = [{"name": "d_e >= d_e*", "equation": "13.40", "value": np.float64(60.2), "limit": 1e-3,
+                   "margin": np.float64(60.199), "holds": np.bool_(True)}]  # fmt: skip
+    result = with_phase(fake_result(mission))
+    result.switch_time = 1.25
+    result.feasibility = conditions
+    ok = report.summarise(result)
+    assert ok["switch_time_s"] == 1.25 and ok["guard"] is None
+    assert ok["feasibility"] == [{"name": "d_e >= d_e*", "equation": "13.40", "value": 60.2, "limit": 1e-3,
+                                  "margin": 60.199, "holds": True}]  # fmt: skip
+    failed = replace(result, status="failed", reason="x")
+    failed.guard = {"code": 2, "d_e": np.float64(9e-4), "t": float("nan")}
+    assert report.summarise(failed)["guard"] == {"code": 2, "d_e": 9e-4, "t": None}
+    json.dumps(report.summarise(failed), allow_nan=False)
+    bare = report.summarise(fake_result(mission))  # a result without the new attributes
+    assert (bare["switch_time_s"], bare["feasibility"], bare["guard"]) == (None, [], None)
+
+
+def test_estimate_panels_draw_the_projection_bounds(short_mission, monkeypatch):
+    figures = {}
+    monkeypatch.setattr(report, "_save", lambda fig, opener, name: figures.setdefault(name, fig))
+    mission = load_mission(short_mission)  # bound_spread 0.15, mu 0.05
+    report._draw_plots(fake_result(mission), opener=None)
+    panel = figures["errors.png"].axes[2]
+    flat = sorted({round(float(line.get_ydata()[0]), 6) for line in panel.lines if len(line.get_ydata()) == 2})
+    assert flat == [-1.2075, -1.15, 1.0, 1.15, 1.2075]
+    labels = [t.get_text() for t in panel.get_legend().get_texts()]
+    assert labels == ["nominal", "+-(1 + spread) = +-1.15: omega_M",
+                      f"+-(1 + spread)(1 + mu) = +-{1.15 * 1.05:.4g}: projection limit (13.52)"]  # fmt: skip
 
 
 def test_schema_mission_is_json_with_the_mission_sections():
     res = runner().invoke(main, ["schema", "mission"])
     assert res.exit_code == 0
     schema = json.loads(res.stdout)
-    assert set(schema["properties"]) == {"name", "kind", "vehicle", "nominal_vehicle", "gains", "path",
+    assert set(schema["properties"]) == {"name", "kind", "vehicle", "nominal_vehicle", "gains", "path", "parking", "waypoints",
                                          "initial", "speed", "disturbance", "simulation"}  # fmt: skip
     assert "Surge mass" in schema["$defs"]["Vehicle"]["properties"]["m11"]["description"]
 
@@ -357,7 +569,8 @@ def test_real_run_exits_0_and_writes_the_documented_files(real_runs):
     assert summary["status"] == "ok"
     assert summary["steps"] == load_mission(out / "resolved.yaml").simulation.n_steps
     assert summary["t_end"] == pytest.approx(5.0, abs=1e-9) and summary["steady"]["from_t"] == 3.0
-    rows = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
+    numeric = [i for i, name in enumerate(header(out / "trajectory.csv")) if name != "phase"]  # phase is text
+    rows = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1, usecols=numeric)
     assert rows.shape[0] == 51 and np.all(np.isfinite(rows)), "samples t = 0, 0.1, ..., 5 s"
 
 

@@ -86,8 +86,7 @@ def test_wrong_type_is_reported_with_what_was_received(tmp_path):
     path = write_mission(tmp_path, text)
     n = line_of(text, "duration:")
     assert messages(path) == [
-        f"{path}: simulation.duration: Input should be a valid number, unable to parse string "
-        f"as a number (got 'long') (line {n})"
+        f"{path}: simulation.duration: must be a number (got 'long') (line {n})"
     ]
 
 
@@ -96,8 +95,7 @@ def test_wrong_type_inside_a_list_names_the_item(tmp_path):
     path = write_mission(tmp_path, text)
     n = line_of(text, "position:")
     assert messages(path) == [
-        f"{path}: initial.position.0: Input should be a valid number, unable to parse string "
-        f"as a number (got 'west') (line {n})"
+        f"{path}: initial.position.0: must be a number (got 'west') (line {n})"
     ]
 
 
@@ -108,13 +106,13 @@ def test_missing_field_points_at_its_section(tmp_path):
     assert messages(path) == [f"{path}: speed.chi3: missing required field (line {n})"]
 
 
-def test_missing_vehicle_file(tmp_path):
-    text = helix_text().replace(
-        VEHICLE.as_posix(), "no-such-vehicle.yaml"
-    )
+def test_missing_vehicle_file_is_reported_with_the_other_problems(tmp_path):
+    text = helix_text().replace(VEHICLE.as_posix(), "no-such-vehicle.yaml").replace("chi1: 0.8", "chi1: 0")
     path = write_mission(tmp_path, text)
     assert messages(path) == [
-        f"{tmp_path / 'no-such-vehicle.yaml'}: file not found (expected an existing vehicle file)"
+        f"{path}: vehicle: file not found: {tmp_path / 'no-such-vehicle.yaml'} "
+        f"(expected an existing vehicle file) (line {line_of(text, 'vehicle:')})",
+        f"{path}: speed.chi1: must be > 0 (got 0) (line {line_of(text, 'chi1:')})",
     ]
 
 
@@ -132,7 +130,7 @@ def test_yaml_syntax_error_gives_line_and_column(tmp_path):
 
 def test_top_level_must_be_a_mapping(tmp_path):
     path = write_mission(tmp_path, "- 1\n- 2\n")
-    assert messages(path) == [f"{path}: top level must be a mapping of keys (got list)"]
+    assert messages(path) == [f"{path}: (top level): must be a mapping of keys (got a list of 2 entries)"]
 
 
 def test_vertical_line_path_is_refused(tmp_path):
@@ -154,17 +152,17 @@ def test_pitch_at_the_singularity_is_refused(tmp_path):
     path = write_mission(tmp_path, text)
     n = line_of(text, "attitude:")
     assert messages(path) == [
-        f"{path}: initial.attitude: |theta| must be < pi/2, where J2 (13.2) is singular "
-        f"(expected |theta| < 1.5708) (line {n})"
+        f"{path}: initial.attitude: theta = 1.6 rad is at or beyond pi/2, where J2 (13.2) is "
+        f"singular (expected |theta| < 1.5708) (line {n})"
     ]
 
 
 def test_output_step_must_be_a_multiple_of_step(tmp_path):
     text = re.sub(r"(?m)^  step: .*$", "  step: 0.03", helix_text())
     path = write_mission(tmp_path, text)
-    n = line_of(text, "simulation:")
+    n = line_of(text, "output_step:")
     assert messages(path) == [
-        f"{path}: simulation: output_step (0.1 s) must be a whole multiple of step (0.03 s) (line {n})"
+        f"{path}: simulation.output_step: must be a whole multiple of step = 0.03 s (got 0.1 s) (line {n})"
     ]
 
 
@@ -172,9 +170,9 @@ def test_every_problem_is_reported_at_once(tmp_path):
     text = helix_text().replace("radius: 90.0", "radius: 0").replace("duration: 400.0", "duration: -1")
     path = write_mission(tmp_path, text)
     assert messages(path) == [
-        f"{path}: path.radius: Input should be greater than 0 (got 0) (line {line_of(text, 'radius:')})",
-        f"{path}: simulation.duration: Input should be greater than 0 (got -1) "
-        f"(line {line_of(text, 'duration:')})",
+        f"{path}: path.radius: must be > 0 (got 0) (R > 0 keeps the helix regular, Assumption 13.1, "
+        f"13.14) (line {line_of(text, 'radius:')})",
+        f"{path}: simulation.duration: must be > 0 (got -1) (line {line_of(text, 'duration:')})",
     ]
 
 
@@ -188,7 +186,230 @@ def test_problems_in_a_referenced_file_and_in_the_mission_come_together(tmp_path
     gains = tmp_path / "gains.yaml"
     assert got[0] == f"{gains}: delta_e: missing required field"
     assert all(m.startswith(f"{gains}: ") for m in got[:-1])
-    assert got[-1] == f"{path}: path.radius: Input should be greater than 0 (got -3) (line {line_of(text, 'radius:')})"
+    assert got[-1] == (
+        f"{path}: path.radius: must be > 0 (got -3) (R > 0 keeps the helix regular, Assumption 13.1, "
+        f"13.14) (line {line_of(text, 'radius:')})"
+    )
+
+
+def _sub(text: str, old: str, new: str) -> str:
+    assert text.count(old) == 1, f"{old!r} should occur once"
+    return text.replace(old, new)
+
+
+def test_empty_file_says_so_and_never_nonetype(tmp_path):
+    for text in ("", "# only a comment\n"):
+        path = write_mission(tmp_path, text)
+        assert messages(path) == [f"{path}: (top level): empty file (expected a mapping of keys)"]
+
+
+def test_empty_value_is_nothing_not_nonetype(tmp_path):
+    text = _sub(helix_text(), "  radius: 90.0", "  radius:")
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [f"{path}: path.radius: must be a number (got nothing) (line {line_of(text, 'radius:')})"]
+
+
+@pytest.mark.parametrize(
+    "old, new, field, got",
+    [
+        ("  radius: 90.0", "  radius: true", "path.radius", "true"),
+        ("duration: 400.0", "duration: '400'", "simulation.duration", "'400'"),
+        ("chi1: 0.8", "chi1: [0.8]", "speed.chi1", "a list of 1 entry"),
+        ("chi1: 0.8", "chi1: 2024-01-01", "speed.chi1", "date 2024-01-01"),
+    ],
+)
+def test_booleans_strings_and_others_are_not_numbers(tmp_path, old, new, field, got):
+    text = _sub(helix_text(), old, new)
+    path = write_mission(tmp_path, text)
+    n = line_of(text, new.strip())
+    assert messages(path) == [f"{path}: {field}: must be a number (got {got}) (line {n})"]
+
+
+def test_ints_and_exponents_without_a_dot_are_numbers(tmp_path):
+    text = _sub(helix_text(), "duration: 400.0", "duration: 4")
+    text = _sub(text, "step: 0.0005", "step: 5e-4")
+    text = _sub(text, "  radius: 90.0", "  radius: 9E1")
+    m = load_mission(write_mission(tmp_path, text))
+    assert (m.simulation.duration, m.simulation.step, m.path.radius) == (4.0, 5e-4, 90.0)
+
+
+def test_a_key_given_twice_is_refused_with_both_lines(tmp_path):
+    text = _sub(helix_text(), "  radius: 90.0", "  radius: 90.0\n  radius: 80.0")
+    path = write_mission(tmp_path, text)
+    first = line_of(text, "radius: 90.0")
+    assert messages(path) == [
+        f"{path}: path.radius: key given twice, on lines {first} and {first + 1} (expected each key once) "
+        f"(line {first + 1})"
+    ]
+
+
+def test_a_merge_key_may_be_overridden(tmp_path):
+    text = _sub(helix_text(), "speed:", "base: &b {chi1: 0.5}\nspeed:\n  <<: *b")
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [f"{path}: base: unknown key (not part of the schema) (line {line_of(text, 'base:')})"]
+
+
+@pytest.mark.parametrize(
+    "old, new, field, text_",
+    [
+        ("  type: helix", "  type: spiral", "path.type", "unknown path type 'spiral' (expected 'helix' or 'line')"),
+        ("  type: helix\n", "", "path.type", "missing required field (expected 'helix' or 'line')"),
+        ("turn: counterclockwise", "turn: left", "path.turn",
+         "must be one of 'clockwise', 'counterclockwise' (got 'left')"),
+        ("kind: path_following", "kind: tour", "kind", "must be one of 'path_following', 'parking', 'waypoints' (got 'tour')"),
+        ("centre: [0.0, 0.0, 0.0]", "centre: [0.0, 0.0]", "path.centre", "must have exactly 3 entries (got 2)"),
+        ("centre: [0.0, 0.0, 0.0]", "centre: [0, 0, 0, 0]", "path.centre", "must have exactly 3 entries (got 4)"),
+        ("centre: [0.0, 0.0, 0.0]", "centre: 0", "path.centre", "must be a list (got 0)"),
+        ("preset: chapter", "preset: storm", "disturbance.preset", "must be one of 'chapter', 'none' (got 'storm')"),
+        ("preset: chapter", "preset: chapter\n  scale: .inf", "disturbance.scale", "must be a finite number (got inf)"),
+        ("preset: chapter", "preset: chapter\n  scale: .nan", "disturbance.scale", "must be a finite number (got nan)"),
+        ("preset: chapter", "axes: {x: {bias: 1}}", "disturbance.axes.x",
+         "must be one of 'u', 'v', 'w', 'p', 'q', 'r' (got 'x')"),
+        ("name: helix", "name: 'my run'", "name", "must contain only letters, digits, '_', '.' and '-' (got 'my run')"),
+        ("name: helix", "name: '..'", "name", "must not be only dots (got '..') (expected a folder name)"),
+        ("u0_star: 5.0", "u0_star: 0", "speed.u0_star", "must be non-zero (got 0) (13.44 needs u0* != 0)"),
+        ("chi1: 0.8", "chi1: 1", "speed.chi1", "must be < 1 (got 1)"),
+    ],
+)  # fmt: skip
+def test_each_kind_of_bad_value_has_its_plain_message(tmp_path, old, new, field, text_):
+    text = _sub(helix_text(), old, new)
+    path = write_mission(tmp_path, text)
+    n = line_of(text, new.strip().splitlines()[-1] if new else "path:")
+    assert messages(path) == [f"{path}: {field}: {text_} (line {n})"]
+
+
+def test_vehicle_given_as_something_else(tmp_path):
+    text = _sub(helix_text(), VEHICLE.as_posix(), "5")
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [
+        f"{path}: vehicle: must be a mapping of vehicle keys or the path of a vehicle file (got 5) "
+        f"(line {line_of(text, 'vehicle:')})"
+    ]
+
+
+def _vehicle_file(tmp_path, **values) -> tuple:
+    text = VEHICLE.read_text()
+    for key, value in values.items():
+        text, n = re.subn(rf"(?m)^{key}: .*$", f"{key}: {value}", text)
+        assert n == 1, key
+    vpath = tmp_path / "vehicle.yaml"
+    vpath.write_text(text)
+    mission = write_mission(tmp_path, _sub(helix_text(), VEHICLE.as_posix(), "vehicle.yaml"))
+    return vpath, text, mission
+
+
+def test_the_physical_conditions_of_the_proof_each_have_a_message(tmp_path):
+    vpath, text, mission = _vehicle_file(tmp_path, m11=0, m55=-80, d11=0, d22=-1, d44=0, d_v3=0, d_w3=-2.5)
+    n = lambda key: line_of(text, f"{key}:")  # noqa: E731
+    assert messages(mission) == [
+        f"{vpath}: m11: must be > 0 (got 0) (masses and inertias are positive, 13.3) (line {n('m11')})",
+        f"{vpath}: m55: must be > 0 (got -80) (masses and inertias are positive, 13.3) (line {n('m55')})",
+        f"{vpath}: d11: must be > 0 (got 0) (the proof needs d11 > 0, 13.70) (line {n('d11')})",
+        f"{vpath}: d22: must be > 0 (got -1) (the proof needs d22 > 0, 13.88) (line {n('d22')})",
+        f"{vpath}: d44: must be > 0 (got 0) (the proof needs D20 = diag(d44, d55, d66) > 0, 13.64) (line {n('d44')})",
+        f"{vpath}: d_v3: must be > 0 (got 0) (the proof needs d_v3 > 0, 13.87) (line {n('d_v3')})",
+        f"{vpath}: d_w3: must be > 0 (got -2.5) (the proof needs d_w3 > 0, 13.87) (line {n('d_w3')})",
+    ]
+
+
+def test_inline_vehicle_problems_carry_the_mission_path_and_line(tmp_path):
+    inline = "\n".join(f"  {line}" for line in VEHICLE.read_text().splitlines() if line and not line.startswith("#"))
+    text = _sub(helix_text(), f"vehicle: {VEHICLE.as_posix()}", "vehicle:\n" + inline.replace("d66: 50.0", "d66: 0"))
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [
+        f"{path}: vehicle.d66: must be > 0 (got 0) (the proof needs D20 = diag(d44, d55, d66) > 0, 13.64) "
+        f"(line {line_of(text, 'd66:')})"
+    ]
+
+
+@pytest.mark.parametrize(
+    "sim, field, text_",
+    [
+        ("step: 0", "simulation.step", "must be > 0 (got 0)"),
+        ("step: -0.001", "simulation.step", "must be > 0 (got -0.001)"),
+        ("step: 1.0e-9", "simulation.duration",
+         "duration/step = 4e+11 RK4 steps is too many (expected at most 2e+08: raise step or shorten duration)"),
+        ("duration: 1.0e-5", "simulation.duration", "must be at least one step (got 1e-05 s with step = 0.0005 s)"),
+    ],
+)  # fmt: skip
+def test_simulation_step_and_size(tmp_path, sim, field, text_):
+    key = sim.split(":")[0]
+    text = re.sub(rf"(?m)^  {key}: .*$", f"  {sim}", helix_text())
+    path = write_mission(tmp_path, text)
+    n = line_of(text, "duration:" if field.endswith("duration") else f"  {key}:")
+    assert messages(path) == [f"{path}: {field}: {text_} (line {n})"]
+
+
+def test_outputs_too_large_for_memory_name_rows_and_bytes(tmp_path):
+    text = re.sub(r"(?m)^  duration: .*$", "  duration: 90000.0", helix_text())
+    text = re.sub(r"(?m)^  output_step: .*$", "  output_step: 0.0005", text)
+    path = write_mission(tmp_path, text)
+    rows = 180_000_000 + 2
+    size = rows * config.OUTPUT_COLUMNS * 8
+    assert messages(path) == [
+        f"{path}: simulation.duration: the saved samples need {rows} rows x {config.OUTPUT_COLUMNS} columns "
+        f"x 8 bytes = {size:.3g} bytes ({size / 2**30:.3g} GiB) (expected at most 4 GiB: raise output_step "
+        f"or shorten duration) (line {line_of(text, 'duration:')})"
+    ]
+
+
+def test_memory_columns_bound_the_real_outputs():
+    from auvpf import simulate
+    from auvpf.controller import THETA_NAMES
+
+    assert config.OUTPUT_COLUMNS >= len(simulate.TRAJECTORY_COLUMNS) + 1 + len(THETA_NAMES)
+
+
+def test_line_through_one_point_is_refused(tmp_path):
+    text = re.sub(
+        r"(?m)^path:\n(?:  .*\n)+",
+        "path:\n  type: line\n  start: [1.0, 2.0, 3.0]\n  end: [1, 2, 3]\n",
+        helix_text(),
+    )
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [
+        f"{path}: path: start and end coincide (expected two distinct points) (line {line_of(text, 'path:')})"
+    ]
+
+
+def test_errors_inside_a_referenced_file_have_its_own_lines(tmp_path):
+    (tmp_path / "gains.yaml").write_text(_sub(GAINS.read_text(), "mu: 0.05", "mu: -0.05"))
+    text = _sub(helix_text(), GAINS.as_posix(), "gains.yaml")
+    path = write_mission(tmp_path, text)
+    gains = tmp_path / "gains.yaml"
+    assert messages(path) == [f"{gains}: mu: must be > 0 (got -0.05) (line {line_of(gains.read_text(), 'mu:')})"]
+
+
+def test_referenced_file_with_a_yaml_error_or_empty(tmp_path):
+    (tmp_path / "gains.yaml").write_text("k1: [0.5\n")
+    (tmp_path / "vehicle.yaml").write_text("")
+    text = _sub(_sub(helix_text(), GAINS.as_posix(), "gains.yaml"), VEHICLE.as_posix(), "vehicle.yaml")
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [
+        f"{tmp_path / 'vehicle.yaml'}: (top level): empty file (expected a mapping of keys)",
+        f"{tmp_path / 'gains.yaml'}: YAML syntax error: expected ',' or ']', but got '<stream end>' (line 2, column 1)",
+    ]
+
+
+def test_a_vehicle_file_is_not_a_mission(tmp_path):
+    with pytest.raises(ConfigError) as info:
+        load_mission(VEHICLE)
+    assert info.value.messages == [
+        f"{VEHICLE}: (top level): this is a vehicle file, not a mission (expected a mission file, with a 'kind' key)"
+    ]
+
+
+def test_load_file_tells_the_kinds_apart(tmp_path):
+    assert config.load_file(HELIX)[0] == "mission"
+    assert config.load_file(VEHICLE)[0] == "vehicle"
+    assert config.load_file(GAINS)[0] == "gains"
+    other = write_mission(tmp_path, "colour: red\n")
+    with pytest.raises(ConfigError) as info:
+        config.load_file(other)
+    assert info.value.messages == [
+        f"{other}: (top level): cannot tell what kind of file this is (expected a mission with a 'kind' key, "
+        "a vehicle with 'm11' or gains with 'k1')"
+    ]
 
 
 # --------------------------------------------------------------------------- schema
@@ -230,3 +451,48 @@ def test_readme_documents_every_mission_key():
         {name for model in _models() for name in model.model_fields if f"`{name}`" not in readme}
     )
     assert undocumented == [], f"README.md does not document: {undocumented}"
+
+
+def test_schema_allows_a_file_path_for_vehicle_and_gains():
+    props = mission_schema()["properties"]
+    for key, ref in (("vehicle", "Vehicle"), ("nominal_vehicle", "Vehicle"), ("gains", "Gains")):
+        options = props[key]["anyOf"]
+        assert {"$ref": f"#/$defs/{ref}"} in options, key
+        assert any(o.get("type") == "string" and "relative to the mission file" in o["description"] for o in options)
+        assert props[key]["description"], key
+    assert {"type": "null"} in props["nominal_vehicle"]["anyOf"]
+    assert "Surge mass" in mission_schema()["$defs"]["Vehicle"]["properties"]["m11"]["description"]
+
+
+def test_a_key_that_is_not_text_is_named_with_its_line(tmp_path):
+    text = helix_text().replace("kind: path_following", "kind: path_following\nyes: 1")
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [
+        f"{path}: (top level): key true is not text (expected a key name) (line {line_of(text, 'yes:')})"
+    ]
+
+
+def test_union_members_are_merged_into_one_message():
+    """For fields that take a number or a word, or a mapping or a list: one message,
+    not one per member of the union, and the member that took the value speaks."""
+    from typing import Literal, Union
+
+    from pydantic import Field, ValidationError
+
+    class Part(config._Strict):
+        x: config.Num = Field(description="x")
+
+    class Model(config._Strict):
+        s: Union[config.Num, Literal["auto"]] = Field(0.0, description="s")
+        u: Union[Part, config.Vec3] = Field([0, 0, 0], description="u")
+
+    def problems(data):
+        with pytest.raises(ValidationError) as info:
+            Model.model_validate(data)
+        return [(loc, text) for loc, _, text in config._problems(info.value, data)]
+
+    assert problems({"s": "x"}) == [(("s",), "must be a number or 'auto' (got 'x')")]
+    assert problems({"u": 5}) == [(("u",), "must be a mapping of keys or a list (got 5)")]
+    assert problems({"u": {"y": 1}}) == [(("u", "x"), "missing required field"),
+                                         (("u", "y"), "unknown key (not part of the schema)")]  # fmt: skip
+    assert problems({"u": ["a", 1, 2]}) == [(("u", 0), "must be a number (got 'a')")]

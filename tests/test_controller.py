@@ -86,15 +86,30 @@ def test_dv2d_dv1_matches_finite_difference(prob, seed):
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_u0_partials(seed):
+def test_u0_partials_13_44(seed):
     rng = np.random.default_rng(seed)
     cp = np.zeros(C.NCP)
     cp[C.CU0], cp[C.CCHI1], cp[C.CCHI2], cp[C.CCHI3] = 5.0, 0.8, 2.0, 0.5
     t, de, h = rng.uniform(0, 3), rng.uniform(0, 10), 1e-6
-    u0, dt, dde = C.u0_law(t, de, cp)
+    u0, dt, dde, ddep = C.u0_law(t, de, 0.0, cp)
     assert u0 == pytest.approx(5.0 * (1 - 0.8 * math.exp(-2 * t)) * math.exp(-0.5 * de), rel=1e-14)
-    assert dt == pytest.approx((C.u0_law(t + h, de, cp)[0] - C.u0_law(t - h, de, cp)[0]) / (2 * h), rel=1e-7)
-    assert dde == pytest.approx((C.u0_law(t, de + h, cp)[0] - C.u0_law(t, de - h, cp)[0]) / (2 * h), rel=1e-7)
+    assert dt == pytest.approx((C.u0_law(t + h, de, 0.0, cp)[0] - C.u0_law(t - h, de, 0.0, cp)[0]) / (2 * h), rel=1e-7)
+    assert dde == pytest.approx((C.u0_law(t, de + h, 0.0, cp)[0] - C.u0_law(t, de - h, 0.0, cp)[0]) / (2 * h), rel=1e-7)
+    assert ddep == 0.0
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_u0_partials_13_96(seed):
+    rng = np.random.default_rng(seed)
+    cp = np.zeros(C.NCP)
+    cp[C.CU0KIND] = C.U0_PARK
+    cp[C.CU0], cp[C.CCHI1], cp[C.CCHI2] = 2.0, 0.3, 0.5
+    t, de, dep, h = rng.uniform(0, 3), rng.uniform(0, 10), rng.uniform(0.1, 50), 1e-6
+    u0, dt, dde, ddep = C.u0_law(t, de, dep, cp)
+    assert u0 == pytest.approx(2.0 * (1 - math.exp(-0.3 * dep)) * math.exp(-0.5 * de), rel=1e-14)
+    assert dt == 0.0
+    assert dde == pytest.approx((C.u0_law(t, de + h, dep, cp)[0] - C.u0_law(t, de - h, dep, cp)[0]) / (2 * h), rel=1e-6, abs=1e-10)
+    assert ddep == pytest.approx((C.u0_law(t, de, dep + h, cp)[0] - C.u0_law(t, de, dep - h, cp)[0]) / (2 * h), rel=1e-6, abs=1e-10)
 
 
 # ---------------------------------------------------------------- certainty equivalence

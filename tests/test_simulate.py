@@ -17,9 +17,9 @@ COL = {name: i for i, name in enumerate(S.TRAJECTORY_COLUMNS)}
 
 def _final_state(p, dt, duration):
     p = p._replace(dt=dt, n_steps=int(round(duration / dt)), every=int(round(duration / dt)))
-    traj, est, code, n, _ = S.simulate_problem(p)
-    assert code == 0
-    return np.concatenate([traj[-1, 1:14], est[-1, 1:]])
+    res = S.simulate_problem(p)
+    assert res.code == 0
+    return np.concatenate([res.traj[-1, 1:14], res.est[-1, 1:]])
 
 
 def test_rk4_order_on_the_closed_loop():
@@ -35,13 +35,12 @@ def test_rk4_order_on_the_closed_loop():
 def test_agrees_with_scipy_reference_integration():
     """Our RK4 at 0.01 s against scipy's DOP853 at rtol 1e-11 on the same vector field."""
     p = ce_problem()
-    work = S.new_work()
-    k, xs, e, ed, F, G, aux, tau_e = work
+    k, xs, xprev, e, ed, F, G, aux, tau_e = S.new_work()
 
     def f(t, x):
         dx = np.zeros_like(x)
-        S.closed_loop_rhs(t, x, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
-                          e, ed, F, G, aux, tau_e, dx)  # fmt: skip
+        S.closed_loop_rhs(t, x, C.FOLLOW, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
+                          p.calm, e, ed, F, G, aux, tau_e, dx)  # fmt: skip
         return dx
 
     ref = solve_ivp(f, (0.0, 6.0), p.x0, method="DOP853", rtol=1e-11, atol=1e-11).y[:, -1]
@@ -79,8 +78,9 @@ def test_certainty_equivalent_loop_reproduces_the_reference_figures():
     the tau_u peak of about 2.7e5 N near t = 0.3 s (the issue's reference point)."""
     p = ce_problem()
     p = p._replace(dt=0.01, n_steps=3000, every=10)
-    traj, est, code, n, _ = S.simulate_problem(p)
-    assert code == 0
+    res = S.simulate_problem(p)
+    assert res.code == 0
+    traj = res.traj
     t = traj[:, 0]
     assert abs(traj[t >= 25.0, COL["d_e"]][0] - 0.2) < 2e-3
     i = np.argmax(np.abs(traj[:, COL["tau_u"]]))
@@ -125,6 +125,6 @@ def test_guard_stops_run_and_keeps_finite_rows():
     """A step far too large for the stiff adaptive loop: the run stops, rows stay finite."""
     m = helix_mission(duration=10.0, step=0.01, output_step=0.01)
     r = S.run(m)
-    assert r.status == "failed" and "at t =" in r.reason
+    assert r.status == "failed" and "t = " in r.reason and r.guard["code"] == 1
     assert np.all(np.isfinite(r.trajectory)) and len(r.trajectory) >= 2
     assert r.t_end < 10.0

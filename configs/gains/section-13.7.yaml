@@ -10,8 +10,8 @@ gamma_theta2: 10.0       # Gamma_2 = diag(10), (13.49)
 gamma_theta3: 10.0       # Gamma_3 = diag(10), (13.60)
 gamma_theta4: 10.0       # Gamma_4 = diag(10), (13.60)
 # CHOSEN, not printed in the chapter: tanh widths and projection width.
-epsilon_2: [0.1, 0.1, 0.1]   # N, robust terms of tau_u (13.48)
-epsilon_4: [0.1, 0.1, 0.1]   # N m, robust terms of tau_2 (13.61)
+epsilon_2: [0.1, 0.1, 0.1]   # W (N m/s), robust terms of tau_u (13.48)
+epsilon_4: [0.1, 0.1, 0.1]   # N m/s, robust terms of tau_2 (13.61)
 mu: 0.05                     # projection width (13.52) as a fraction of each bound
 # Section 13.7: parameters within +-15 % of nominal; estimates start at 70 % of nominal.
 bound_spread: 0.15

@@ -1,0 +1,180 @@
+"""Feasible starts (sections 13.4 and 13.5): the conditions at t0, s(t0) = 'auto', and
+whether the run begins with the turn-first manoeuvre.
+
+Conditions evaluated at t0 (:func:`start_conditions`), each with its value, its limit
+and its margin (positive when it holds):
+
+* (13.40) d_e >= d_e*, a_e >= a_e*, |gamma1| < pi/2, |gamma2| < pi/2;
+* (13.45) |gamma| < pi/2, gamma = arccos(a1/d_e) (13.16);
+* (13.2)  |theta| < pi/2 (J2 is singular there);
+* (13.77) sigma2 > 2 k1, delta_e >= d_e* + rho_u/k1, and
+          d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u;
+* (13.93) sqrt(|eta_2gamma|^2 + lambda_max(M2)|v2~|^2 + sum_i |theta~_i|^2/gamma_i)
+          + sqrt(2 rho1/sigma1) < arccos(0.5);
+* (13.95) a_e(t0) >= a_e^0;
+* the start rule used to decide the turn (docs/controller.md): |(phi, gamma1, gamma2)|
+  <= delta_0, a1 > 0, a_e >= a_e^0, |theta| < pi/2 - margin.
+
+(13.77) and (13.93) are the proof's sufficient conditions. They need the parameter
+errors theta~(t0), which the controller cannot know: they are evaluated as if the
+nominal vehicle were the truth, theta~(t0) = nominal - theta^(t0), with the minimum
+values m11_min = (1 - spread) m11 and d11_min = (1 - spread) d11 in sigma2 (13.72) and
+lambda_max(M2) = (1 + spread) max(m44, m55, m66). They are reported, not enforced: a run
+starts whenever the start rule holds.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import controller as C
+from .simulate import G_AE, G_AE0, G_CONE, G_DE, Problem, evaluate, start_ok
+
+__all__ = ["prepare", "start_conditions", "choose_s"]
+
+_TANH_BOUND = 0.2785  # |x| - x tanh(x/eps) <= 0.2785 eps (text after 13.64)
+
+
+def _cond(name: str, equation: str, value: float | None, limit: float, margin: float | None) -> dict:
+    holds = margin is not None and math.isfinite(margin) and margin > 0.0
+    clean = lambda v: None if v is None or not math.isfinite(v) else float(v)  # noqa: E731
+    return {"name": name, "equation": equation, "value": clean(value), "limit": clean(limit),
+            "margin": clean(margin), "holds": bool(holds)}  # fmt: skip
+
+
+def _eta_norm(x: np.ndarray, aux: np.ndarray) -> float:
+    return math.sqrt(x[3] ** 2 + aux[C.AG1] ** 2 + aux[C.AG2] ** 2)
+
+
+def start_conditions(prob: Problem, mission) -> list[dict]:
+    """Every condition of the module docstring at (t0, x0)."""
+    x = prob.x0
+    _, aux, _ = evaluate(prob, prob.t0, x, phase=C.FOLLOW)
+    gp, cp, g = prob.gp, prob.cp, mission.gains
+    de, ae, g1, g2 = aux[C.ADE], aux[C.AAE], aux[C.AG1], aux[C.AG2]
+    cg = aux[C.ACG]
+    half = 0.5 * math.pi
+    out = [
+        _cond("d_e >= d_e*", "13.40", de, gp[G_DE], de - gp[G_DE]),
+        _cond("a_e >= a_e*", "13.40", ae, gp[G_AE], ae - gp[G_AE]),
+        _cond("|gamma1| < pi/2", "13.40", abs(g1), half, half - abs(g1)),
+        _cond("|gamma2| < pi/2", "13.40", abs(g2), half, half - abs(g2)),
+    ]
+    gam = math.acos(max(-1.0, min(1.0, cg)))
+    out.append(_cond("|gamma| < pi/2", "13.45", gam, half, half - gam))
+    out.append(_cond("|theta| < pi/2", "13.2", abs(x[4]), half, half - abs(x[4])))
+
+    # --- (13.77), with theta~ = nominal - theta^(t0)
+    spread = g.bound_spread
+    nom = mission.nominal
+    err = prob.nominal - x[C.X_TH :]
+    gam_all = np.concatenate([
+        np.full(C.N1, cp[C.CG1]), np.full(C.N2, cp[C.CG2]), np.full(C.N3, cp[C.CG3]), np.full(C.N4, cp[C.CG4]),
+    ])  # fmt: skip
+    w = err**2 / gam_all
+    s12 = float(w[: C.N1 + C.N2].sum())
+    s34 = float(w[C.N1 + C.N2 :].sum())
+    k1, delta = cp[C.CK1], cp[C.CDELTA]
+    sigma2 = min(1.0, 2.0 * (g.c1 + (1 - spread) * nom.d11) / ((1 - spread) * nom.m11))  # (13.72)
+    rho2 = 0.5 * s12 + _TANH_BOUND * float(np.sum(g.epsilon_2))  # (13.72)
+    rho_u = math.sqrt(2.0 * rho2 / sigma2)  # (13.74)
+    out.append(_cond("sigma2 > 2 k1", "13.77", sigma2, 2 * k1, sigma2 - 2 * k1))
+    out.append(_cond("delta_e >= d_e* + rho_u/k1", "13.77", delta, gp[G_DE] + rho_u / k1,
+                     delta - gp[G_DE] - rho_u / k1))  # fmt: skip
+    if cg > 0.0 and sigma2 > 2 * k1:
+        ut = x[6] - aux[C.AUD]
+        v2 = 0.5 * nom.m11 * ut * ut + 0.5 * s12  # (13.69)
+        alpha_u = math.sqrt(2.0 * v2)  # (13.74)
+        need = alpha_u / (0.5 * sigma2 - k1) + delta - rho_u
+        out.append(_cond("d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u", "13.77", de, need, de - need))
+    else:
+        out.append(_cond("d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u", "13.77", de, math.nan, None))
+
+    # --- (13.93)
+    m2max = (1 + spread) * max(nom.m44, nom.m55, nom.m66)
+    d20k3 = min(nom.d44 + g.K3[0], nom.d55 + g.K3[1], nom.d66 + g.K3[2]) * (1 - spread)
+    sigma1 = min(1.0, 2.0 * min(g.K2), 2.0 * d20k3 / m2max)  # (13.66)
+    rho1 = 0.5 * s34 + _TANH_BOUND * float(np.sum(g.epsilon_4))  # (13.66)
+    vt = aux[C.AVT1 : C.AVT3 + 1]
+    eta = _eta_norm(x, aux)
+    lhs = math.sqrt(eta**2 + m2max * float(vt @ vt) + s12 + s34) + math.sqrt(2.0 * rho1 / sigma1)
+    lim = math.acos(0.5)
+    # sqrt(|eta_2gamma|^2 + lambda_max(M2)|v2~|^2 + sum theta~^2/gamma) + sqrt(2 rho1/sigma1)
+    out.append(_cond("bound on |eta_2gamma(t)| < arccos(0.5)", "13.93", lhs, lim, lim - lhs))
+    out.append(_cond("a_e(t0) >= a_e^0", "13.95", ae, gp[G_AE0], ae - gp[G_AE0]))
+    # --- the start rule (section 13.5)
+    out.append(_cond("|(phi, gamma1, gamma2)| <= delta_0", "13.93, section 13.5", eta, gp[G_CONE], gp[G_CONE] - eta))
+    ok = bool(start_ok(x, aux, gp))
+    out.append({"name": "start rule: path following may start", "equation": "section 13.5",
+                "value": None, "limit": None, "margin": None, "holds": ok})  # fmt: skip
+    return out
+
+
+def choose_s(prob: Problem, mission) -> float:
+    """``initial.s: auto`` (section 13.5): among the s of the search window
+    (:func:`auvpf.missions.search_window`) whose path point lies inside the vehicle's
+    feasible cone, |(phi, gamma1, gamma2)| <= delta_0, the one nearest the vehicle
+    (smallest d_e, hence the mildest start: u_d = k1 (d_e - delta_e) (13.42)). If no
+    point of the window is inside the cone, the s that the vehicle heads towards best
+    (smallest |(phi, gamma1, gamma2)|): the run then turns first. A grid of 401 points,
+    refined around the choice."""
+    from .missions import mission_path, search_window
+
+    mp = mission_path(mission)
+    lo, hi = search_window(mission, mp, prob.x0[0:3])
+    x = prob.x0.copy()
+    cone = prob.gp[G_CONE]
+
+    def measure(s: float) -> tuple[float, float]:
+        x[C.X_S] = s
+        _, aux, _ = evaluate(prob, prob.t0, x, phase=C.TURN)
+        if not (aux[C.ADE] > prob.gp[G_DE] and aux[C.AAE] > prob.gp[G_AE] and aux[C.ACG] > 0.0):
+            return math.inf, math.inf
+        return _eta_norm(x, aux), float(aux[C.ADE])
+
+    def pick(grid: np.ndarray) -> float:
+        eta, de = np.array([measure(s) for s in grid]).T
+        inside = eta <= cone
+        if inside.any():
+            return float(grid[np.flatnonzero(inside)[np.argmin(de[inside])]])
+        return float(grid[int(np.argmin(eta))])
+
+    grid = np.linspace(lo, hi, 401)
+    s0 = pick(grid)
+    step = grid[1] - grid[0]
+    return pick(np.linspace(max(lo, s0 - step), min(hi, s0 + step), 201))
+
+
+def prepare(prob: Problem, mission) -> tuple[Problem, list[dict]]:
+    """Choose s(t0) (if 'auto') and the first phase; return the problem and the start
+    conditions at t0."""
+    if mission.initial.s == "auto":
+        x0 = prob.x0.copy()
+        x0[C.X_S] = choose_s(prob, mission)
+        prob = prob._replace(x0=x0)
+    _, aux, _ = evaluate(prob, prob.t0, prob.x0, phase=C.FOLLOW)
+    phase = C.FOLLOW if start_ok(prob.x0, aux, prob.gp) else C.TURN
+    prob = prob._replace(phase0=phase)
+    return prob, start_conditions(prob, mission)
+
+
+
+def format_conditions(conditions: list[dict], prob: Problem, mission) -> str:
+    """The conditions as a table for ``auvpf check``, then s(t0) and the first phase."""
+
+    def num(v):
+        return "-" if v is None else f"{v:.6g}"
+
+    rows = [("equation", "condition", "value", "limit", "margin", "holds")]
+    for c in conditions:
+        rows.append((c["equation"], c["name"], num(c["value"]), num(c["limit"]), num(c["margin"]),
+                     "yes" if c["holds"] else "no"))  # fmt: skip
+    widths = [max(len(r[i]) for r in rows) for i in range(6)]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(r, widths)).rstrip() for r in rows]
+    s0 = prob.x0[C.X_S]
+    how = "auto" if mission.initial.s == "auto" else "given"
+    phase = "follow (path following from t0)" if prob.phase0 == C.FOLLOW else "turn (section 13.5: turn first, surge off)"
+    lines.append(f"s(t0) = {s0:.6g} ({how}); first phase: {phase}")
+    return "\n".join(lines)

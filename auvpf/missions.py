@@ -1,0 +1,266 @@
+"""Mission kinds: the reference path and speed law of each, and their outcome metrics.
+
+path_following
+    The mission's own path (helix or line) with the speed law (13.44).
+parking (section 13.6.1)
+    The approach curve is the straight line through the parking point p_p along the
+    parking orientation e_p = (cos theta_p cos psi_p, cos theta_p sin psi_p, -sin theta_p)
+    (NED, theta positive nose up), parametrised by the signed distance from p_p:
+    p_d(s) = p_p + s e_p, so s = 0 is the parking point. The virtual vessel moves with
+    u0 = u0* (1 - exp(-chi1 d_ep)) exp(-chi2 d_e) (13.96), d_ep = |p_d(s) - p_p|, u0* > 0,
+    so it runs towards p_p and stops there; the vehicle, which heads at the virtual
+    vessel (gamma1, gamma2 -> 0), ends behind p_p on the line, pointing along e_p.
+    A line is regular (13.14) unless vertical, which the parking pitch limit excludes;
+    a line "pointing the wrong way" (the vehicle ahead of p_p or facing away) is not
+    replaced by a curve: the initial path point is taken behind both the vehicle and p_p
+    (see :func:`parking_window`) and, if the vehicle faces away from it, section 13.5's
+    turn comes first. The applied disturbance fades near p_p (Parking.calm_radius).
+waypoints (section 13.6.2)
+    Straight legs through the waypoints, with circular arcs of the given radius at the
+    corners (paths.chain_from_waypoints), s the arc length. The virtual vessel stops at
+    the last waypoint: (13.96) with d_ep the path length left. As for parking, the
+    applied disturbance fades near the last waypoint (Waypoints.calm_radius), where the
+    vehicle stops (Remark 13.4: it could not hold a position against it).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from . import controller as C
+from .paths import CHAIN, LINE, chain_from_waypoints, pack_chain, pack_path, path_eval
+
+__all__ = [
+    "MissionPath",
+    "mission_path",
+    "parking_direction",
+    "search_window",
+    "parking_metrics",
+    "waypoint_metrics",
+    "default_config",
+    "load_points",
+    "parking_mission_mapping",
+    "waypoints_mission_mapping",
+]
+
+
+class MissionPath(NamedTuple):
+    kind: int  # paths.HELIX, LINE or CHAIN
+    prm: np.ndarray
+    u0_kind: int  # controller.U0_PATH, U0_PARK or U0_ARRIVE
+    end_point: tuple  # p_p (parking) or the last waypoint, m; zeros for path following
+    s_end: float  # path parameter of the end point
+    calm: tuple  # (x, y, z, radius): disturbance fade (radius 0: none)
+    s0: float | None  # s(t0) when given by the mission, None for 'auto'
+    s_waypoints: np.ndarray | None  # s of every waypoint (waypoints)
+
+
+def parking_direction(theta_p: float, psi_p: float) -> np.ndarray:
+    """Unit vector of the parking orientation in NED (theta positive nose up)."""
+    return np.array(
+        [math.cos(theta_p) * math.cos(psi_p), math.cos(theta_p) * math.sin(psi_p), -math.sin(theta_p)]
+    )
+
+
+def mission_path(mission) -> MissionPath:
+    """Pack the reference path and speed law of a mission."""
+    s0 = None if mission.initial.s == "auto" else float(mission.initial.s)
+    if mission.kind == "path_following":
+        kind, prm = pack_path(mission.path)
+        return MissionPath(kind, prm, C.U0_PATH, (0.0, 0.0, 0.0), 0.0, (0.0, 0.0, 0.0, 0.0), s0, None)
+    if mission.kind == "parking":
+        pk = mission.parking
+        e = parking_direction(pk.attitude[1], pk.attitude[2])
+        prm = np.array([*pk.position, *e], dtype=np.float64)
+        pp = tuple(float(v) for v in pk.position)
+        return MissionPath(LINE, prm, C.U0_PARK, pp, 0.0, (*pp, pk.calm_radius), s0, None)
+    wp = mission.waypoints
+    segs, s_wp = chain_from_waypoints(wp.points, wp.radius)
+    last = tuple(float(v) for v in wp.points[-1])
+    return MissionPath(CHAIN, pack_chain(segs), C.U0_ARRIVE, last, float(s_wp[-1]), (*last, wp.calm_radius), s0, s_wp)
+
+
+def _nearest_s(kind: int, prm: np.ndarray, point: np.ndarray, lo: float, hi: float) -> float:
+    grid = np.linspace(lo, hi, 4001)
+    pts = np.array([path_eval(kind, prm, s)[:3] for s in grid])
+    i = int(np.argmin(np.linalg.norm(pts - point, axis=1)))
+    return float(grid[i])
+
+
+def search_window(mission, mp: MissionPath, position: np.ndarray) -> tuple[float, float]:
+    """The range of s in which ``initial.s: auto`` looks for s(t0) (docs/controller.md):
+
+    * helix: from the nearest path point s_c (searched within +-2 pi of the parameter
+      at the vehicle's depth) to half a turn ahead, s_c + pi (behind, if u0* < 0);
+    * line: from the foot of the perpendicular s_c to s_c + max(2 d_c, 20 m), d_c the
+      distance to the line (behind, if u0* < 0);
+    * waypoints: from the nearest point of the chain to max(2 d_c, 20 m) ahead, within
+      the chain;
+    * parking: with s_v the vehicle's position along the approach line (s = 0 at p_p),
+      L = approach_length or max(20 m, d_0/2) (d_0 the distance to p_p) and
+      W = max(2 d_c, 20 m): [s_v, -L] when s_v < -L (a point ahead of the vehicle that
+      leaves at least L of straight approach), else [-L - W - (s_v + L), -L] (a point
+      behind both p_p and the vehicle, which turns first if it faces away)."""
+    if mission.kind == "parking":
+        pp = np.asarray(mp.end_point)
+        e = mp.prm[3:6]
+        sv = float((position - pp) @ e)
+        d0 = float(np.linalg.norm(position - pp))
+        dc = float(np.linalg.norm((position - pp) - sv * e))
+        L = mission.parking.approach_length or max(20.0, 0.5 * d0)
+        if sv < -L:  # the vehicle is behind the approach zone: a point ahead of it, before -L
+            return sv, -L
+        return -L - max(2.0 * dc, 20.0) - (sv + L), -L  # a point behind p_p and the vehicle
+    sign = 1.0 if mission.speed.u0_star > 0 else -1.0
+    if mp.kind == LINE:
+        p0, e = mp.prm[0:3], mp.prm[3:6]
+        sc = float((position - p0) @ e)
+        dc = float(np.linalg.norm((position - p0) - sc * e))
+        w = max(2.0 * dc, 20.0)
+        return (sc, sc + w) if sign > 0 else (sc - w, sc)
+    if mp.kind == CHAIN:
+        sc = _nearest_s(mp.kind, mp.prm, position, 0.0, mp.s_end)
+        dc = float(np.linalg.norm(np.asarray(path_eval(mp.kind, mp.prm, sc)[:3]) - position))
+        return sc, min(mp.s_end, sc + max(2.0 * dc, 20.0))
+    # helix
+    cz, dz = mp.prm[2], mp.prm[4]
+    sm = (position[2] - cz) / dz if abs(dz) > 0 else 0.0
+    sc = _nearest_s(mp.kind, mp.prm, position, sm - 2 * math.pi, sm + 2 * math.pi)
+    return (sc, sc + math.pi) if sign > 0 else (sc - math.pi, sc)
+
+
+# --------------------------------------------------------------------------- outcomes
+def parking_metrics(result) -> dict:
+    """Final errors of a parking run: position error |eta1 - p_p| (m), attitude errors
+    theta - theta_p and psi - psi_p wrapped to (-pi, pi] (rad), and the speed |v1| (m/s),
+    all at the last sample."""
+    cols = {n: i for i, n in enumerate(result.columns)}
+    last = result.trajectory[-1]
+    pk = result.mission.parking
+    pos = last[[cols["x"], cols["y"], cols["z"]]]
+    dpsi = (last[cols["psi"]] - pk.attitude[2] + math.pi) % (2 * math.pi) - math.pi
+    return {
+        "final_position_error": float(np.linalg.norm(pos - np.asarray(pk.position))),
+        "final_pitch_error": float(last[cols["theta"]] - pk.attitude[1]),
+        "final_heading_error": float(dpsi),
+        "final_roll": float(last[cols["phi"]]),
+        "final_speed": float(np.linalg.norm(last[[cols["u"], cols["v"], cols["w"]]])),
+        "t": float(last[cols["t"]]),
+    }
+
+
+def waypoint_metrics(result) -> dict:
+    """Closest approach of the vehicle to each waypoint (m) and its time (s).
+
+    Waypoint i is looked for while the virtual vessel is between waypoints i-1 and i+1
+    (s_{i-1} <= s <= s_{i+1}), so that a route that comes back near an earlier waypoint
+    does not count twice; "passed in order" means these times increase."""
+    cols = {n: i for i, n in enumerate(result.columns)}
+    tr = result.trajectory
+    mp = mission_path(result.mission)
+    pts = np.asarray(result.mission.waypoints.points, dtype=float)
+    s_wp = mp.s_waypoints
+    s = tr[:, cols["s"]]
+    pos = tr[:, [cols["x"], cols["y"], cols["z"]]]
+    out = []
+    for i, p in enumerate(pts):
+        lo = s_wp[i - 1] if i > 0 else -np.inf
+        hi = s_wp[i + 1] if i + 1 < len(pts) else np.inf
+        sel = np.flatnonzero((s >= lo) & (s <= hi))
+        if len(sel) == 0:
+            out.append({"index": i, "closest_approach": None, "t": None})
+            continue
+        d = np.linalg.norm(pos[sel] - p, axis=1)
+        j = int(np.argmin(d))
+        out.append({"index": i, "closest_approach": float(d[j]), "t": float(tr[sel[j], cols["t"]])})
+    times = [w["t"] for w in out]
+    in_order = all(a is not None and b is not None and a <= b for a, b in zip(times, times[1:]))
+    final = float(np.linalg.norm(pos[-1] - pts[-1]))
+    return {"waypoints": out, "in_order": in_order, "final_distance_to_last": final}
+
+
+# --------------------------------------------------------------------------- building missions
+DEFAULT_PARKING_SPEED = {"law": "13.96", "u0_star": 2.0, "chi1": 0.1, "chi2": 0.5}
+DEFAULT_SIMULATION = {"step": 0.002, "output_step": 0.1}
+
+
+def default_config(kind: str, name: str) -> Path:
+    """configs/<kind>/<name>.yaml, looked up in the current directory, then beside the
+    auvpf package (a source checkout or an editable install)."""
+    for root in (Path.cwd(), Path(__file__).resolve().parents[1]):
+        path = root / "configs" / kind / f"{name}.yaml"
+        if path.is_file():
+            return path.resolve()
+    raise FileNotFoundError(
+        f"configs/{kind}/{name}.yaml: default {kind[:-1]} file not found (expected it in ./configs or "
+        "beside the auvpf package; give the file explicitly)"
+    )
+
+
+def load_points(path: Path) -> list[list[float]]:
+    """Waypoints from a CSV file with the header line ``x,y,z`` or a YAML list of
+    [x, y, z]. Raises ValueError with the file and the line of the problem."""
+    text = Path(path).read_text(encoding="utf-8")
+    if Path(path).suffix.lower() == ".csv":
+        lines = [ln.strip() for ln in text.splitlines()]
+        if not lines or lines[0].replace(" ", "") != "x,y,z":
+            raise ValueError(f"{path}: line 1: header must be 'x,y,z' (got {lines[0] if lines else ''!r})")
+        out = []
+        for i, ln in enumerate(lines[1:], start=2):
+            if not ln:
+                continue
+            parts = ln.split(",")
+            try:
+                vals = [float(p) for p in parts]
+            except ValueError:
+                raise ValueError(f"{path}: line {i}: expected three numbers x,y,z (got {ln!r})") from None
+            if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
+                raise ValueError(f"{path}: line {i}: expected three finite numbers x,y,z (got {ln!r})")
+            out.append(vals)
+        return out
+    import yaml
+
+    data = yaml.safe_load(text)
+    if not isinstance(data, list) or not all(
+        isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
+        for p in data
+    ):
+        raise ValueError(f"{path}: expected a YAML list of [x, y, z] numbers")
+    return [[float(v) for v in p] for p in data]
+
+
+def _common(name, kind, start, attitude, vehicle, gains, duration) -> dict:
+    return {
+        "name": name,
+        "kind": kind,
+        "vehicle": str(vehicle or default_config("vehicles", "stand-in")),
+        "gains": str(gains or default_config("gains", "stand-in")),
+        "initial": {"position": list(start), "attitude": list(attitude), "s": "auto"},
+        "speed": dict(DEFAULT_PARKING_SPEED),
+        "disturbance": {"preset": "chapter"},
+        "simulation": {"duration": duration, **DEFAULT_SIMULATION},
+    }
+
+
+def parking_mission_mapping(start, attitude, target, heading, pitch=0.0, vehicle=None, gains=None,
+                            duration=300.0, name="parking") -> dict:  # fmt: skip
+    """A parking mission (section 13.6.1) as a mapping, with defaults from configs/."""
+    m = _common(name, "parking", start, attitude, vehicle, gains, duration)
+    m["parking"] = {"position": list(target), "attitude": [0.0, pitch, heading]}
+    return m
+
+
+def waypoints_mission_mapping(start, attitude, points, radius=4.0, vehicle=None, gains=None,
+                              duration=None, name="waypoints") -> dict:  # fmt: skip
+    """A waypoints mission (section 13.6.2) as a mapping, with defaults from configs/.
+    The default duration allows the route at 1.5 m/s plus 120 s."""
+    if duration is None:
+        pts = np.asarray([start, *points], dtype=float)
+        duration = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / 1.5 + 120.0)
+    m = _common(name, "waypoints", start, attitude, vehicle, gains, round(duration, 1))
+    m["waypoints"] = {"points": [list(map(float, p)) for p in points], "radius": radius}
+    return m
