@@ -50,6 +50,7 @@ __all__ = [
 
 # --- sizes and offsets of the estimates in the closed-loop state x
 N1, N2, N3, N4 = 16, 3, 65, 12
+NSH = 17  # theta3 entries shared by the three rows of M2; then a block of 16 per row
 NTH = N1 + N2 + N3 + N4
 X_S = 12  # path parameter s
 X_TH = 13  # first estimate
@@ -337,9 +338,11 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     B22 = Ji[7] * wj1_2 + Ji[8] * wj2_2
     vt1, vt2, vt3 = p - pd_, q - qd_, r - rd_  # (13.54)
 
-    # regressor F (3 x 65) of F theta3 (13.58); columns follow THETA_EXPR[19:84]
+    # regressor F (3 x 65) of F theta3 (13.58); columns follow THETA_EXPR[19:84]. Row j
+    # uses the 17 shared columns and its own block of 16 (17 + 16 j ...); the other rows'
+    # blocks are never written and stay zero (F must come zeroed: simulate.new_work).
     for j in range(3):
-        for i in range(N3):
+        for i in range(NSH):
             F[j, i] = 0.0
     ap, aq, ar = abs(p), abs(q), abs(r)
     # -C1(v1) v1
@@ -409,9 +412,7 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
             b0, b1, b2 = B10, B11, B12
         else:
             b0, b1, b2 = B20, B21, B22
-        for i in range(N4):
-            G[j, i] = 0.0
-        G[j, 4 * j] = 1.0
+        G[j, 4 * j] = 1.0  # row j uses only its columns 4j..4j+3; the rest stay zero
         G[j, 4 * j + 1] = -b0
         G[j, 4 * j + 2] = -b1
         G[j, 4 * j + 3] = -b2
@@ -429,21 +430,28 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     g3, g4 = cp[CG3], cp[CG4]
     for j in range(3):
         ft = 0.0
-        for i in range(N3):
+        for i in range(NSH):
+            ft += F[j, i] * th3[i]
+        for i in range(NSH + 16 * j, NSH + 16 * j + 16):
             ft += F[j, i] * th3[i]
         sg = 0.0  # sum_i |g_ji| theta4^_i (reading-notes trap 5)
-        for i in range(N4):
+        for i in range(4 * j, 4 * j + 4):
             sg += abs(G[j, i]) * th4[i]
         robj = rob * sg * math.tanh(vt[j] * sg / cp[CE4 + j])
         aux[ATP + j] = -cp[CK3 + j] * vt[j] - j2t[j] - ft - robj  # tau_p, tau_q, tau_r
     # update laws (13.60) with projection (13.52)
     for i in range(N3):
         k = N1 + N2 + i
-        varpi = F[0, i] * vt1 + F[1, i] * vt2 + F[2, i] * vt3
+        if i < NSH:
+            varpi = F[0, i] * vt1 + F[1, i] * vt2 + F[2, i] * vt3
+        else:
+            jb = (i - NSH) // 16  # the one row whose block holds column i
+            varpi = F[jb, i] * vt[jb]
         dth[k] = g3 * proj(varpi, th3[i], bound[k], mu[k])
     for i in range(N4):
         k = N1 + N2 + N3 + i
-        varpi = abs(vt1 * G[0, i]) + abs(vt2 * G[1, i]) + abs(vt3 * G[2, i])
+        jb = i // 4  # the one row that uses column i of G
+        varpi = abs(vt[jb] * G[jb, i])
         dth[k] = g4 * proj(varpi, th4[i], bound[k], mu[k])
 
     aux[AU0], aux[ASD], aux[AUD], aux[AUT] = u0, sd, ud, ut
