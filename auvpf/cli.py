@@ -389,8 +389,7 @@ def _mission_or_options(mission: Path | None, given: dict, kind: str) -> None:
 @vehicle_option
 @gains_option
 @save_option
-@click.option("-o", "--output", "outdir", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="Output folder [default: runs/<mission name>/ under the current directory].")
+@output_option
 @plots_option
 @quiet_option
 @force_option
@@ -430,8 +429,7 @@ def park(mission: Path | None, start, attitude, target, heading, pitch, vehicle,
 @vehicle_option
 @gains_option
 @save_option
-@click.option("-o", "--output", "outdir", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="Output folder [default: runs/<mission name>/ under the current directory].")
+@output_option
 @plots_option
 @quiet_option
 @force_option

@@ -376,7 +376,8 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     F[0, 3] -= a_p
     F[1, 4] -= a_q
     F[2, 5] -= a_r
-    # -M2 (dv2d/dv1) M1^-1 (-C1(v1) v2 - D1(v1) v1 + tau1): one block of 16 per row
+    # -M2 (dv2d/dv1) M1^-1 (-C1(v1) v2 - D1(v1) v1 + tau1): one block of 16 per row of F,
+    # and the matching row of G
     au3 = u * u * u
     av = abs(v)
     aw = abs(w)
@@ -404,14 +405,7 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
         F[j, o + 13] = b2 * w
         F[j, o + 14] = b2 * aw * w
         F[j, o + 15] = b2 * w * w * w
-    # regressor G (3 x 12) of G theta4 (13.58): tau2E - M2 (dv2d/dv1) M1^-1 tau1E
-    for j in range(3):
-        if j == 0:
-            b0, b1, b2 = B00, B01, B02
-        elif j == 1:
-            b0, b1, b2 = B10, B11, B12
-        else:
-            b0, b1, b2 = B20, B21, B22
+        # regressor G (3 x 12) of G theta4 (13.58): tau2E - M2 (dv2d/dv1) M1^-1 tau1E
         G[j, 4 * j] = 1.0  # row j uses only its columns 4j..4j+3; the rest stay zero
         G[j, 4 * j + 1] = -b0
         G[j, 4 * j + 2] = -b1

@@ -115,7 +115,7 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
 def choose_s(prob: Problem, mission) -> float:
     """``initial.s: auto`` (section 13.5): among the s of the search window
     (:func:`auvpf.missions.search_window`) whose path point lies inside the vehicle's
-    feasible cone, |(phi, gamma1, gamma2)| <= delta_0, the one nearest the vehicle
+    feasible cone, |(phi, gamma1, gamma2)| <= delta_0, at a_e >= a_e^0, the one nearest the vehicle
     (smallest d_e, hence the mildest start: u_d = k1 (d_e - delta_e) (13.42)). If no
     point of the window is inside the cone, the s that the vehicle heads towards best
     (smallest |(phi, gamma1, gamma2)|): the run then turns first. A grid of 401 points,
@@ -130,7 +130,8 @@ def choose_s(prob: Problem, mission) -> float:
     def measure(s: float) -> tuple[float, float]:
         x[C.X_S] = s
         _, aux, _ = evaluate(prob, prob.t0, x, phase=C.TURN)
-        if not (aux[C.ADE] > prob.gp[G_DE] and aux[C.AAE] > prob.gp[G_AE] and aux[C.ACG] > 0.0):
+        # the start rule's own conditions: a_e >= a_e^0 (13.95), a1 > 0 (13.45)
+        if not (aux[C.ADE] > prob.gp[G_DE] and aux[C.AAE] >= prob.gp[G_AE0] and aux[C.ACG] > 0.0):
             return math.inf, math.inf
         return _eta_norm(x, aux), float(aux[C.ADE])
 

@@ -597,3 +597,86 @@ def test_real_run_with_no_plots_writes_no_png(real_runs):
     res, out = real_runs["no_plots"]
     assert res.exit_code == 0, res.output
     assert sorted(p.name for p in out.iterdir()) == sorted(report.DATA_FILES)
+
+
+# --------------------------------------------------------------------------- check, park, waypoints
+def test_check_prints_every_condition_and_the_turn(tmp_path):
+    res = CliRunner().invoke(main, ["check", str(ROOT / "missions" / "helix-turn-first.yaml")])
+    assert res.exit_code == 0, res.output
+    lines = res.output.splitlines()
+    assert lines[0].split() == ["equation", "condition", "value", "limit", "margin", "holds"]
+    assert any(ln.startswith("13.45") and ln.rstrip().endswith("no") for ln in lines)
+    assert any(ln.startswith("13.77") for ln in lines) and any(ln.startswith("13.95") for ln in lines)
+    assert lines[-1].startswith("s(t0) = ") and lines[-1].endswith("first phase: turn (section 13.5: turn first, surge off)")
+
+
+def test_check_of_a_feasible_start_follows_at_once():
+    res = CliRunner().invoke(main, ["check", str(ROOT / "missions" / "helix.yaml")])
+    assert res.exit_code == 0
+    assert res.output.splitlines()[-1] == "s(t0) = 0 (given); first phase: follow (path following from t0)"
+
+
+def test_park_from_options_saves_a_mission_that_reruns(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    save = tmp_path / "p.yaml"
+    args = ["park", "--start", "-40", "-8", "5", "--attitude", "0", "0", "0.2", "--target", "0", "0", "10",
+            "--heading", "0", "--save-mission", str(save), "-o", str(tmp_path / "a"), "--no-plots", "--quiet"]
+    res = CliRunner().invoke(main, args)
+    assert res.exit_code == 0, res.output
+    summary = json.loads((tmp_path / "a" / "summary.json").read_text())
+    assert summary["parking"]["final_position_error"] <= 0.7
+    res = CliRunner().invoke(main, ["run", str(save), "-o", str(tmp_path / "b"), "--no-plots", "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "a" / "trajectory.csv").read_bytes() == (tmp_path / "b" / "trajectory.csv").read_bytes()
+
+
+def test_park_needs_target_and_heading_or_a_file(tmp_path):
+    res = CliRunner().invoke(main, ["park", "--target", "0", "0", "10"])
+    assert res.exit_code == 2
+    assert "without a MISSION file, --target and --heading are required" in res.output
+    res = CliRunner().invoke(main, ["park", str(ROOT / "missions" / "parking.yaml"), "--heading", "0"])
+    assert res.exit_code == 2
+    assert "give a parking MISSION file or the options that build one, not both (--heading)" in res.output
+    res = CliRunner().invoke(main, ["park", str(ROOT / "missions" / "helix.yaml")])
+    assert res.exit_code == 2
+    assert "kind: is 'path_following' (expected 'parking' for auvpf park)" in res.output
+
+
+def test_park_refuses_a_parking_roll_and_vertical_pitch(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    res = CliRunner().invoke(main, ["park", "--target", "0", "0", "10", "--heading", "0", "--pitch", "1.6"])
+    assert res.exit_code == 2
+    assert "parking.attitude: parking pitch |theta_p| must be < pi/2 - 0.05 (got 1.6)" in res.output
+    assert "Traceback" not in res.output
+
+
+def test_waypoints_from_csv(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    pts = tmp_path / "pts.csv"
+    pts.write_text("x,y,z\n0,0,0\n40,0,5\n40,40,10\n")
+    res = CliRunner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w"), "--no-plots",
+                                    "--quiet"])  # the start defaults to the first point  # fmt: skip
+    assert res.exit_code == 0, res.output
+    summary = json.loads((tmp_path / "w" / "summary.json").read_text())
+    assert summary["waypoints"]["in_order"]
+    assert all(w["closest_approach"] < 2.0 for w in summary["waypoints"]["waypoints"])
+    header = (tmp_path / "w" / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header[-2:] == ["phase", "segment"]
+
+
+@pytest.mark.parametrize(
+    "text,message",
+    [
+        ("x,y\n0,0\n", "line 1: header must be 'x,y,z' (got 'x,y')"),
+        ("x,y,z\n0,0,0\n1,a,2\n", "line 3: expected three numbers x,y,z (got '1,a,2')"),
+        ("x,y,z\n0,0,0\n0,0,40\n", "waypoints: the leg from waypoint 0 to waypoint 1 is vertical"),
+    ],
+)
+def test_waypoints_bad_points_exit_2(tmp_path, monkeypatch, text, message):
+    monkeypatch.chdir(ROOT)
+    pts = tmp_path / "pts.csv"
+    pts.write_text(text)
+    res = CliRunner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w")])
+    assert res.exit_code == 2, res.output
+    assert message in res.output and "Traceback" not in res.output
+    assert not (tmp_path / "w").exists()
