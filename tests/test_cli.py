@@ -680,3 +680,30 @@ def test_waypoints_bad_points_exit_2(tmp_path, monkeypatch, text, message):
     assert res.exit_code == 2, res.output
     assert message in res.output and "Traceback" not in res.output
     assert not (tmp_path / "w").exists()
+
+
+def test_forced_guard_trip_exits_1_with_a_complete_partial_trajectory(tmp_path):
+    """An absurd sway disturbance (1e6 N) throws the vehicle out of the feasible region:
+    exit 1, status failed with the guard's values, and every row written is complete and
+    finite (issue 3, run-time guards)."""
+    text = helix_text(20.0).replace(
+        "  preset: chapter       # tau_E,i = 0.2 m_ii (1 + 0.1 sin(0.2 t)) on every axis",
+        "  axes: {v: {bias: 1.0e6}}",
+    )
+    assert "axes: {v: {bias: 1.0e6}}" in text
+    path = write_mission(tmp_path, text)
+    res = CliRunner().invoke(main, ["run", str(path), "-o", str(tmp_path / "out"), "--no-plots", "--quiet"])
+    assert res.exit_code == 1, res.output
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["status"] == "failed"
+    assert " at t = " in summary["reason"] or " after t = " in summary["reason"]
+    assert summary["guard"]["t"] == summary["t_end"] and summary["t_end"] < 20.0
+    lines = (tmp_path / "out" / "trajectory.csv").read_text().splitlines()
+    width = len(lines[0].split(","))
+    rows = [ln.split(",") for ln in lines[1:]]
+    assert len(rows) >= 2 and all(len(r) == width for r in rows)
+    numbers = np.array([[float(v) for v in r[:-2]] for r in rows])
+    assert np.all(np.isfinite(numbers))
+    assert float(rows[-1][0]) == pytest.approx(summary["t_end"])
+    est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
+    assert est.shape[0] == len(rows) and np.all(np.isfinite(est))
