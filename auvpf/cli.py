@@ -275,10 +275,16 @@ def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
 
 
 @main.command()
-@click.argument("what", type=click.Choice(["mission"]))
+@click.argument("what", type=click.Choice(["mission", "suite"]))
 def schema(what: str) -> None:
-    """Print the JSON Schema of a WHAT file (mission: units and frames of every key)."""
-    click.echo(json.dumps(mission_schema(), indent=2))
+    """Print the JSON Schema of a WHAT file (mission: units and frames of every key;
+    suite: the scenarios of auvpf batch)."""
+    if what == "suite":
+        from auvpf.batch import suite_schema
+
+        click.echo(json.dumps(suite_schema(), indent=2))
+    else:
+        click.echo(json.dumps(mission_schema(), indent=2))
 
 
 @main.command()

@@ -51,6 +51,10 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 __all__ = [
+    "read_yaml",
+    "line_of",
+    "format_errors",
+    "duplicate_keys",
     "ConfigError",
     "Vehicle",
     "Gains",
@@ -1164,3 +1168,14 @@ def mission_schema() -> dict:
         ]
         prop["anyOf"] = options
     return schema
+
+
+# Public names of the loading machinery, for the other file kinds of auvpf (suites).
+read_yaml = _read_yaml
+"""Read a YAML file with line numbers; raise :class:`ConfigError` with the file's problems."""
+line_of = _line_of
+"""The line of a field path in data read by :func:`read_yaml`, or None."""
+format_errors = _format_errors
+"""pydantic errors as ``FILE: field.path: message (line N)`` lines."""
+duplicate_keys = _duplicates
+"""Keys given twice in data read by :func:`read_yaml`: (path, line, message) triples."""
