@@ -297,7 +297,7 @@ def _all_finite(x, aux, e):
     return math.isfinite(acc)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, vp, cp, pkind, pprm, bound, mu,
               db, da, dw, dph, calm, gp, A, b, c, traj, est, k, xs, xprev, e, ed, F, G, aux, tau_e):  # fmt: skip
     """Advance x in place by the steps n_begin .. n_end - 1 (t = t0 + n dt), recording a
