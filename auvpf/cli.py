@@ -379,27 +379,36 @@ start_option = _vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0]
 attitude_option = _vec("--attitude", "PHI THETA PSI", "Start attitude, rad [default: 0 0 0].")
 
 
-def _mission_or_options(mission: Path | None, given: dict, kind: str) -> None:
-    if mission is not None and any(v is not None for v in given.values()):
+def builder_options(command: Callable) -> Callable:
+    """Options shared by the commands that run a mission file or build one (park,
+    waypoints): --start, --attitude, --vehicle, --gains, --save-mission and the output
+    options of run."""
+    for option in reversed((start_option, attitude_option, vehicle_option, gains_option, save_option,
+                            output_option, plots_option, quiet_option, force_option)):  # fmt: skip
+        command = option(command)
+    return command
+
+
+def _mission_file(mission: Path | None, given: dict, kind: str) -> Mission | None:
+    """The mission file of kind ``kind``, or None when the options are to build one."""
+    if mission is None:
+        return None
+    if any(v is not None for v in given.values()):
         names = ", ".join("--" + k.replace("_", "-") for k, v in given.items() if v is not None)
         raise click.UsageError(f"give a {kind} MISSION file or the options that build one, not both ({names})")
+    m = _load(mission)
+    if m.kind != kind:
+        raise InputError([f"{mission}: kind: is {m.kind!r} (expected {kind!r} for auvpf {'park' if kind == 'parking' else kind})"])
+    return m
 
 
 @main.command()
 @click.argument("mission", required=False, type=click.Path(path_type=Path))
-@start_option
-@attitude_option
 @_vec("--target", "X Y Z", "Parking position (x_p, y_p, z_p), m, NED.")
 @click.option("--heading", type=float, default=None, help="Parking heading psi_p, rad.")
 @click.option("--pitch", type=float, default=None, help="Parking pitch theta_p, rad [default: 0].")
-@vehicle_option
-@gains_option
-@save_option
-@output_option
-@plots_option
-@quiet_option
-@force_option
-def park(mission: Path | None, start, attitude, target, heading, pitch, vehicle, gains, save, outdir, plots,
+@builder_options
+def park(mission: Path | None, target, heading, pitch, start, attitude, vehicle, gains, save, outdir, plots,
          quiet, force) -> None:  # fmt: skip
     """Park the vehicle (section 13.6.1): run the parking MISSION file, or build one from
     --target and --heading (and the other options; defaults from configs/)."""
@@ -407,12 +416,8 @@ def park(mission: Path | None, start, attitude, target, heading, pitch, vehicle,
 
     opts = {"start": start, "attitude": attitude, "target": target, "heading": heading, "pitch": pitch,
             "vehicle": vehicle, "gains": gains}  # fmt: skip
-    _mission_or_options(mission, opts, "parking")
-    if mission is not None:
-        m = _load(mission)
-        if m.kind != "parking":
-            raise InputError([f"{mission}: kind: is {m.kind!r} (expected 'parking' for auvpf park)"])
-    else:
+    m = _mission_file(mission, opts, "parking")
+    if m is None:
         if target is None or heading is None:
             raise click.UsageError("without a MISSION file, --target and --heading are required")
         try:
@@ -430,15 +435,7 @@ def park(mission: Path | None, start, attitude, target, heading, pitch, vehicle,
               help="Waypoints: a CSV file with the header x,y,z, or a YAML list of [x, y, z], m, NED.")
 @click.option("--radius", type=click.FloatRange(min=0.0), default=None,
               help="Radius of the arcs at the corners, m [default: 4; 0: sharp corners].")
-@start_option
-@attitude_option
-@vehicle_option
-@gains_option
-@save_option
-@output_option
-@plots_option
-@quiet_option
-@force_option
+@builder_options
 def waypoints(mission: Path | None, points, radius, start, attitude, vehicle, gains, save, outdir, plots, quiet,
               force) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
@@ -447,12 +444,8 @@ def waypoints(mission: Path | None, points, radius, start, attitude, vehicle, ga
 
     opts = {"points": points, "radius": radius, "start": start, "attitude": attitude, "vehicle": vehicle,
             "gains": gains}  # fmt: skip
-    _mission_or_options(mission, opts, "waypoints")
-    if mission is not None:
-        m = _load(mission)
-        if m.kind != "waypoints":
-            raise InputError([f"{mission}: kind: is {m.kind!r} (expected 'waypoints' for auvpf waypoints)"])
-    else:
+    m = _mission_file(mission, opts, "waypoints")
+    if m is None:
         if points is None:
             raise click.UsageError("without a MISSION file, --points is required")
         try:
