@@ -247,7 +247,7 @@ def main() -> None:
 @main.command()
 @run_options
 def run(mission: Path, outdir: Path | None, plots: bool, quiet: bool, force: bool) -> None:
-    """Simulate the path-following MISSION file and write its outputs."""
+    """Simulate the MISSION file (path following, parking or waypoints) and write its outputs."""
     simulate_and_report(_load(mission), outdir, plots, quiet, force)
 
 
