@@ -89,7 +89,8 @@ def j2(phi, theta):
 
 @njit(cache=True, error_model="numpy")
 def j2_inv(phi, theta):
-    """J2(eta2)^-1, row-major 9-tuple (used by v2d, 13.55, and r_d, q_d, 13.85)."""
+    """J2(eta2)^-1 of (13.2), row-major 9-tuple. controller.control writes the same matrix out
+    from cos/sin it already has, for v2d (13.55); this is the reference the tests use."""
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     return (1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)
