@@ -218,7 +218,7 @@ def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quie
 
             bar = not quiet and _interactive()
             try:
-                with _progress(mission.simulation.n_steps, bar) as progress:
+                with _progress(mission.simulation.progress_total, bar) as progress:
                     result = simulate.run(mission, progress=progress)
             except ConfigError as exc:
                 raise InputError(exc.messages) from None

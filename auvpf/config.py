@@ -69,6 +69,7 @@ __all__ = [
     "AxisDisturbance",
     "Disturbance",
     "Simulation",
+    "AdaptiveSimulation",
     "Mission",
     "AXES",
     "MAX_STEPS",
@@ -457,9 +458,12 @@ def _fmt_num(x: float) -> str:
 
 
 class Simulation(_Strict):
-    """Fixed-step integration. The fields are checked in this order, each against the
-    ones before it: output_step against step, duration against both."""
+    """Fixed-step integration (method rk4). The fields are checked in this order, each
+    against the ones before it: output_step against step, duration against both."""
 
+    method: Literal["rk4"] = Field(
+        "rk4", description="Integrator: rk4, classical Runge-Kutta at the fixed step (the default)."
+    )
     step: Num = _f("Fixed RK4 step, s.")
     output_step: Num = _f("Interval between saved samples, s; a whole multiple of step.")
     duration: Num = _f(
@@ -516,6 +520,85 @@ class Simulation(_Strict):
     def every(self) -> int:
         return int(round(self.output_step / self.step))
 
+    @property
+    def progress_total(self) -> int:
+        """Units of the progress callback of :func:`auvpf.simulate.simulate_problem`: steps."""
+        return self.n_steps
+
+
+class AdaptiveSimulation(_Strict):
+    """Adaptive integration (method dopri5 or bs3): an embedded Runge-Kutta pair with
+    error control, steps landing on every output time (docs/controller.md, "Integration
+    and step size").
+    Each step's error estimate e_i must satisfy sqrt(mean((e_i / (atol + rtol max(|x_i|,
+    |x_i,new|)))^2)) <= 1 over every closed-loop state."""
+
+    method: Literal["dopri5", "bs3"] = Field(
+        description="Integrator with adaptive steps: dopri5, Dormand-Prince 5(4) (6 evaluations a step), "
+        "or bs3, Bogacki-Shampine 3(2) (3 evaluations a step)."
+    )
+    output_step: Num = _f("Interval between saved samples, s; every one is a step end.")
+    duration: Num = _f(
+        "Simulated time, s; the saved samples must fit in 4 GiB."
+    )
+    rtol: Num = Field(1e-6, gt=0, lt=1, description="Relative error tolerance per step (dimensionless).")
+    atol: Num = Field(
+        1e-6, gt=0, description="Absolute error tolerance per step, in each state's own unit."
+    )
+    first_step: Num = Field(1e-4, gt=0, description="First trial step, s; the controller adapts it.")
+    min_step: Num = Field(
+        1e-8, gt=0, description="Smallest step, s: the run fails if the error control asks for less."
+    )
+    max_steps: int = Field(
+        100_000_000, gt=0, strict=True,
+        description="Most accepted steps; the run fails if it needs more (a runaway step size).",
+    )
+
+    @field_validator("duration")
+    @classmethod
+    def _fits(cls, v: float, info: ValidationInfo) -> float:
+        out = info.data.get("output_step")
+        if out is None:
+            return v
+        rows = math.ceil(v / out) + 2
+        size = rows * OUTPUT_COLUMNS * 8
+        if not math.isfinite(size) or size > MEMORY_BUDGET:
+            raise _Check(
+                f"the saved samples need {rows} rows x {OUTPUT_COLUMNS} columns x 8 bytes = "
+                f"{size:.3g} bytes ({size / 2**30:.3g} GiB) "
+                f"(expected at most {MEMORY_BUDGET / 2**30:g} GiB: raise output_step or shorten duration)"
+            )
+        return v
+
+    @property
+    def n_outputs(self) -> int:
+        """Output intervals: samples at t = j output_step, j = 0 .. n_outputs (the last
+        one at the duration)."""
+        n = self.duration / self.output_step
+        return max(1, int(math.ceil(n - 1e-9 * n)))
+
+    @property
+    def progress_total(self) -> int:
+        """Units of the progress callback of :func:`auvpf.simulate.simulate_problem`:
+        output intervals."""
+        return self.n_outputs
+
+
+def _method_tag(v: Any) -> str:
+    if isinstance(v, dict):
+        return str(v.get("method", "rk4"))
+    return str(getattr(v, "method", "rk4"))
+
+
+SimulationSpec = Annotated[
+    Union[
+        Annotated[Simulation, Tag("rk4")],
+        Annotated[AdaptiveSimulation, Tag("dopri5")],
+        Annotated[AdaptiveSimulation, Tag("bs3")],
+    ],
+    Discriminator(_method_tag),
+]
+
 
 class Mission(_Strict):
     """A whole path-following run: plant, controller knowledge, path, start and timing."""
@@ -545,7 +628,10 @@ class Mission(_Strict):
         description="Speed of the virtual vessel: (13.44), or (13.96) with law: '13.96' (parking, waypoints)."
     )
     disturbance: Disturbance = Field(default_factory=lambda: Disturbance(preset="none"))
-    simulation: Simulation
+    simulation: SimulationSpec = Field(
+        description="Integration: fixed-step RK4 (method rk4, the default), or adaptive steps of "
+        "Dormand-Prince 5(4) (method: dopri5) or Bogacki-Shampine 3(2) (method: bs3)."
+    )
 
     @field_validator("name")
     @classmethod
@@ -831,6 +917,14 @@ def _either(expected: str) -> str:
     return f"{head} or {last}" if sep else expected
 
 
+_UNION_TAGS = {
+    "path": ("type", "path type"),
+    "speed": ("law", "speed law"),
+    "simulation": ("method", "integration method"),
+}
+"""The tag key of each tagged union of a mission, and what its values are called."""
+
+
 def _describe(err: dict, loc: tuple) -> str:
     """The "what is wrong (what was expected)" part of a message for one pydantic error."""
     typ = err["type"]
@@ -840,6 +934,12 @@ def _describe(err: dict, loc: tuple) -> str:
     field = loc[-1] if loc else None
     why = f" ({_WHY[field]})" if field in _WHY else ""
     if typ == "extra_forbidden":
+        if len(loc) == 2 and loc[0] == "simulation":
+            # a key of the other integration method
+            adaptive = isinstance(field, str) and field in AdaptiveSimulation.model_fields
+            mine, other, owner = ("rk4", "dopri5", AdaptiveSimulation) if adaptive else ("dopri5", "rk4", Simulation)
+            if field in owner.model_fields:
+                return f"not a key of method {mine} (expected with method: {other})"
         return "unknown key (not part of the schema)"
     if typ == "invalid_key":
         return f"key {'null' if got is None else _show(got)} is not text (expected a key name)"
@@ -887,8 +987,9 @@ def _describe(err: dict, loc: tuple) -> str:
             return f"must be a mapping of {what} keys or the path of a {what} file (got {shown})"
         return f"must be a mapping of keys (got {shown})"
     if typ == "union_tag_invalid":
-        tag = got.get(ctx.get("discriminator", "").strip("'")) if isinstance(got, dict) else ctx.get("tag")
-        return f"unknown path type {_show(tag)} (expected {_either(ctx.get('expected_tags', ''))})"
+        key, noun = _UNION_TAGS.get(loc[-2] if len(loc) >= 2 else None, ("type", "path type"))
+        tag = got.get(key, ctx.get("tag")) if isinstance(got, dict) else ctx.get("tag")
+        return f"unknown {noun} {_show(tag)} (expected {_either(ctx.get('expected_tags', ''))})"
     if typ == "union_tag_not_found":
         return "missing required field (expected 'helix' or 'line')"
     msg = err["msg"]
@@ -939,7 +1040,7 @@ def _error_loc(err: dict, data: Any) -> tuple[tuple, tuple | None]:
             clean.append(part)
             node = None
     if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
-        clean.append("type")
+        clean.append(_UNION_TAGS.get(clean[-1] if clean else None, ("type",))[0])
     return tuple(clean), union
 
 

@@ -128,8 +128,12 @@ def summarise(result: Any) -> dict:
 
     * ``mission``, ``status`` (``"ok"``, ``"failed"`` or ``"interrupted"``), ``reason``
       (``""`` when ok),
-      ``t_end`` (s, ``result.t_end``: the time of the last saved sample), ``steps`` (RK4
-      steps taken), ``wall_time_s`` (s, ``result.wall_time_s``: the simulation's wall time).
+      ``t_end`` (s, ``result.t_end``: the time of the last saved sample), ``steps``
+      (integration steps taken; adaptive methods: accepted steps), ``wall_time_s`` (s,
+      ``result.wall_time_s``: the simulation's wall time).
+    * ``integration``: ``method`` (``rk4``, ``dopri5`` or ``bs3``), ``steps``,
+      ``rejected_steps`` (0 for rk4), ``step_min_s`` and ``step_max_s`` (s, the smallest
+      and largest step taken; rk4: the step).
     * ``steady``: metrics over the samples with ``t >= from_t``, where
       ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
       *requested* duration, t0 the time of the first sample (0 if there is none) and
@@ -194,6 +198,7 @@ def summarise(result: Any) -> dict:
         "t_end": _num(result.t_end),
         "steps": int(result.steps),
         "wall_time_s": _num(result.wall_time_s),
+        "integration": _jsonable(dict(getattr(result, "integration", None) or _fixed_step(result))),
         "steady": steady,
         "max_abs_tau": max_abs_tau,
         "tau_u_peak": peak,
@@ -202,6 +207,13 @@ def summarise(result: Any) -> dict:
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
     }
+
+
+def _fixed_step(result: Any) -> dict:
+    """The integration record of a result that carries none (fixed-step RK4)."""
+    step = getattr(result.mission.simulation, "step", None)
+    return {"method": "rk4", "steps": int(result.steps), "rejected_steps": 0,
+            "step_min_s": step, "step_max_s": step}  # fmt: skip
 
 
 def _kind_metrics(result: Any) -> dict:
@@ -396,9 +408,20 @@ def _figure(size: tuple[float, float], **margins: float):
     return fig
 
 
+def _short_title(axis: Any, text: str) -> None:
+    """Give ``axis`` a short title, centred at the usual height. Naming the height (y = 1,
+    where matplotlib puts it anyway) skips matplotlib's check, made at each draw at the
+    cost of laying out the y ticks once more, whether the y axis's offset text (such as
+    "1e6", at the top left corner) reaches under the title: a short centred title stays
+    clear of that corner. Long titles are set with ``set_title``, which keeps the check."""
+    axis.set_title(text, y=1.0)
+
+
 def _save(fig: Any, opener: Callable[[str], Any], name: str) -> None:
+    # zlib level 1 instead of Pillow's default 6: the same pixels, files about 10 %
+    # larger, compressed in about a third less time.
     with opener(name) as fh:
-        fig.savefig(fh, format="png")
+        fig.savefig(fh, format="png", pil_kwargs={"compress_level": 1})
 
 
 def _estimate_groups(names: Sequence[str]) -> dict[str, list[int]]:
@@ -422,6 +445,56 @@ def _relative_estimates(result: Any) -> np.ndarray:
     return est / scale
 
 
+def _cycle_colors() -> list:
+    """The colours of matplotlib's property cycle, the ones ``Axes.plot`` would use."""
+    from matplotlib import rcParams
+
+    return list(rcParams["axes.prop_cycle"].by_key().get("color", ["C0"]))
+
+
+_MAX_POINTS = 1500
+"""At most this many points (about 3 per pixel of a panel) of each curve drawn by
+:func:`_lines`; see :func:`_min_max_rows`."""
+
+
+def _min_max_rows(ys: np.ndarray, max_points: int = _MAX_POINTS) -> np.ndarray:
+    """Row indices (one column of them per column of ``ys``) that draw like all the rows:
+    the rows are cut into runs of equal length, each well under a pixel wide, and each
+    run keeps its minimum and its maximum in time order, so every peak stays; the first
+    and the last row are kept too. All rows when there are few, or any is not finite."""
+    n, k = ys.shape
+    if n <= max_points or not np.isfinite(ys).all():
+        return np.broadcast_to(np.arange(n)[:, None], (n, k))
+    length = -(-n // ((max_points - 2) // 2))  # rows per run
+    runs = -(-n // length)
+    padded = np.concatenate([ys, np.repeat(ys[-1:], runs * length - n, axis=0)])
+    blocks = padded.reshape(runs, length, k)
+    first = (np.arange(runs) * length)[:, None]
+    lo, hi = blocks.argmin(axis=1) + first, blocks.argmax(axis=1) + first
+    rows = np.stack([np.minimum(lo, hi), np.maximum(lo, hi)], axis=1).reshape(2 * runs, k)
+    ends = np.array([[0], [n - 1]]).repeat(k, axis=1)
+    return np.minimum(np.concatenate([ends[:1], rows, ends[1:]]), n - 1)
+
+
+def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: float) -> None:
+    """Draw each column of ``ys`` against ``x`` (increasing) as ``axis.plot(x, ys)`` would,
+    one colour of ``colors`` after the other, but as one
+    :class:`~matplotlib.collections.LineCollection` of min/max-decimated curves
+    (:func:`_min_max_rows`): with 96 estimates, 96 Line2D cost more to make and to draw."""
+    from matplotlib.collections import LineCollection
+
+    ys = np.asarray(ys, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if ys.ndim != 2 or 0 in ys.shape:
+        return
+    rows = _min_max_rows(ys)
+    segments = np.stack([x[rows].T, np.take_along_axis(ys, rows, axis=0).T], axis=-1)
+    colours = [colors[i % len(colors)] for i in range(ys.shape[1])]
+    axis.add_collection(LineCollection(segments, colors=colours, linewidths=lw,
+                                       capstyle="projecting", joinstyle="round"))  # fmt: skip
+    axis.autoscale_view()  # matplotlib < 3.11 does not rescale for a collection
+
+
 def write_plots(result: Any, outdir: Path) -> None:
     """Draw the four figures of :data:`PLOT_FILES` into ``outdir``, each atomically.
 
@@ -432,7 +505,9 @@ def write_plots(result: Any, outdir: Path) -> None:
     of the projection (13.52), which is symmetric: |estimate| <= omega_M + mu_i with
     omega_M = (1 + bound_spread)|nominal| and mu_i = mu omega_M, so dashed lines at
     +-(1 + bound_spread) and dash-dotted lines at +-(1 + bound_spread)(1 + mu), with
-    bound_spread and mu from the mission's gains.
+    bound_spread and mu from the mission's gains. The estimates are drawn from at most
+    :data:`_MAX_POINTS` samples each, the minimum and maximum of each run of samples
+    under a pixel wide (:func:`_min_max_rows`): the same picture, drawn faster.
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -483,12 +558,12 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     if marks is not None:
         a.plot(marks[0][:, 0], marks[0][:, 1], "x", color="r", ms=7, label=marks[1])
     a.set_aspect("equal", adjustable="datalim")
-    a.set_title("a) horizontal plane")
+    _short_title(a, "a) horizontal plane")
     a.legend()
     b.plot(t, c["d_e"], lw=1.0)
     b.set_xlabel("t [s]")
     b.set_ylabel("d_e [m]")
-    b.set_title("b) path-following error d_e")
+    _short_title(b, "b) path-following error d_e")
     for axis in (a, b):
         axis.grid(True, alpha=0.3)
     _save(fig, opener, "horizontal_and_error.png")
@@ -504,7 +579,7 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     )
     for axis, (name, title, unit) in zip(ax.flat, panels):
         axis.plot(t, c[name], lw=1.0)
-        axis.set_title(f"{title} {name} [{unit}]")
+        _short_title(axis, f"{title} {name} [{unit}]")
         axis.set_xlabel("t [s]")
         axis.set_ylabel(f"{name} [{unit}]")
         axis.grid(True, alpha=0.3)
@@ -529,8 +604,9 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     omega = 1.0 + gains.bound_spread  # omega_M / |nominal| (13.52)
     limit = omega * (1.0 + gains.mu)  # (omega_M + mu_i) / |nominal|: the projection's limit
     groups = list(_estimate_groups(result.estimate_names).items())[:4]
+    colors = _cycle_colors()
     for axis, (group, idx) in zip(axes[2:], groups):
-        axis.plot(t_est, rel[:, idx], lw=0.9)
+        _lines(axis, t_est, rel[:, idx], colors, lw=0.9)
         marks = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
         for sign in (1.0, -1.0):
             a = axis.axhline(sign * omega, color="0.45", ls="--", lw=0.8,
@@ -540,7 +616,7 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
         marks += [a, b]
         axis.legend(handles=marks, loc="lower right", fontsize="x-small")
         axis.set_ylabel("estimate / nominal [-]")
-        axis.set_title(f"{group} estimates ({len(idx)})")
+        _short_title(axis, f"{group} estimates ({len(idx)})")
     for axis in axes[2 + len(groups) :]:
         axis.set_axis_off()
     for axis in axes[: 2 + len(groups)]:

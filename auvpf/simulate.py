@@ -41,13 +41,18 @@ from .vehicle import disturbance, pack_vehicle, plant_rhs_trig
 
 __all__ = [
     "RK4",
+    "DOPRI5",
+    "BS3",
+    "ADAPTIVE",
     "Tableau",
+    "EmbeddedTableau",
     "Problem",
     "SimResult",
     "TRAJECTORY_COLUMNS",
     "build_problem",
     "closed_loop_rhs",
     "integrate",
+    "integrate_adaptive",
     "run",
     "GUARD_MARGIN",
     "DE_STAR",
@@ -72,6 +77,62 @@ RK4 = Tableau(
     order=4,
 )
 """The classical fourth-order Runge-Kutta method."""
+
+
+class EmbeddedTableau(NamedTuple):
+    """Explicit embedded Runge-Kutta pair with the first-same-as-last property: the last
+    stage is evaluated at the new solution (a[-1] = b, c[-1] = 1), so it is the next
+    step's first. ``e`` = b - b^ gives the local error estimate h sum_i e_i k_i."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    e: np.ndarray
+    order: int  # of the solution that is kept (b); the error estimate is of order - 1
+    control: np.ndarray  # (expo, beta) of the PI step-size controller
+
+    @classmethod
+    def make(cls, a, b_hat, c, order: int, beta: float) -> "EmbeddedTableau":
+        """The pair with a[-1] = b (first same as last) and the embedded weights b_hat;
+        the controller exponent is 1/order - 0.75 beta (Hairer et al., II.4)."""
+        a, b_hat = np.asarray(a, dtype=np.float64), np.asarray(b_hat, dtype=np.float64)
+        b = a[-1].copy()
+        return cls(a=a, b=b, c=np.asarray(c, dtype=np.float64), e=b - b_hat, order=order,
+                   control=np.array([1.0 / order - 0.75 * beta, beta]))  # fmt: skip
+
+
+def _dopri5() -> EmbeddedTableau:
+    a = np.zeros((7, 7))
+    a[1, :1] = [1 / 5]
+    a[2, :2] = [3 / 40, 9 / 40]
+    a[3, :3] = [44 / 45, -56 / 15, 32 / 9]
+    a[4, :4] = [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729]
+    a[5, :5] = [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656]
+    a[6, :6] = [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]
+    b_hat = [5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40]
+    c = [0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0]
+    return EmbeddedTableau.make(a, b_hat, c, order=5, beta=0.04)
+
+
+def _bs3() -> EmbeddedTableau:
+    a = np.zeros((4, 4))
+    a[1, :1] = [1 / 2]
+    a[2, :2] = [0.0, 3 / 4]
+    a[3, :3] = [2 / 9, 1 / 3, 4 / 9]
+    return EmbeddedTableau.make(a, [7 / 24, 1 / 4, 1 / 3, 1 / 8], [0.0, 1 / 2, 3 / 4, 1.0], order=3, beta=0.08)
+
+
+DOPRI5 = _dopri5()
+"""Dormand and Prince's 5(4) pair (J. Comput. Appl. Math. 6, 1980), as in Hairer,
+Norsett and Wanner, Solving ODEs I, section II.5: fifth-order solution, fourth-order
+error estimate, 6 evaluations per step."""
+
+BS3 = _bs3()
+"""Bogacki and Shampine's 3(2) pair (Appl. Math. Lett. 2, 1989; MATLAB's ode23): third-
+order solution, second-order error estimate, 3 evaluations per step."""
+
+ADAPTIVE = {"dopri5": DOPRI5, "bs3": BS3}
+"""The embedded pairs of the adaptive integration, by ``simulation.method``."""
 
 DE_STAR = 1e-3
 """d_e* of (13.40), m: the run stops if d_e falls below it."""
@@ -100,13 +161,22 @@ GUARD_REASONS = {
     5: "|gamma2| came within {margin:g} rad of pi/2 (13.40)",
     6: "|gamma| came within {margin:g} rad of pi/2 (13.45): a1/d_e too small",
     7: "|theta| came within {margin:g} rad of pi/2 (J2 singular, 13.2)",
+    8: "the adaptive step fell below min_step = {min_step:g} s (the closed loop is too stiff or diverging)",
+    9: "the adaptive integration needed more than max_steps = {max_steps:d} steps",
 }
 INTERRUPTED = -1
 
 # indices of the guard/start array gp
 G_DE, G_AE, G_MARGIN, G_CONE, G_AE0, G_RETURN = range(6)
-# indices of the integer state istate
-I_PHASE, I_SWITCH, I_PREV = range(3)
+# indices of the integer state istate: phase, whether xprev holds the previous state
+I_PHASE, I_PREV = range(2)
+# indices of the float state fs: time of the TURN -> FOLLOW switch (-1: none), time of the
+# state and of xprev; adaptive steps only: next trial step, previous error norm, accepted
+# and rejected steps, smallest and largest accepted step
+F_SWITCH, F_T, F_TPREV, F_H, F_ERROLD, F_NACC, F_NREJ, F_HMIN, F_HMAX = range(9)
+NFS = 9
+# indices of the adaptive-step settings tol
+T_RTOL, T_ATOL, T_HMIN, T_MAXSTEPS = range(4)
 
 
 class Problem(NamedTuple):
@@ -126,11 +196,19 @@ class Problem(NamedTuple):
     calm: np.ndarray  # (4,) disturbance fades near (x, y, z) within radius calm[3] (0: never)
     gp: np.ndarray  # guards and start rule: d_e*, a_e*, margin, delta_0, a_e^0, turn-again angle
     t0: float
-    dt: float
-    n_steps: int
-    every: int
+    dt: float  # rk4: the step; dopri5: the first trial step, s
+    n_steps: int  # rk4: steps; dopri5: output intervals
+    every: int  # rk4: steps per output sample; dopri5: 1
     nominal: np.ndarray  # (NTH,) nominal value of each estimated quantity
     phase0: int  # controller.FOLLOW or controller.TURN
+    method: str = "rk4"  # "rk4" (fixed steps) or an adaptive pair of ADAPTIVE ("dopri5", "bs3")
+    out_dt: float = 0.0  # s, output step
+    t_end: float = 0.0  # s, duration
+    tol: np.ndarray = np.zeros(4)  # adaptive: rtol, atol, min_step (s), max_steps (T_* indices)
+
+    @property
+    def adaptive(self) -> bool:
+        return self.method != "rk4"
 
 
 def build_problem(mission: Mission) -> Problem:
@@ -179,10 +257,18 @@ def build_problem(mission: Mission) -> Problem:
     sim = mission.simulation
     back = mission.waypoints.turn_angle if mission.kind == "waypoints" else 0.0
     gp = np.array([DE_STAR, AE_STAR, GUARD_MARGIN, ini.cone_half_angle, ini.a_e_min, back])
+    if sim.method != "rk4":
+        timing = dict(
+            dt=sim.first_step, n_steps=sim.n_outputs, every=1, method=sim.method, out_dt=sim.output_step,
+            t_end=sim.duration, tol=np.array([sim.rtol, sim.atol, sim.min_step, float(sim.max_steps)]),
+        )  # fmt: skip
+    else:
+        timing = dict(dt=sim.step, n_steps=sim.n_steps, every=sim.every, out_dt=sim.output_step,
+                      t_end=sim.n_steps * sim.step)  # fmt: skip
     return Problem(
         x0=x0, vp=pack_vehicle(mission.vehicle), cp=cp, pkind=mp.kind, pprm=mp.prm, bound=bound, mu=mu,
         db=db, da=da, dw=dw, dph=dph, calm=np.asarray(mp.calm, dtype=np.float64), gp=gp,
-        t0=0.0, dt=sim.step, n_steps=sim.n_steps, every=sim.every, nominal=nominal, phase0=C.FOLLOW,
+        t0=0.0, nominal=nominal, phase0=C.FOLLOW, **timing,
     )  # fmt: skip
 
 
@@ -277,14 +363,19 @@ def _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est):
 @njit(cache=True, error_model="numpy")
 def _clip_estimates(x, bound, mu):
     """Keep every estimate inside the set |est| <= omega_M + mu that the exact flow of
-    the projection (13.52) never leaves (property 1 after 13.52)."""
+    the projection (13.52) never leaves (property 1 after 13.52). Returns whether any
+    estimate was moved."""
+    moved = False
     for i in range(bound.shape[0]):
         lim = bound[i] + mu[i]
         v = x[C.X_TH + i]
         if v > lim:
             x[C.X_TH + i] = lim
+            moved = True
         elif v < -lim:
             x[C.X_TH + i] = -lim
+            moved = True
+    return moved
 
 
 @njit(cache=True, error_model="numpy")
@@ -297,13 +388,60 @@ def _all_finite(x, aux, e):
     return math.isfinite(acc)
 
 
+@njit(cache=True, error_model="numpy")
+def _begin_step(t, x, istate, fs, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm, gp,
+                e, ed, F, G, aux, tau_e, k0):  # fmt: skip
+    """At a step start (t, x) with k0 = f(t, x) (and e, ed, F, G, aux, tau_e) evaluated in
+    the current phase: change phase where section 13.5 says so, re-evaluating k0, then
+    check the guards. Returns (phase, guard code)."""
+    phase = istate[I_PHASE]
+    if phase == C.TURN and start_ok(x, aux, gp):
+        # section 13.5: the turn is over; path following starts here, t0 := t (13.44)
+        phase = C.FOLLOW
+        istate[I_PHASE] = phase
+        if fs[F_SWITCH] < 0.0:
+            fs[F_SWITCH] = t
+        cp[C.CT0] = t
+        closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                        e, ed, F, G, aux, tau_e, k0)  # fmt: skip
+    elif phase == C.FOLLOW and gp[G_RETURN] > 0.0 and turn_again(x, aux, gp):
+        # waypoints: a corner has put the virtual vessel outside the cone; turn again
+        phase = C.TURN
+        istate[I_PHASE] = phase
+        closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                        e, ed, F, G, aux, tau_e, k0)  # fmt: skip
+    return phase, _guard(x, k0, aux, gp, phase)
+
+
+@njit(cache=True, error_model="numpy")
+def _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+          e, ed, F, G, aux, tau_e, k0, traj, est, row):  # fmt: skip
+    """A guard tripped at (t, x): record the last state that can be recorded, x itself
+    or, when it is not finite, the previous state xprev (at fs[F_TPREV]). Sets fs[F_T]
+    to the time recorded; returns the next free row (row itself if nothing could be)."""
+    fs[F_T] = t
+    if not _all_finite(x, aux, e):
+        if istate[I_PREV] == 0:
+            return row
+        for m in range(x.shape[0]):
+            x[m] = xprev[m]
+        t = fs[F_TPREV]
+        fs[F_T] = t
+        closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                        e, ed, F, G, aux, tau_e, k0)  # fmt: skip
+        if not _all_finite(x, aux, e):
+            return row
+    _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
+    return row + 1
+
+
 @njit(cache=True, error_model="numpy", nogil=True)
-def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, vp, cp, pkind, pprm, bound, mu,
+def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, fs, vp, cp, pkind, pprm, bound, mu,
               db, da, dw, dph, calm, gp, A, b, c, traj, est, k, xs, xprev, e, ed, F, G, aux, tau_e):  # fmt: skip
-    """Advance x in place by the steps n_begin .. n_end - 1 (t = t0 + n dt), recording a
-    row at every step start n with n % every == 0, and the final state when
-    n_end == n_total. ``istate`` holds the phase, the step of the TURN -> FOLLOW switch
-    (-1: none) and whether xprev holds the previous state. All arrays are preallocated.
+    """Fixed steps: advance x in place by the steps n_begin .. n_end - 1 (t = t0 + n dt),
+    recording a row at every step start n with n % every == 0, and the final state when
+    n_end == n_total. ``istate`` and ``fs`` carry the phase, the switch time and xprev
+    between calls. All arrays are preallocated.
 
     Returns (status, n, row): status 0, or a guard code of GUARD_REASONS with n the step
     of the last state that could be recorded (recorded as the final row)."""
@@ -311,39 +449,15 @@ def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, vp, cp, pk
     nx = x.shape[0]
     for n in range(n_begin, n_end + 1):
         t = t0 + n * dt
-        phase = istate[I_PHASE]
-        closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+        closed_loop_rhs(t, x, istate[I_PHASE], vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
                         e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
-        if phase == C.TURN and start_ok(x, aux, gp):
-            # section 13.5: the turn is over; path following starts here, t0 := t (13.44)
-            phase = C.FOLLOW
-            istate[I_PHASE] = phase
-            if istate[I_SWITCH] < 0:
-                istate[I_SWITCH] = n
-            cp[C.CT0] = t
-            closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
-                            e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
-        elif phase == C.FOLLOW and gp[G_RETURN] > 0.0 and turn_again(x, aux, gp):
-            # waypoints: a corner has put the virtual vessel outside the cone; turn again
-            phase = C.TURN
-            istate[I_PHASE] = phase
-            closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
-                            e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
-        code = _guard(x, k[0], aux, gp, phase)
+        phase, code = _begin_step(t, x, istate, fs, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm, gp,
+                                  e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
         if code != 0:
-            if not _all_finite(x, aux, e):
-                if istate[I_PREV] == 0:
-                    return code, n, row
-                for m in range(nx):
-                    x[m] = xprev[m]
-                n -= 1
-                t = t0 + n * dt
-                closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
-                                e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
-                if not _all_finite(x, aux, e):
-                    return code, n, row
-            _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
-            return code, n, row + 1
+            row = _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                        e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+            return code, int(round((fs[F_T] - t0) / dt)), row
+        fs[F_T] = t
         if n == n_end:
             if n_end == n_total:
                 _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
@@ -354,6 +468,7 @@ def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, vp, cp, pk
             row += 1
         for m in range(nx):
             xprev[m] = x[m]
+        fs[F_TPREV] = t
         istate[I_PREV] = 1
         for i in range(1, ns):
             for m in range(nx):
@@ -371,6 +486,131 @@ def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, vp, cp, pk
                 x[m] += bi * k[i, m]
         _clip_estimates(x, bound, mu)
     return 0, n_end, row
+
+
+# Step-size control of the adaptive integrators (Hairer, Norsett and Wanner, Solving
+# ODEs I, section II.4, and their DOPRI5): safety factor and step ratio limits. The PI
+# controller h_new = h SAFE err^-expo err_old^beta takes expo and beta from the pair
+# (EmbeddedTableau.control).
+SAFE, FAC_MIN, FAC_MAX = 0.9, 0.2, 10.0
+
+
+@njit(cache=True, error_model="numpy", nogil=True)
+def integrate_adaptive(x, t0, out_dt, t_end, j_begin, j_end, n_out, row, istate, fs, tol, vp, cp, pkind, pprm,
+                       bound, mu, db, da, dw, dph, calm, gp, A, c, eb, ctl, traj, est, er, k, xs, xprev,
+                       e, ed, F, G, aux, tau_e):  # fmt: skip
+    """Adaptive steps of an embedded first-same-as-last pair (A, c, eb = b - b^, and ctl =
+    (expo, beta) of its step-size controller): advance x in place from output time j_begin
+    to j_end, t_j = t0 + j out_dt (t_n_out = t_end),
+    landing a step on each and recording a row there (and at t0 when j_begin == 0).
+    The state and the step controller carry over between calls in fs; k[0] holds
+    f(t, x) between calls. A step is accepted when the RMS over the states of
+    er / (atol + rtol max(|x|, |x_new|)) is at most 1, er = h sum_i eb_i k_i (scratch).
+
+    Returns (status, j, row): status 0 or a guard code of GUARD_REASONS (8: the step
+    fell below tol[T_HMIN], 9: more than tol[T_MAXSTEPS] steps); the time of the last
+    recorded row is then fs[F_T]."""
+    ns = c.shape[0]
+    nx = x.shape[0]
+    rtol, atol, hmin = tol[T_RTOL], tol[T_ATOL], tol[T_HMIN]
+    expo, beta = ctl[0], ctl[1]
+    if j_begin == j_end:
+        return 0, j_end, row
+    t = fs[F_T]
+    if j_begin == 0:
+        t = t0
+        fs[F_T] = t
+        closed_loop_rhs(t, x, istate[I_PHASE], vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                        e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+        phase, code = _begin_step(t, x, istate, fs, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm, gp,
+                                  e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+        if code != 0:
+            return code, 0, _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw,
+                                  dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+        _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
+        row += 1
+    phase = istate[I_PHASE]
+    rejected = False
+    for j in range(j_begin, j_end):
+        target = t0 + (j + 1) * out_dt if j + 1 < n_out else t_end
+        while True:
+            # here k[0] = f(t, x) in this phase, and the guards hold at (t, x)
+            h = fs[F_H]
+            land = t + 1.01 * h >= target  # no sliver of a step before an output time
+            hh = target - t if land else h
+            for i in range(1, ns):
+                for m in range(nx):
+                    xs[m] = x[m]
+                for jj in range(i):
+                    a = hh * A[i, jj]
+                    if a != 0.0:
+                        for m in range(nx):
+                            xs[m] += a * k[jj, m]
+                closed_loop_rhs(t + c[i] * hh, xs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph,
+                                calm, e, ed, F, G, aux, tau_e, k[i])  # fmt: skip
+            # xs is now the new solution x + hh sum b_i k_i (first same as last)
+            for m in range(nx):
+                er[m] = 0.0
+            for i in range(ns):
+                a = hh * eb[i]
+                if a != 0.0:
+                    for m in range(nx):
+                        er[m] += a * k[i, m]
+            err = 0.0
+            for m in range(nx):
+                q = er[m] / (atol + rtol * max(abs(x[m]), abs(xs[m])))
+                err += q * q
+            err = math.sqrt(err / nx)
+            if err <= 1.0:  # accept (a NaN fails the test)
+                fac11 = err**expo
+                fac = fac11 / fs[F_ERROLD] ** beta
+                fac = max(1.0 / FAC_MAX, min(1.0 / FAC_MIN, fac / SAFE))
+                hnew = hh / fac
+                if rejected:
+                    hnew = min(hnew, hh)
+                fs[F_ERROLD] = max(err, 1e-4)
+                fs[F_H] = max(hnew, h) if land and hh < h else hnew
+                rejected = False
+                for m in range(nx):
+                    xprev[m] = x[m]
+                    x[m] = xs[m]
+                    k[0, m] = k[ns - 1, m]
+                fs[F_TPREV] = t
+                istate[I_PREV] = 1
+                t = target if land else t + hh
+                fs[F_T] = t
+                fs[F_NACC] += 1.0
+                fs[F_HMIN] = min(fs[F_HMIN], hh)
+                fs[F_HMAX] = max(fs[F_HMAX], hh)
+                if _clip_estimates(x, bound, mu):
+                    closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                                    e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+                phase, code = _begin_step(t, x, istate, fs, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph,
+                                          calm, gp, e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+                if code == 0 and fs[F_NACC] >= tol[T_MAXSTEPS] and t < t_end:
+                    code = 9
+                if code != 0:
+                    return code, j, _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db,
+                                          da, dw, dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+                if land:
+                    break
+            else:  # reject: shrink the step and try again from (t, x)
+                fs[F_NREJ] += 1.0
+                rejected = True
+                if math.isfinite(err):
+                    hnew = hh / min(1.0 / FAC_MIN, err**expo / SAFE)
+                else:
+                    hnew = FAC_MIN * hh
+                fs[F_H] = hnew
+                if hnew < hmin:
+                    # aux, e and tau_e hold the rejected stages: evaluate (t, x) again
+                    closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
+                                    e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
+                    return 8, j, _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db,
+                                       da, dw, dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+        _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
+        row += 1
+    return 0, j_end, row
 
 
 # --------------------------------------------------------------------------- Python side
@@ -399,6 +639,7 @@ class SimResult:
     feasibility: list = field(default_factory=list)
     initial_s: float = 0.0
     compile_time_s: float = 0.0
+    integration: dict = field(default_factory=dict)  # method, steps, rejected_steps, step_min_s, step_max_s
 
 
 def new_work(nx: int = NX, stages: int = 4):
@@ -423,27 +664,37 @@ class Integration(NamedTuple):
     traj: np.ndarray
     est: np.ndarray
     code: int  # 0 ok, > 0 guard code, INTERRUPTED
-    n: int  # steps taken
+    n: int  # steps taken (dopri5: accepted steps)
     wall: float  # s, excluding compilation
-    switch_step: int  # -1: no TURN -> FOLLOW switch
+    switch_time: float  # s; -1: no TURN -> FOLLOW switch
     compile_time: float  # s, first call (compile or cache load)
+    t_end: float = 0.0  # s, time of the last state recorded
+    rejected: int = 0  # dopri5: rejected steps
+    step_min: float = 0.0  # s, smallest step taken (rk4: the step)
+    step_max: float = 0.0  # s, largest step taken
 
 
-def simulate_problem(prob: Problem, tableau: Tableau = RK4, progress: Callable[[int, int], None] | None = None,
-                     chunk: int = 2000) -> Integration:  # fmt: skip
-    """Integrate a packed problem, in chunks of ``chunk`` steps (progress is called
-    between chunks; Ctrl-C is honoured between chunks)."""
+def simulate_problem(prob: Problem, tableau: Tableau | None = None,
+                     progress: Callable[[int, int], None] | None = None, chunk: int = 2000) -> Integration:  # fmt: skip
+    """Integrate a packed problem: fixed steps of ``tableau`` (default RK4), or, when
+    ``prob.adaptive``, adaptive steps of the embedded pair ADAPTIVE[prob.method]. Runs in chunks of
+    ``chunk`` steps (rk4) or of ``chunk // 20`` output intervals (dopri5); progress(done,
+    total) is called between chunks, in those units; Ctrl-C is honoured between chunks."""
+    if prob.adaptive:
+        return _simulate_adaptive(prob, progress, max(1, chunk // 20))
+    tableau = RK4 if tableau is None else tableau
     n_rows = prob.n_steps // prob.every + 2
     traj = np.zeros((n_rows, NCOL))
     est = np.zeros((n_rows, 1 + NTH))
     x = prob.x0.copy()
     cp = prob.cp.copy()  # the loop sets t0 of (13.44) at the switch
     work = new_work(x.shape[0], tableau.b.shape[0])
-    istate = np.array([prob.phase0, -1, 0], dtype=np.int64)
+    istate = np.array([prob.phase0, 0], dtype=np.int64)
+    fs = _new_fs(prob)
 
     def call(n_begin, n_end, row):
         return integrate(
-            x, prob.t0, prob.dt, n_begin, n_end, prob.n_steps, prob.every, row, istate, prob.vp, cp,
+            x, prob.t0, prob.dt, n_begin, n_end, prob.n_steps, prob.every, row, istate, fs, prob.vp, cp,
             prob.pkind, prob.pprm, prob.bound, prob.mu, prob.db, prob.da, prob.dw, prob.dph, prob.calm,
             prob.gp, tableau.a, tableau.b, tableau.c, traj, est, *work,
         )  # fmt: skip
@@ -465,7 +716,61 @@ def simulate_problem(prob: Problem, tableau: Tableau = RK4, progress: Callable[[
     except KeyboardInterrupt:
         code = INTERRUPTED
     wall = time.perf_counter() - start
-    return Integration(traj[:row], est[:row], code, n, wall, int(istate[I_SWITCH]), compile_time)
+    t_end = float(traj[row - 1, 0]) if row else prob.t0
+    return Integration(traj[:row], est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time, t_end,
+                       0, prob.dt, prob.dt)  # fmt: skip
+
+
+def _new_fs(prob: Problem) -> np.ndarray:
+    fs = np.zeros(NFS)
+    fs[F_SWITCH] = -1.0
+    fs[F_T] = fs[F_TPREV] = prob.t0
+    fs[F_H] = prob.dt
+    fs[F_ERROLD] = 1e-4
+    fs[F_HMIN], fs[F_HMAX] = math.inf, 0.0
+    return fs
+
+
+def _simulate_adaptive(prob: Problem, progress: Callable[[int, int], None] | None, chunk: int) -> Integration:
+    tab = ADAPTIVE[prob.method]
+    n_rows = prob.n_steps + 1
+    traj = np.zeros((n_rows, NCOL))
+    est = np.zeros((n_rows, 1 + NTH))
+    x = prob.x0.copy()
+    cp = prob.cp.copy()
+    work = new_work(x.shape[0], tab.c.shape[0])
+    er = np.zeros(x.shape[0])  # the local error estimate
+    istate = np.array([prob.phase0, 0], dtype=np.int64)
+    fs = _new_fs(prob)
+
+    def call(j_begin, j_end, row):
+        return integrate_adaptive(
+            x, prob.t0, prob.out_dt, prob.t0 + prob.t_end, j_begin, j_end, prob.n_steps, row, istate, fs,
+            prob.tol, prob.vp, cp, prob.pkind, prob.pprm, prob.bound, prob.mu, prob.db, prob.da, prob.dw,
+            prob.dph, prob.calm, prob.gp, tab.a, tab.c, tab.e, tab.control, traj, est, er, *work,
+        )  # fmt: skip
+
+    start = time.perf_counter()
+    call(0, 0, 0)  # compile (or load the cache): returns at once
+    compile_time = time.perf_counter() - start
+    row, j, code = 0, 0, 0
+    start = time.perf_counter()
+    try:
+        while True:
+            j_end = min(j + chunk, prob.n_steps)
+            code, j, row = call(j, j_end, row)
+            if progress is not None:
+                progress(j, prob.n_steps)
+            if code != 0 or j >= prob.n_steps:
+                break
+    except KeyboardInterrupt:
+        code = INTERRUPTED
+    wall = time.perf_counter() - start
+    n = int(fs[F_NACC])
+    return Integration(
+        traj[:row], est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time, float(fs[F_T]),
+        int(fs[F_NREJ]), float(fs[F_HMIN]) if n else 0.0, float(fs[F_HMAX]),
+    )  # fmt: skip
 
 
 def run(mission: Mission, progress: Callable[[int, int], None] | None = None) -> SimResult:
@@ -484,7 +789,10 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
     else:
         status = "failed"
         gp = prob.gp
-        what = GUARD_REASONS[res.code].format(de_star=gp[G_DE], ae_star=gp[G_AE], margin=gp[G_MARGIN])
+        what = GUARD_REASONS[res.code].format(
+            de_star=gp[G_DE], ae_star=gp[G_AE], margin=gp[G_MARGIN],
+            min_step=prob.tol[T_HMIN], max_steps=int(prob.tol[T_MAXSTEPS]),
+        )  # fmt: skip
         if res.code == 1:
             reason = f"{what} in the step after t = {t_end:.6g} s"
         else:
@@ -494,7 +802,14 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
             last = traj[-1]
             for name in ("d_e", "gamma1", "gamma2", "theta", "phi", "u", "tau_u"):
                 guard[name] = float(last[TRAJECTORY_COLUMNS.index(name)])
-    switch = None if res.switch_step < 0 else prob.t0 + res.switch_step * prob.dt
+    switch = None if res.switch_time < 0 else res.switch_time
+    integration = {
+        "method": prob.method,
+        "steps": int(res.n),
+        "rejected_steps": int(res.rejected),
+        "step_min_s": float(res.step_min),
+        "step_max_s": float(res.step_max),
+    }
     return SimResult(
         mission=mission,
         columns=TRAJECTORY_COLUMNS,
@@ -512,4 +827,5 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         feasibility=conditions,
         initial_s=float(prob.x0[C.X_S]),
         compile_time_s=res.compile_time,
+        integration=integration,
     )

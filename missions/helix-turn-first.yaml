@@ -25,5 +25,7 @@ disturbance:
   preset: chapter
 simulation:
   duration: 400.0
-  step: 0.0005          # s, as missions/helix.yaml
+  method: bs3           # adaptive steps, as missions/helix.yaml
+  rtol: 1.0e-6
+  atol: 1.0e-6
   output_step: 0.1

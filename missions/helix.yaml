@@ -24,10 +24,15 @@ disturbance:
   preset: chapter       # tau_E,i = 0.2 m_ii (1 + 0.1 sin(0.2 t)) on every axis
 simulation:
   duration: 400.0       # s
-  # RK4 step. Not part of the chapter's case. With the printed adaptation gains
-  # (diag(10)) on the stand-in vehicle the closed loop is stiff during the 28 m/s
-  # start-up transient: fixed-step RK4 diverges at 0.01 s (t = 0.23 s), 0.005 s
-  # (t = 0.33 s) and 0.002 s (t = 0.21 s); it converges at 0.001 s and, with margin,
-  # at 0.0005 s. See docs/controller.md, "Step size".
-  step: 0.0005          # s
+  # Not part of the chapter's case. Adaptive steps of Bogacki-Shampine 3(2). With the
+  # printed adaptation gains (diag(10)) on the stand-in vehicle the closed loop is stiff
+  # in the 28 m/s start-up transient (eigenvalues near -4e5 at t = 0.2 s) and mildly so
+  # later (about -1e3): fixed-step RK4 diverges at 0.01, 0.005 and 0.002 s and needs
+  # 0.0005 s (800 000 steps, 3.2 s), where bs3 takes about 177 000 steps of 3
+  # evaluations (0.7 s), small ones only where needed, and is more accurate. method:
+  # dopri5 (about 134 000 steps of 6) and method: rk4 with step: 0.0005 also run this
+  # case; see docs/controller.md, "Integration and step size".
+  method: bs3
+  rtol: 1.0e-6          # per-step error tolerances
+  atol: 1.0e-6
   output_step: 0.1      # s

@@ -10,7 +10,7 @@ import numpy as np
 
 from auvpf import controller as C
 from auvpf import simulate as S
-from auvpf.config import Disturbance, load_mission
+from auvpf.config import Disturbance, Simulation, load_mission
 from auvpf.paths import path_eval
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -18,7 +18,13 @@ HELIX = ROOT / "missions" / "helix.yaml"
 
 
 def helix_mission(**sim):
+    """missions/helix.yaml (adaptive bs3) with simulation fields replaced; given a
+    ``step``, fixed-step RK4 at that step instead."""
     m = load_mission(HELIX)
+    if "step" in sim:
+        cur = m.simulation
+        fields = {"duration": cur.duration, "output_step": cur.output_step, **sim}
+        return m.model_copy(update={"simulation": Simulation(**fields)})
     if sim:
         m = m.model_copy(update={"simulation": m.simulation.model_copy(update=sim)})
     return m
@@ -26,8 +32,9 @@ def helix_mission(**sim):
 
 def ce_problem(mission=None):
     """Certainty equivalence: estimates at their true values, adaptation off, robust
-    terms off, no disturbance (reading-notes, "How to trust it")."""
-    m = mission or helix_mission()
+    terms off, no disturbance (reading-notes, "How to trust it"); fixed-step RK4 at
+    0.01 s unless ``mission`` says otherwise."""
+    m = mission or helix_mission(step=0.01)
     m = m.model_copy(update={"disturbance": Disturbance(preset="none")})
     p = S.build_problem(m)
     p.x0[C.X_TH :] = p.nominal

@@ -15,9 +15,13 @@ VEHICLE = CONFIGS / "vehicles" / "stand-in.yaml"
 GAINS = CONFIGS / "gains" / "section-13.7.yaml"
 
 
-def helix_text(duration: float | None = None) -> str:
-    """missions/helix.yaml with absolute paths to configs/, optionally a new duration (s)."""
+def helix_text(duration: float | None = None, step: float | None = None) -> str:
+    """missions/helix.yaml with absolute paths to configs/, optionally a new duration (s)
+    and, with ``step`` (s), fixed-step RK4 instead of its adaptive bs3."""
     text = HELIX.read_text(encoding="utf-8").replace("../configs/", f"{CONFIGS.as_posix()}/")
+    if step is not None:
+        text, n = re.subn(r"(?m)^  method: bs3\n(  (rtol|atol): .*\n)*", f"  step: {step!r}\n", text)
+        assert n == 1, "missions/helix.yaml should have one 'method: bs3' block"
     if duration is not None:
         text, n = re.subn(r"(?m)^(\s+duration:\s*)[^\s#]+", rf"\g<1>{duration!r}", text)
         assert n == 1, "missions/helix.yaml should have exactly one simulation.duration line"

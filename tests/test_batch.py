@@ -134,8 +134,9 @@ def test_unknown_metric_and_duplicate_name_are_errors(tmp_path):
     msgs = problems(suite)
     assert len(msgs) == 3, msgs
     assert msgs[0].startswith(f"{suite}: scenarios.0.expectations.0: unknown metric 'steady.d_e_maxx' "
-                              "(expected one of: mission, status, reason, t_end, steps, steady.from_t, "
-                              "steady.d_e_max, "), msgs[0]  # fmt: skip
+                              "(expected one of: mission, status, reason, t_end, steps, integration.method, "
+                              "integration.steps, integration.rejected_steps, integration.step_min_s, "
+                              "integration.step_max_s, steady.from_t, steady.d_e_max, "), msgs[0]  # fmt: skip
     assert msgs[0].endswith(f" (line {line_of(text, 'maxx')})") and "wall_time_s" not in msgs[0], msgs[0]
     assert msgs[1] == (f"{suite}: scenarios.1.name: duplicate scenario name 'a' (expected a name unused by "
                        f"scenario 0) (line {[i for i, x in enumerate(text.splitlines(), 1) if x == '  - name: a'][1]})")  # fmt: skip
@@ -188,8 +189,15 @@ def test_ci_suite_is_valid_and_covers_every_mission():
     used = {Path(os.path.normpath(ROOT / "suites" / sc.spec.mission)) for sc in suite.scenarios}
     shipped = {p for p in (ROOT / "missions").glob("*.yaml")}
     assert shipped <= used, f"suites/ci.yaml does not run {sorted(str(p) for p in shipped - used)}"
-    steps = sum(sc.spec.runs * sc.mission.simulation.n_steps for sc in suite.scenarios)
-    assert steps <= 8e6, f"suites/ci.yaml takes {steps:.3g} RK4 steps (at most 8e6, about 40 s on 2 cores, for CI)"
+    # Cost in RK4-step equivalents (4 evaluations each): the helix takes about 450 bs3 steps
+    # (3 evaluations) per simulated second, about 340 dopri5 steps (6 evaluations).
+    per_second = {"bs3": 450 * 3 / 4, "dopri5": 340 * 6 / 4}
+    cost = sum(
+        sc.spec.runs * (sc.mission.simulation.n_steps if sc.mission.simulation.method == "rk4"
+                        else per_second[sc.mission.simulation.method] * sc.mission.simulation.duration)
+        for sc in suite.scenarios
+    )  # fmt: skip
+    assert cost <= 8e6, f"suites/ci.yaml costs {cost:.3g} RK4 steps (at most 8e6, about 40 s on 2 cores, for CI)"
 
 
 # --------------------------------------------------------------------------- draws

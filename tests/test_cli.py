@@ -31,7 +31,7 @@ COLUMNS = tuple(
     "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,s,x_d,y_d,z_d,d_e,gamma1,gamma2,u_d,p_d,q_d,r_d,"
     "tau_u,tau_p,tau_q,tau_r,tau_Eu,tau_Ev,tau_Ew,tau_Ep,tau_Eq,tau_Er".split(",")
 )
-SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "steady",
+SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "integration", "steady",
                 "max_abs_tau", "tau_u_peak", "switch_time_s", "feasibility", "guard"}  # fmt: skip
 STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "gamma1_abs_max", "gamma2_abs_max", "phi_abs_max"}
 
@@ -92,7 +92,14 @@ def fake_result(mission: Mission, t_stop: float | None = None) -> FakeResult:
     nominal = np.array([215.0, 1.0, 47.3, 0.5, 8.8, 0.0])
     est = np.column_stack([t] + [v * (1 - 0.3 * np.exp(-t / 50.0)) for v in nominal])
     return FakeResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est,
-                      t_end=float(t[-1]), steps=int(round(t[-1] / sim.step)))  # fmt: skip
+                      t_end=float(t[-1]), steps=fake_steps(sim, t[-1]))  # fmt: skip
+
+
+def fake_steps(sim, t_end: float) -> int:
+    """Steps the fake core reports: t_end/step for rk4, 3 per output interval for adaptive steps."""
+    if sim.method == "rk4":
+        return int(round(t_end / sim.step))
+    return 3 * int(round(t_end / sim.output_step))
 
 
 @pytest.fixture
@@ -141,7 +148,7 @@ def test_summary_metrics_on_known_signals(tmp_path):
     assert set(summary) == SUMMARY_KEYS and set(summary["steady"]) == STEADY_KEYS
     assert summary["mission"] == "helix" and summary["status"] == "ok" and summary["reason"] == ""
     assert summary["t_end"] == 400.0 and summary["wall_time_s"] == 0.5
-    assert summary["steps"] == mission.simulation.n_steps
+    assert summary["steps"] == fake_steps(mission.simulation, 400.0)
     t = result.trajectory[:, 0]
     window = t >= 240.0
     assert window.sum() == 1601, "samples 240.0, 240.1, ..., 400.0"
@@ -234,7 +241,7 @@ def test_progress_bar_follows_the_core_callbacks_on_a_terminal(tmp_path, short_m
     seen = []
 
     def run(mission, progress=None):
-        n = mission.simulation.n_steps
+        n = mission.simulation.progress_total
         seen.append(progress)
         for done in (n // 2, n):  # as the core calls it between chunks
             if progress is not None:
@@ -567,7 +574,10 @@ def test_real_run_exits_0_and_writes_the_documented_files(real_runs):
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary) == SUMMARY_KEYS and set(summary["steady"]) == STEADY_KEYS
     assert summary["status"] == "ok"
-    assert summary["steps"] == load_mission(out / "resolved.yaml").simulation.n_steps
+    integ = summary["integration"]
+    assert load_mission(out / "resolved.yaml").simulation.method == integ["method"] == "bs3"
+    assert summary["steps"] == integ["steps"] > 0 and integ["rejected_steps"] >= 0
+    assert 0.0 < integ["step_min_s"] <= integ["step_max_s"] <= 0.1 + 1e-12, "steps land on the 0.1 s samples"
     assert summary["t_end"] == pytest.approx(5.0, abs=1e-9) and summary["steady"]["from_t"] == 3.0
     numeric = [i for i, name in enumerate(header(out / "trajectory.csv")) if name != "phase"]  # phase is text
     rows = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1, usecols=numeric)
@@ -685,8 +695,9 @@ def test_waypoints_bad_points_exit_2(tmp_path, monkeypatch, text, message):
 def test_forced_guard_trip_exits_1_with_a_complete_partial_trajectory(tmp_path):
     """An absurd sway disturbance (1e6 N) throws the vehicle out of the feasible region:
     exit 1, status failed with the guard's values, and every row written is complete and
-    finite (issue 3, run-time guards)."""
-    text = helix_text(20.0).replace(
+    finite (issue 3, run-time guards). Fixed-step RK4, which this disturbance makes
+    diverge within the first seconds."""
+    text = helix_text(20.0, step=0.0005).replace(
         "  preset: chapter       # tau_E,i = 0.2 m_ii (1 + 0.1 sin(0.2 t)) on every axis",
         "  axes: {v: {bias: 1.0e6}}",
     )

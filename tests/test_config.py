@@ -35,7 +35,8 @@ def test_shipped_helix_mission_loads_as_section_13_7():
     assert m.vehicle.name == "stand-in"
     assert m.gains.k1 == 0.5 and m.gains.K2 == [0.05, 0.05, 0.05]
     assert m.simulation.duration == 400.0 and m.simulation.output_step == 0.1
-    assert m.simulation.n_steps * m.simulation.step == pytest.approx(400.0, rel=1e-12)
+    assert m.simulation.method == "bs3" and m.simulation.n_outputs == 4000
+    assert (m.simulation.rtol, m.simulation.atol) == (1e-6, 1e-6)
     # chapter preset: tau_E,u = 0.2 m11 (1 + 0.1 sin(0.2 t)) -> bound 0.2 * 215 * 1.1 N
     assert m.disturbance_bound()[0] == pytest.approx(0.2 * 215.0 * 1.1, rel=1e-12)
 
@@ -158,7 +159,7 @@ def test_pitch_at_the_singularity_is_refused(tmp_path):
 
 
 def test_output_step_must_be_a_multiple_of_step(tmp_path):
-    text = re.sub(r"(?m)^  step: .*$", "  step: 0.03", helix_text())
+    text = re.sub(r"(?m)^  step: .*$", "  step: 0.03", helix_text(step=0.0005))
     path = write_mission(tmp_path, text)
     n = line_of(text, "output_step:")
     assert messages(path) == [
@@ -226,8 +227,8 @@ def test_booleans_strings_and_others_are_not_numbers(tmp_path, old, new, field, 
 
 
 def test_ints_and_exponents_without_a_dot_are_numbers(tmp_path):
-    text = _sub(helix_text(), "duration: 400.0", "duration: 4")
-    text = _sub(text, "step: 0.0005", "step: 5e-4")
+    text = _sub(helix_text(step=0.0005), "duration: 400.0", "duration: 4")
+    text = _sub(text, "  step: 0.0005", "  step: 5e-4")
     text = _sub(text, "  radius: 90.0", "  radius: 9E1")
     m = load_mission(write_mission(tmp_path, text))
     assert (m.simulation.duration, m.simulation.step, m.path.radius) == (4.0, 5e-4, 90.0)
@@ -334,7 +335,7 @@ def test_inline_vehicle_problems_carry_the_mission_path_and_line(tmp_path):
 )  # fmt: skip
 def test_simulation_step_and_size(tmp_path, sim, field, text_):
     key = sim.split(":")[0]
-    text = re.sub(rf"(?m)^  {key}: .*$", f"  {sim}", helix_text())
+    text = re.sub(rf"(?m)^  {key}: .*$", f"  {sim}", helix_text(step=0.0005))
     path = write_mission(tmp_path, text)
     n = line_of(text, "duration:" if field.endswith("duration") else f"  {key}:")
     assert messages(path) == [f"{path}: {field}: {text_} (line {n})"]
@@ -496,3 +497,52 @@ def test_union_members_are_merged_into_one_message():
     assert problems({"u": {"y": 1}}) == [(("u", "x"), "missing required field"),
                                          (("u", "y"), "unknown key (not part of the schema)")]  # fmt: skip
     assert problems({"u": ["a", 1, 2]}) == [(("u", 0), "must be a number (got 'a')")]
+
+
+# --------------------------------------------------------------------------- integration method
+@pytest.mark.parametrize(
+    "old, new, field, text_",
+    [
+        ("  method: bs3", "  method: euler", "simulation.method",
+         "unknown integration method 'euler' (expected 'rk4', 'dopri5' or 'bs3')"),
+        ("  rtol: 1.0e-6 ", "  rtol: 0 ", "simulation.rtol", "must be > 0 (got 0)"),
+        ("  rtol: 1.0e-6 ", "  rtol: 1.5 ", "simulation.rtol", "must be < 1 (got 1.5)"),
+        ("  atol: 1.0e-6", "  atol: -1.0e-6", "simulation.atol", "must be > 0 (got -1e-06)"),
+        ("  method: bs3", "  method: dopri5\n  step: 0.001", "simulation.step",
+         "not a key of method dopri5 (expected with method: rk4)"),
+        ("  method: bs3", "  method: bs3\n  max_steps: 1.5", "simulation.max_steps", "must be a number (got 1.5)"),
+    ],
+)  # fmt: skip
+def test_adaptive_settings_are_checked(tmp_path, old, new, field, text_):
+    text = _sub(helix_text(), old, new)
+    path = write_mission(tmp_path, text)
+    n = line_of(text, new.strip().splitlines()[-1])
+    assert messages(path) == [f"{path}: {field}: {text_} (line {n})"]
+
+
+def test_rk4_refuses_the_tolerances_of_adaptive_steps(tmp_path):
+    text = _sub(helix_text(), "  method: bs3", "  method: rk4\n  step: 0.0005")
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [
+        f"{path}: simulation.{key}: not a key of method rk4 (expected with method: dopri5) "
+        f"(line {line_of(text, f'  {key}:')})"
+        for key in ("rtol", "atol")
+    ]
+
+
+def test_an_unknown_speed_law_names_the_law(tmp_path):
+    text = _sub(helix_text(), "  u0_star: 5.0", "  law: '13.5'\n  u0_star: 5.0")
+    path = write_mission(tmp_path, text)
+    assert messages(path) == [
+        f"{path}: speed.law: unknown speed law '13.5' (expected '13.44' or '13.96') (line {line_of(text, 'law:')})"
+    ]
+
+
+def test_adaptive_defaults_and_output_times():
+    text = _sub(helix_text(duration=1.05), "  rtol: 1.0e-6          # per-step error tolerances\n  atol: 1.0e-6\n", "")
+    m = config.mission_from_mapping(yaml.safe_load(text), HELIX)
+    sim = m.simulation
+    assert (sim.method, sim.rtol, sim.atol, sim.first_step, sim.min_step, sim.max_steps) == (
+        "bs3", 1e-6, 1e-6, 1e-4, 1e-8, 100_000_000)
+    assert sim.n_outputs == 11, "samples at 0, 0.1, ..., 1.0 and the end, 1.05 s"
+    assert sim.progress_total == 11

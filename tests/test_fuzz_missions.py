@@ -27,8 +27,9 @@ MAX_STEPS = 4000  # RK4 steps of a mutated mission that is still run (the base h
 
 
 def base_mission() -> dict:
-    """missions/helix.yaml as a mapping, vehicle and gains inline, 0.5 s long."""
-    m = yaml.safe_load(helix_text(duration=0.5))
+    """missions/helix.yaml as a mapping, vehicle and gains inline, 0.5 s long, at the
+    fixed RK4 step 0.0005 s."""
+    m = yaml.safe_load(helix_text(duration=0.5, step=0.0005))
     m["vehicle"] = yaml.safe_load(VEHICLE.read_text())
     m["gains"] = yaml.safe_load(GAINS.read_text())
     m["simulation"]["output_step"] = 0.05
@@ -45,7 +46,7 @@ scalars = st.one_of(
     st.integers(min_value=10**18, max_value=10**40),
     st.floats(allow_nan=True, allow_infinity=True),
     st.floats(min_value=-1e6, max_value=-1e-9),
-    st.sampled_from([0, 0.0, -1, 1, 2, 0.5, 1e-12, 1e9, 1e300, -1e300, "auto", "helix", "line", "1e3"]),
+    st.sampled_from([0, 0.0, -1, 1, 2, 0.5, 1e-12, 1e9, 1e300, -1e300, "auto", "helix", "line", "1e3", "dopri5", "bs3"]),
 )
 values = st.recursive(
     scalars,
@@ -114,7 +115,10 @@ def _too_long(mapping: dict, file: Path) -> bool:
         mission = mission_from_mapping(mapping, file)
     except (ConfigError, ValueError, TypeError):
         return False
-    return mission.simulation.n_steps > MAX_STEPS
+    sim = mission.simulation
+    if sim.method != "rk4":  # a mutated method: short runs at moderate tolerances only
+        return sim.duration > 0.5 or sim.rtol < 1e-8 or sim.atol < 1e-8
+    return sim.n_steps > MAX_STEPS
 
 
 def run_cli(mapping) -> None:

@@ -57,9 +57,14 @@ def _check_csv(path) -> int:
     return len(body)
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_a_signal_stops_a_long_run_and_keeps_what_was_computed(tmp_path, sig):
-    mission = write_mission(tmp_path, helix_text(duration=400.0), "long.yaml")  # 800 000 steps
+@pytest.mark.parametrize(
+    "sig, step, duration",
+    [(signal.SIGINT, 0.0005, 400.0), (signal.SIGTERM, 0.0005, 400.0), (signal.SIGINT, None, 4000.0)],
+    ids=["SIGINT-rk4", "SIGTERM-rk4", "SIGINT-bs3"],
+)
+def test_a_signal_stops_a_long_run_and_keeps_what_was_computed(tmp_path, sig, step, duration):
+    # rk4: 800 000 steps, about 3 s; bs3 (step None): about 1.8 million steps, 7 s
+    mission = write_mission(tmp_path, helix_text(duration=duration, step=step), "long.yaml")
     out = tmp_path / "out"
     master, slave = pty.openpty()  # stderr on a terminal: the progress bar shows the loop running
     proc = subprocess.Popen(
@@ -81,7 +86,7 @@ def test_a_signal_stops_a_long_run_and_keeps_what_was_computed(tmp_path, sig):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "interrupted"
     assert re.fullmatch(r"interrupted by the user at t = \S+ s", summary["reason"]), summary["reason"]
-    assert 0.0 < summary["t_end"] < 400.0
+    assert 0.0 < summary["t_end"] < duration
     assert stdout.decode().startswith("helix: interrupted, t_end ")
     rows = _check_csv(out / "trajectory.csv")
     assert rows == _check_csv(out / "estimates.csv") and rows >= 2

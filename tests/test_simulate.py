@@ -128,3 +128,108 @@ def test_guard_stops_run_and_keeps_finite_rows():
     assert r.status == "failed" and "t = " in r.reason and r.guard["code"] == 1
     assert np.all(np.isfinite(r.trajectory)) and len(r.trajectory) >= 2
     assert r.t_end < 10.0
+
+
+# --------------------------------------------------------------------------- adaptive steps
+def _butcher_conditions(a, b, c):
+    """Residuals of the order conditions up to order 5 of an explicit method (b, A, c)."""
+    ac = a @ c
+    ac2 = a @ c**2
+    ac3 = a @ c**3
+    aac = a @ ac
+    aac2 = a @ ac2
+    aaac = a @ aac
+    conds = {
+        1: [b.sum() - 1],
+        2: [b @ c - 1 / 2],
+        3: [b @ c**2 - 1 / 3, b @ ac - 1 / 6],
+        4: [b @ c**3 - 1 / 4, b @ (c * ac) - 1 / 8, b @ ac2 - 1 / 12, b @ aac - 1 / 24],
+        5: [b @ c**4 - 1 / 5, b @ (c**2 * ac) - 1 / 10, b @ (c * ac2) - 1 / 15, b @ (c * aac) - 1 / 30,
+            b @ ac**2 - 1 / 20, b @ ac3 - 1 / 20, b @ (a @ (c * ac)) - 1 / 40, b @ aac2 - 1 / 60,
+            b @ aaac - 1 / 120],
+    }  # fmt: skip
+    return {order: np.abs(np.array(r)).max() for order, r in conds.items()}
+
+
+@pytest.mark.parametrize("name, high, low", [("dopri5", 5, 4), ("bs3", 3, 2)])
+def test_embedded_pairs_have_their_orders(name, high, low):
+    t = S.ADAPTIVE[name]
+    np.testing.assert_allclose(t.a.sum(axis=1), t.c, atol=1e-15, err_msg="row sums of A are c")
+    np.testing.assert_array_equal(t.a[-1], t.b, err_msg="first same as last: the last stage is the solution")
+    kept = _butcher_conditions(t.a, t.b, t.c)
+    embedded = _butcher_conditions(t.a, t.b - t.e, t.c)  # b^ = b - e
+    assert t.order == high
+    assert max(kept[k] for k in range(1, high + 1)) < 1e-14 and (high == 5 or kept[high + 1] > 1e-4), kept
+    assert max(embedded[k] for k in range(1, low + 1)) < 1e-14 and embedded[low + 1] > 1e-4, embedded
+    np.testing.assert_allclose(t.control, [1 / high - 0.75 * t.control[1], t.control[1]])
+
+
+@pytest.mark.parametrize("method", ["dopri5", "bs3"])
+def test_adaptive_steps_agree_with_scipy_within_the_tolerance(method):
+    """The adaptive integration of the certainty-equivalent loop over 6 s, against scipy's
+    DOP853 at rtol = atol = 1e-12: the error at t = 6 s is at most 10 x the per-step
+    tolerance and falls with it."""
+    p = ce_problem()
+    k, xs, xprev, e, ed, F, G, aux, tau_e = S.new_work()
+
+    def f(t, x):
+        dx = np.zeros_like(x)
+        S.closed_loop_rhs(t, x, C.FOLLOW, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
+                          p.calm, e, ed, F, G, aux, tau_e, dx)  # fmt: skip
+        return dx
+
+    ref = solve_ivp(f, (0.0, 6.0), p.x0, method="DOP853", rtol=1e-12, atol=1e-12).y[:13, -1]
+    errors = []
+    for tol in (1e-6, 1e-8, 1e-10):
+        res = S.simulate_problem(ce_problem(helix_mission(duration=6.0, method=method, rtol=tol, atol=tol)))
+        assert res.code == 0 and res.t_end == 6.0
+        errors.append(np.abs(res.traj[-1, 1:14] - ref).max())
+        assert errors[-1] < 10 * tol * (1 + np.abs(ref).max()), (tol, errors[-1])
+    assert errors[0] > errors[1] > errors[2], errors
+
+
+@pytest.mark.parametrize("method", ["dopri5", "bs3"])
+def test_adaptive_steps_land_on_every_output_time_and_repeat_bit_for_bit(method):
+    m = helix_mission(duration=2.05, method=method)
+    a, b = S.run(m), S.run(m)
+    t = a.trajectory[:, 0]
+    np.testing.assert_array_equal(t, np.append(np.arange(21) * 0.1, 2.05))
+    np.testing.assert_array_equal(a.trajectory, b.trajectory)
+    np.testing.assert_array_equal(a.estimates, b.estimates)
+    assert a.integration["method"] == method and a.steps == a.integration["steps"] > 21
+    assert a.integration["step_max_s"] <= 0.1 + 1e-12
+
+
+def test_adaptive_run_fails_when_the_step_would_fall_below_min_step():
+    """The start-up transient needs steps of about 1e-5 s: with min_step = 1e-3 s the
+    run fails at once (code 8), keeping a finite trajectory up to there."""
+    r = S.run(helix_mission(duration=10.0, min_step=1e-3))
+    assert r.status == "failed" and r.guard["code"] == 8, r.reason
+    assert r.reason.startswith("the adaptive step fell below min_step = 0.001 s (the closed loop is too stiff")
+    assert r.t_end < 1.0 and len(r.trajectory) >= 1 and np.all(np.isfinite(r.trajectory))
+
+
+def test_adaptive_run_fails_beyond_max_steps():
+    r = S.run(helix_mission(duration=10.0, max_steps=200))
+    assert r.status == "failed" and r.guard["code"] == 9
+    assert r.reason.startswith("the adaptive integration needed more than max_steps = 200 steps at t = ")
+    assert r.steps == 200 and np.all(np.isfinite(r.trajectory))
+
+
+def test_fixed_step_rk4_converges_to_the_adaptive_helix_run():
+    """The first 60 s of the section 13.7 case, against dopri5 at rtol = atol = 1e-9. At
+    the shipped 1e-6, bs3 is within 2 mm and dopri5 within 0.1 mm. Fixed-step RK4 at
+    0.0005 s and 0.00025 s approaches the same solution, but only at first order (the
+    error about halves with the step), because the projection (13.52) and its safeguards
+    have kinks that RK4 steps across (docs/controller.md, "Integration and step size")."""
+    ref = S.run(helix_mission(duration=60.0, method="dopri5", rtol=1e-9, atol=1e-9)).trajectory
+    for method, limit in (("bs3", 2e-3), ("dopri5", 1e-4)):
+        tr = S.run(helix_mission(duration=60.0, method=method)).trajectory
+        assert np.abs(tr[:, 1:4] - ref[:, 1:4]).max() < limit, method
+    errs = []
+    for h in (0.0005, 0.00025):
+        tr = S.run(helix_mission(duration=60.0, step=h)).trajectory
+        np.testing.assert_allclose(tr[:, 0], ref[:, 0], rtol=0, atol=1e-9)  # n h vs j 0.1
+        errs.append(np.abs(tr[:, 1:4] - ref[:, 1:4]).max())
+    assert 0.01 < errs[1] < errs[0] < 0.2, errs
+    assert 1.3 < errs[0] / errs[1] < 4.0, f"observed order {math.log2(errs[0] / errs[1]):.2f}"
