@@ -936,10 +936,10 @@ def _describe(err: dict, loc: tuple) -> str:
     if typ == "extra_forbidden":
         if len(loc) == 2 and loc[0] == "simulation":
             # a key of the other integration method
-            adaptive = isinstance(field, str) and field in AdaptiveSimulation.model_fields
-            mine, other, owner = ("rk4", "dopri5", AdaptiveSimulation) if adaptive else ("dopri5", "rk4", Simulation)
-            if field in owner.model_fields:
-                return f"not a key of method {mine} (expected with method: {other})"
+            if isinstance(field, str) and field in AdaptiveSimulation.model_fields:
+                return "not a key of method rk4 (expected with method: bs3 or dopri5)"
+            if field in Simulation.model_fields:
+                return "not a key of the adaptive methods bs3 and dopri5 (expected with method: rk4)"
         return "unknown key (not part of the schema)"
     if typ == "invalid_key":
         return f"key {'null' if got is None else _show(got)} is not text (expected a key name)"

@@ -1,65 +1,59 @@
 # Scenario checks run by CI (.ci/run): `auvpf batch suites/ci.yaml`, about half a minute on
 # 2 cores. Covers every mission in missions/ (tests/test_batch.py checks that).
 #
-# Quick settings: the helix missions run 60 s and 120 s instead of 400 s (their 0.0005 s
-# step cannot be larger, see missions/helix.yaml); parking and waypoints (step 0.002 s)
-# run in full. Each steady.* metric is over the last 40 % of the duration run
-# (auvpf.report.summarise). The comment after each threshold is the value measured when
-# this file was written; the thresholds leave a margin.
+# Every mission runs in full: the helix missions (adaptive bs3 steps, about 0.7 s per
+# 400 s run) and parking and waypoints (RK4 at 0.002 s). Each steady.* metric is over the
+# last 40 % of the duration (auvpf.report.summarise). The comment after each threshold is
+# the value measured when this file was written; the thresholds leave a margin.
 #
-# Monte Carlo: parking and waypoints take the chapter's dispersion (section 13.7: plant
-# within +-15 % of nominal, the controller believing nominal) plus dispersed disturbances
-# and initial pose; 24 of 24 runs of each passed. The helix takes the disturbances fully
-# but the plant by only +-2 % and no pose: with the chapter's +-15 %, 2 to 3 runs in 20
-# diverge near t = 7-9 s, and an initial-position sigma of 0.5 m alone makes 1 run in 40
-# diverge. suites/robustness.yaml holds the helix at the chapter's dispersion.
+# Monte Carlo: every mission takes the chapter's dispersion (section 13.7: plant within
+# +-15 % of nominal, the controller believing nominal) plus dispersed disturbances; parking
+# and waypoints also a dispersed initial pose (24 of 24 runs of each passed). The helix
+# keeps its printed start: with the pose dispersed too, 1 run in 12 of seed 13 meets the
+# a_e -> 0 singularity (13.40) near t = 7 s (the path point passes straight below the
+# vehicle), where suites/robustness.yaml (seed 2024) passes 100 of 100.
 name: ci
 scenarios:
   - name: helix
     mission: ../missions/helix.yaml
-    overrides:
-      simulation: {duration: 60.0}       # s
     expectations:
       - status == ok
       - steady.d_e_max <= 0.25           # m; 0.2000 (d_e settles near delta_e = 0.2 m)
       - steady.d_e_mean <= 0.21          # m; 0.2000
-      - steady.gamma1_abs_max <= 0.15    # rad; 0.087
-      - steady.gamma2_abs_max <= 0.2     # rad; 0.136
-      - steady.phi_abs_max <= 0.1        # rad; 0.029
+      - steady.gamma1_abs_max <= 0.1     # rad; 0.0031
+      - steady.gamma2_abs_max <= 0.1     # rad; 0.0034
+      - steady.phi_abs_max <= 0.1        # rad; 0.073
       - max_abs_tau.tau_u <= 4.0e5       # N; 3.1e5, the start-up peak at t = 0.2 s
-      - max_abs_tau.tau_p <= 3000        # N m; 2213
-      - max_abs_tau.tau_q <= 3000        # N m; 1479
-      - max_abs_tau.tau_r <= 3000        # N m; 2184
+      - max_abs_tau.tau_p <= 3000        # N m; 2115
+      - max_abs_tau.tau_q <= 3000        # N m; 1480
+      - max_abs_tau.tau_r <= 3000        # N m; 2116
 
   - name: helix-monte-carlo
     mission: ../missions/helix.yaml
-    overrides:
-      simulation: {duration: 60.0}       # s
     runs: 12
     seed: 13
     dispersion:
-      parameter_spread: 0.02             # plant: every parameter x U(0.98, 1.02)
-      disturbance_amplitude_spread: 0.15 # biases and amplitudes x U(0.85, 1.15)
-      disturbance_phase: true            # phases U(0, 2 pi)
+      parameter_spread: 0.15             # section 13.7
+      disturbance_amplitude_spread: 0.15
+      disturbance_phase: true
     expectations:
       - status == ok
       - steady.d_e_max <= 0.3            # m, every run; 0.2000 at most
       - p95(steady.d_e_max) <= 0.25      # m
-      - p95(steady.gamma2_abs_max) <= 0.25   # rad; 0.145 at most
-      - max_abs_tau.tau_u <= 5.0e5       # N; 3.4e5 at most
+      - p95(steady.gamma2_abs_max) <= 0.1    # rad; 0.0055 at most
+      - p95(steady.phi_abs_max) <= 0.15  # rad; 0.109 at most
+      - max_abs_tau.tau_u <= 6.0e5       # N; 3.4e5 at most
 
   - name: helix-turn-first
     mission: ../missions/helix-turn-first.yaml
-    overrides:
-      simulation: {duration: 120.0}      # s: the turn takes 17 s
     expectations:
       - status == ok
       - switch_time_s <= 30              # s; 17.3 (turn with surge off, section 13.5)
       - steady.d_e_max <= 0.25           # m; 0.2000
-      - steady.gamma2_abs_max <= 0.1     # rad; 0.043
-      - steady.phi_abs_max <= 0.15       # rad; 0.087
+      - steady.gamma2_abs_max <= 0.1     # rad; 0.0061
+      - steady.phi_abs_max <= 0.15       # rad; 0.076
       - max_abs_tau.tau_u <= 4.0e5       # N; 2.7e5
-      - max_abs_tau.tau_r <= 6000        # N m; 4001
+      - max_abs_tau.tau_r <= 6000        # N m; 3994
 
   - name: parking
     mission: ../missions/parking.yaml

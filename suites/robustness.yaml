@@ -1,13 +1,16 @@
 # Monte Carlo robustness of the section 13.7 helix case with the chapter's dispersion:
 # true plant parameters within +-15 % of nominal (the controller believes nominal),
 # disturbance biases and amplitudes within +-15 % with random phases, and a dispersed
-# initial pose. Full 400 s runs: 100 runs take about 3 minutes on 2 cores.
+# initial pose. Full 400 s runs with the mission's adaptive bs3 steps: 100 runs take
+# about 47 s on 2 cores, and all 100 pass.
 #
 #     auvpf batch suites/robustness.yaml --workers 2
 #
-# Not part of CI: with the committed controller some runs diverge in the start-up
-# transient (near t = 7-9 s), so this suite fails; it is the acceptance test for a more
-# robust start-up (section 13.5).
+# Not part of CI (suites/ci.yaml runs 12 helix runs). With fixed-step RK4 at 0.0005 s,
+# 7 of these 100 runs diverged near t = 7-9 s: a stiff moment of the dive there needs
+# steps below 1e-6 s, which the adaptive steps take (docs/controller.md, section 4.12).
+# Other seeds can still meet the a_e -> 0 singularity of (13.40) there (1 run in 12 of
+# seed 13 in suites/ci.yaml's helix Monte Carlo before its pose dispersion was removed).
 name: robustness
 scenarios:
   - name: helix-chapter-dispersion

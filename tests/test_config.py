@@ -509,7 +509,7 @@ def test_union_members_are_merged_into_one_message():
         ("  rtol: 1.0e-6 ", "  rtol: 1.5 ", "simulation.rtol", "must be < 1 (got 1.5)"),
         ("  atol: 1.0e-6", "  atol: -1.0e-6", "simulation.atol", "must be > 0 (got -1e-06)"),
         ("  method: bs3", "  method: dopri5\n  step: 0.001", "simulation.step",
-         "not a key of method dopri5 (expected with method: rk4)"),
+         "not a key of the adaptive methods bs3 and dopri5 (expected with method: rk4)"),
         ("  method: bs3", "  method: bs3\n  max_steps: 1.5", "simulation.max_steps", "must be a number (got 1.5)"),
     ],
 )  # fmt: skip
@@ -524,7 +524,7 @@ def test_rk4_refuses_the_tolerances_of_adaptive_steps(tmp_path):
     text = _sub(helix_text(), "  method: bs3", "  method: rk4\n  step: 0.0005")
     path = write_mission(tmp_path, text)
     assert messages(path) == [
-        f"{path}: simulation.{key}: not a key of method rk4 (expected with method: dopri5) "
+        f"{path}: simulation.{key}: not a key of method rk4 (expected with method: bs3 or dopri5) "
         f"(line {line_of(text, f'  {key}:')})"
         for key in ("rtol", "atol")
     ]
