@@ -6,7 +6,7 @@ seed, and whether the two give the same results.csv byte for byte.
                                      [--no-plots] [--mission missions/helix.yaml]
 
 The default is the issue's case: 100 runs of the mission at its own duration (400 s for the
-helix, at its 0.0005 s step), with the chapter's dispersion (plant parameters within
+helix, with its adaptive bs3 steps), with the chapter's dispersion (plant parameters within
 +-15 %, disturbance amplitudes within +-15 % and random phases, initial pose sigma 5 m and
 0.05 rad; as suites/robustness.yaml). Runs that fail stop early and are faster, so the
 number of runs that finished ok is printed too. Wall times are of the whole batch as

@@ -1,7 +1,13 @@
-"""Speed of the section 13.7 case: compile (or cache-load) time, microseconds per RK4
-step and the real-time factor.
+"""Speed of the section 13.7 case: compile (or cache-load) time, microseconds per step
+and per evaluation of the closed loop, and the real-time factor.
 
     python benchmarks/bench_helix.py [--repeat N] [--mission missions/helix.yaml]
+                                     [--method rk4|bs3|dopri5] [--step H]
+
+By default the mission runs as it is written (missions/helix.yaml: adaptive bs3 steps).
+``--method`` replaces its integrator: rk4 at ``--step`` (default 0.0005 s, the largest
+step at which fixed-step RK4 converges on this case), or bs3/dopri5 at the mission's
+tolerances (rtol = atol = 1e-6 if it has none).
 
 The first call in a fresh process includes numba's compile, or loading its on-disk
 cache (cache=True); later calls are pure simulation. Timing is of the compiled loop
@@ -15,41 +21,61 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+EVALUATIONS = {"rk4": 4, "bs3": 3, "dopri5": 6}  # closed-loop evaluations per step (FSAL pairs)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mission", default=str(ROOT / "missions" / "helix.yaml"))
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--method", choices=sorted(EVALUATIONS), default=None)
+    ap.add_argument("--step", type=float, default=0.0005, help="RK4 step, s (with --method rk4)")
     args = ap.parse_args()
 
     t0 = time.perf_counter()
     from auvpf import simulate as S
-    from auvpf.config import load_mission
-
-    t_import = time.perf_counter() - t0
+    from auvpf.config import AdaptiveSimulation, Simulation, load_mission
     from auvpf.feasibility import prepare
 
+    t_import = time.perf_counter() - t0
     mission = load_mission(args.mission)
+    sim = mission.simulation
+    if args.method == "rk4":
+        sim = Simulation(step=args.step, output_step=sim.output_step, duration=sim.duration)
+    elif args.method is not None:
+        tol = {"rtol": sim.rtol, "atol": sim.atol} if sim.method != "rk4" else {}
+        sim = AdaptiveSimulation(method=args.method, output_step=sim.output_step, duration=sim.duration, **tol)
+    mission = mission.model_copy(update={"simulation": sim})
     prob, _ = prepare(S.build_problem(mission), mission)
 
-    t_first = S.simulate_problem(prob._replace(n_steps=10, every=10)).compile_time
+    short = prob._replace(n_steps=1, every=1, t_end=prob.out_dt) if prob.adaptive else prob._replace(n_steps=10, every=10)
+    t_first = time.perf_counter()
+    S.simulate_problem(short)
+    t_first = time.perf_counter() - t_first
 
     walls = []
     for _ in range(args.repeat):
         res = S.simulate_problem(prob)
         walls.append(res.wall)
-        code, n = res.code, res.n
     best = min(walls)
-    sim_time = n * prob.dt
+    n = res.n
+    evals = n * EVALUATIONS[sim.method] + (res.rejected * (EVALUATIONS[sim.method]) if prob.adaptive else 0)
+    simulated = res.t_end - prob.t0
     print(f"mission            {mission.name} ({args.mission})")
-    print(f"status             {'ok' if code == 0 else f'guard code {code}'} after {n} steps")
+    if prob.adaptive:
+        print(f"method             {sim.method}, rtol {sim.rtol:g}, atol {sim.atol:g}")
+        print(f"status             {'ok' if res.code == 0 else f'guard code {res.code}'}: {n} steps accepted, "
+              f"{res.rejected} rejected, steps {res.step_min:.3g} to {res.step_max:.3g} s")  # fmt: skip
+    else:
+        print(f"method             rk4, step {prob.dt:g} s")
+        print(f"status             {'ok' if res.code == 0 else f'guard code {res.code}'} after {n} steps")
     print(f"import             {t_import:.3f} s")
-    print(f"first call         {t_first:.3f} s (compile or cache load)")
-    print(f"simulated          {sim_time:g} s in {n} RK4 steps of {prob.dt:g} s")
+    print(f"first call         {t_first:.3f} s (compile or cache load, and a few steps)")
+    print(f"simulated          {simulated:g} s")
     print(f"wall (best of {args.repeat})  {best:.3f} s")
     print(f"per step           {best / n * 1e6:.2f} us")
-    print(f"real-time factor   {sim_time / best:.0f}x")
+    print(f"per evaluation     {best / evals * 1e6:.3f} us ({evals} evaluations of the closed loop)")
+    print(f"real-time factor   {simulated / best:.0f}x")
 
 
 if __name__ == "__main__":

@@ -22,5 +22,5 @@ disturbance:
   preset: chapter
 simulation:
   duration: 300.0                # s
-  step: 0.002                    # s: stable with these gains (docs/controller.md, "Step size")
+  step: 0.002                    # s: stable with these gains (docs/controller.md, "Integration and step size")
   output_step: 0.1               # s

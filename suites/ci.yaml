@@ -1,5 +1,5 @@
-# Scenario checks run by CI (.ci/run): `auvpf batch suites/ci.yaml`, about half a minute on
-# 2 cores. Covers every mission in missions/ (tests/test_batch.py checks that).
+# Scenario checks run by CI (.ci/run): `auvpf batch suites/ci.yaml`, about 16 s on 2 cores.
+# Covers every mission in missions/ (tests/test_batch.py checks that).
 #
 # Every mission runs in full: the helix missions (adaptive bs3 steps, about 0.7 s per
 # 400 s run) and parking and waypoints (RK4 at 0.002 s). Each steady.* metric is over the

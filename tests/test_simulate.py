@@ -53,7 +53,7 @@ def test_trajectory_satisfies_the_plant():
     evaluated on the recorded inputs and disturbances (adaptive loop, chapter disturbance).
 
     From t = 1 s on: in the first ~0.5 s the estimates run into their projection bounds
-    and tau_u changes within a single step (docs/controller.md, "Step size"), which a
+    and tau_u changes within a single step (docs/controller.md, "Integration and step size"), which a
     central difference of the samples cannot follow."""
     m = helix_mission(duration=6.0, step=0.0005, output_step=0.0005)
     r = S.run(m)
