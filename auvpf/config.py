@@ -457,6 +457,17 @@ def _fmt_num(x: float) -> str:
     return f"{x:.6g}"
 
 
+def _fits_memory(rows: int) -> None:
+    """Refuse saved samples of ``rows`` rows that would need more than MEMORY_BUDGET."""
+    size = rows * OUTPUT_COLUMNS * 8
+    if size > MEMORY_BUDGET:
+        raise _Check(
+            f"the saved samples need {rows} rows x {OUTPUT_COLUMNS} columns x 8 bytes = "
+            f"{size:.3g} bytes ({size / 2**30:.3g} GiB) "
+            f"(expected at most {MEMORY_BUDGET / 2**30:g} GiB: raise output_step or shorten duration)"
+        )
+
+
 class Simulation(_Strict):
     """Fixed-step integration (method rk4). The fields are checked in this order, each
     against the ones before it: output_step against step, duration against both."""
@@ -502,14 +513,7 @@ class Simulation(_Strict):
         out = info.data.get("output_step")
         if out is None:
             return v
-        rows = round(n) // round(out / step) + 2
-        size = rows * OUTPUT_COLUMNS * 8
-        if size > MEMORY_BUDGET:
-            raise _Check(
-                f"the saved samples need {rows} rows x {OUTPUT_COLUMNS} columns x 8 bytes = "
-                f"{size:.3g} bytes ({size / 2**30:.3g} GiB) "
-                f"(expected at most {MEMORY_BUDGET / 2**30:g} GiB: raise output_step or shorten duration)"
-            )
+        _fits_memory(round(n) // round(out / step) + 2)
         return v
 
     @property
@@ -560,14 +564,13 @@ class AdaptiveSimulation(_Strict):
         out = info.data.get("output_step")
         if out is None:
             return v
-        rows = math.ceil(v / out) + 2
-        size = rows * OUTPUT_COLUMNS * 8
-        if not math.isfinite(size) or size > MEMORY_BUDGET:
+        ratio = v / out
+        if not math.isfinite(ratio):
             raise _Check(
-                f"the saved samples need {rows} rows x {OUTPUT_COLUMNS} columns x 8 bytes = "
-                f"{size:.3g} bytes ({size / 2**30:.3g} GiB) "
-                f"(expected at most {MEMORY_BUDGET / 2**30:g} GiB: raise output_step or shorten duration)"
+                f"duration/output_step = {ratio:.3g} samples is too many (expected the saved samples to fit "
+                f"in {MEMORY_BUDGET / 2**30:g} GiB: raise output_step or shorten duration)"
             )
+        _fits_memory(math.ceil(ratio) + 2)
         return v
 
     @property

@@ -699,26 +699,34 @@ def simulate_problem(prob: Problem, tableau: Tableau | None = None,
             prob.gp, tableau.a, tableau.b, tableau.c, traj, est, *work,
         )  # fmt: skip
 
-    start = time.perf_counter()
-    if prob.n_steps > 0:
-        call(0, 0, 0)  # compile (or load the cache) without stepping: records nothing
-    compile_time = time.perf_counter() - start
-    row, n, code = 0, 0, 0
-    start = time.perf_counter()
-    try:
-        while True:
-            n_end = min(n + chunk, prob.n_steps)
-            code, n, row = call(n, n_end, row)
-            if progress is not None:
-                progress(n, prob.n_steps)
-            if code != 0 or n >= prob.n_steps:
-                break
-    except KeyboardInterrupt:
-        code = INTERRUPTED
-    wall = time.perf_counter() - start
+    code, n, row, wall, compile_time = _in_chunks(call, prob.n_steps, chunk, progress)
     t_end = float(traj[row - 1, 0]) if row else prob.t0
     return Integration(traj[:row], est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time, t_end,
                        0, prob.dt, prob.dt)  # fmt: skip
+
+
+def _in_chunks(call: Callable[[int, int, int], tuple], total: int, chunk: int,
+               progress: Callable[[int, int], None] | None) -> tuple[int, int, int, float, float]:  # fmt: skip
+    """Drive a compiled loop ``call(begin, end, row) -> (code, reached, row)`` over 0 ..
+    ``total`` units (steps or output intervals) in chunks, reporting progress and
+    honouring Ctrl-C between chunks. The first call, (0, 0, 0), compiles or loads the
+    cache and steps nothing. Returns (code, reached, row, wall s, compile s)."""
+    start = time.perf_counter()
+    if total > 0:
+        call(0, 0, 0)
+    compile_time = time.perf_counter() - start
+    row, done, code = 0, 0, 0
+    start = time.perf_counter()
+    try:
+        while True:
+            code, done, row = call(done, min(done + chunk, total), row)
+            if progress is not None:
+                progress(done, total)
+            if code != 0 or done >= total:
+                break
+    except KeyboardInterrupt:
+        code = INTERRUPTED
+    return code, done, row, time.perf_counter() - start, compile_time
 
 
 def _new_fs(prob: Problem) -> np.ndarray:
@@ -750,22 +758,7 @@ def _simulate_adaptive(prob: Problem, progress: Callable[[int, int], None] | Non
             prob.dph, prob.calm, prob.gp, tab.a, tab.c, tab.e, tab.control, traj, est, er, *work,
         )  # fmt: skip
 
-    start = time.perf_counter()
-    call(0, 0, 0)  # compile (or load the cache): returns at once
-    compile_time = time.perf_counter() - start
-    row, j, code = 0, 0, 0
-    start = time.perf_counter()
-    try:
-        while True:
-            j_end = min(j + chunk, prob.n_steps)
-            code, j, row = call(j, j_end, row)
-            if progress is not None:
-                progress(j, prob.n_steps)
-            if code != 0 or j >= prob.n_steps:
-                break
-    except KeyboardInterrupt:
-        code = INTERRUPTED
-    wall = time.perf_counter() - start
+    code, _, row, wall, compile_time = _in_chunks(call, prob.n_steps, chunk, progress)
     n = int(fs[F_NACC])
     return Integration(
         traj[:row], est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time, float(fs[F_T]),

@@ -32,9 +32,9 @@ def test_rk4_order_on_the_closed_loop():
     assert 2 ** 3.5 < ratio < 2 ** 4.5, f"observed order {math.log2(ratio):.2f}"
 
 
-def test_agrees_with_scipy_reference_integration():
-    """Our RK4 at 0.01 s against scipy's DOP853 at rtol 1e-11 on the same vector field."""
-    p = ce_problem()
+def _scipy_reference(p, t_end: float, tol: float) -> np.ndarray:
+    """The state at ``t_end`` of the closed loop of problem ``p``, by scipy's DOP853 at
+    rtol = atol = ``tol``."""
     k, xs, xprev, e, ed, F, G, aux, tau_e = S.new_work()
 
     def f(t, x):
@@ -43,7 +43,13 @@ def test_agrees_with_scipy_reference_integration():
                           p.calm, e, ed, F, G, aux, tau_e, dx)  # fmt: skip
         return dx
 
-    ref = solve_ivp(f, (0.0, 6.0), p.x0, method="DOP853", rtol=1e-11, atol=1e-11).y[:, -1]
+    return solve_ivp(f, (0.0, t_end), p.x0, method="DOP853", rtol=tol, atol=tol).y[:, -1]
+
+
+def test_agrees_with_scipy_reference_integration():
+    """Our RK4 at 0.01 s against scipy's DOP853 at rtol 1e-11 on the same vector field."""
+    p = ce_problem()
+    ref = _scipy_reference(p, 6.0, 1e-11)
     ours = _final_state(p, 0.01, 6.0)
     np.testing.assert_allclose(ours[:13], ref[:13], rtol=1e-6, atol=1e-6, err_msg="state at t = 6 s")
 
@@ -169,16 +175,7 @@ def test_adaptive_steps_agree_with_scipy_within_the_tolerance(method):
     """The adaptive integration of the certainty-equivalent loop over 6 s, against scipy's
     DOP853 at rtol = atol = 1e-12: the error at t = 6 s is at most 10 x the per-step
     tolerance and falls with it."""
-    p = ce_problem()
-    k, xs, xprev, e, ed, F, G, aux, tau_e = S.new_work()
-
-    def f(t, x):
-        dx = np.zeros_like(x)
-        S.closed_loop_rhs(t, x, C.FOLLOW, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
-                          p.calm, e, ed, F, G, aux, tau_e, dx)  # fmt: skip
-        return dx
-
-    ref = solve_ivp(f, (0.0, 6.0), p.x0, method="DOP853", rtol=1e-12, atol=1e-12).y[:13, -1]
+    ref = _scipy_reference(ce_problem(), 6.0, 1e-12)[:13]
     errors = []
     for tol in (1e-6, 1e-8, 1e-10):
         res = S.simulate_problem(ce_problem(helix_mission(duration=6.0, method=method, rtol=tol, atol=tol)))
