@@ -198,7 +198,7 @@ def summarise(result: Any) -> dict:
         "t_end": _num(result.t_end),
         "steps": int(result.steps),
         "wall_time_s": _num(result.wall_time_s),
-        "integration": _jsonable(dict(getattr(result, "integration", None) or _fixed_step(result))),
+        "integration": _jsonable(dict(result.integration)),
         "steady": steady,
         "max_abs_tau": max_abs_tau,
         "tau_u_peak": peak,
@@ -207,13 +207,6 @@ def summarise(result: Any) -> dict:
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
     }
-
-
-def _fixed_step(result: Any) -> dict:
-    """The integration record of a result that carries none (fixed-step RK4)."""
-    step = getattr(result.mission.simulation, "step", None)
-    return {"method": "rk4", "steps": int(result.steps), "rejected_steps": 0,
-            "step_min_s": step, "step_max_s": step}  # fmt: skip
 
 
 def _kind_metrics(result: Any) -> dict:

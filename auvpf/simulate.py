@@ -678,19 +678,12 @@ def simulate_problem(prob: Problem, tableau: Tableau | None = None,
                      progress: Callable[[int, int], None] | None = None, chunk: int = 2000) -> Integration:  # fmt: skip
     """Integrate a packed problem: fixed steps of ``tableau`` (default RK4), or, when
     ``prob.adaptive``, adaptive steps of the embedded pair ADAPTIVE[prob.method]. Runs in chunks of
-    ``chunk`` steps (rk4) or of ``chunk // 20`` output intervals (dopri5); progress(done,
+    ``chunk`` steps (rk4) or of ``chunk // 20`` output intervals (bs3, dopri5); progress(done,
     total) is called between chunks, in those units; Ctrl-C is honoured between chunks."""
     if prob.adaptive:
         return _simulate_adaptive(prob, progress, max(1, chunk // 20))
     tableau = RK4 if tableau is None else tableau
-    n_rows = prob.n_steps // prob.every + 2
-    traj = np.zeros((n_rows, NCOL))
-    est = np.zeros((n_rows, 1 + NTH))
-    x = prob.x0.copy()
-    cp = prob.cp.copy()  # the loop sets t0 of (13.44) at the switch
-    work = new_work(x.shape[0], tableau.b.shape[0])
-    istate = np.array([prob.phase0, 0], dtype=np.int64)
-    fs = _new_fs(prob)
+    traj, est, x, cp, istate, fs, work = _buffers(prob, prob.n_steps // prob.every + 2, tableau.b.shape[0])
 
     def call(n_begin, n_end, row):
         return integrate(
@@ -729,27 +722,26 @@ def _in_chunks(call: Callable[[int, int, int], tuple], total: int, chunk: int,
     return code, done, row, time.perf_counter() - start, compile_time
 
 
-def _new_fs(prob: Problem) -> np.ndarray:
+def _buffers(prob: Problem, n_rows: int, stages: int):
+    """Everything a compiled loop writes into: (traj, est, x, cp, istate, fs, work).
+    x and cp are copies (the loop sets t0 of (13.44) in cp at the switch)."""
     fs = np.zeros(NFS)
     fs[F_SWITCH] = -1.0
     fs[F_T] = fs[F_TPREV] = prob.t0
     fs[F_H] = prob.dt
     fs[F_ERROLD] = 1e-4
     fs[F_HMIN], fs[F_HMAX] = math.inf, 0.0
-    return fs
+    x = prob.x0.copy()
+    return (
+        np.zeros((n_rows, NCOL)), np.zeros((n_rows, 1 + NTH)), x, prob.cp.copy(),
+        np.array([prob.phase0, 0], dtype=np.int64), fs, new_work(x.shape[0], stages),
+    )  # fmt: skip
 
 
 def _simulate_adaptive(prob: Problem, progress: Callable[[int, int], None] | None, chunk: int) -> Integration:
     tab = ADAPTIVE[prob.method]
-    n_rows = prob.n_steps + 1
-    traj = np.zeros((n_rows, NCOL))
-    est = np.zeros((n_rows, 1 + NTH))
-    x = prob.x0.copy()
-    cp = prob.cp.copy()
-    work = new_work(x.shape[0], tab.c.shape[0])
+    traj, est, x, cp, istate, fs, work = _buffers(prob, prob.n_steps + 1, tab.c.shape[0])
     er = np.zeros(x.shape[0])  # the local error estimate
-    istate = np.array([prob.phase0, 0], dtype=np.int64)
-    fs = _new_fs(prob)
 
     def call(j_begin, j_end, row):
         return integrate_adaptive(

@@ -21,14 +21,13 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-EVALUATIONS = {"rk4": 4, "bs3": 3, "dopri5": 6}  # closed-loop evaluations per step (FSAL pairs)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mission", default=str(ROOT / "missions" / "helix.yaml"))
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--method", choices=sorted(EVALUATIONS), default=None)
+    ap.add_argument("--method", choices=["bs3", "dopri5", "rk4"], default=None)
     ap.add_argument("--step", type=float, default=0.0005, help="RK4 step, s (with --method rk4)")
     args = ap.parse_args()
 
@@ -59,7 +58,9 @@ def main() -> None:
         walls.append(res.wall)
     best = min(walls)
     n = res.n
-    evals = n * EVALUATIONS[sim.method] + (res.rejected * (EVALUATIONS[sim.method]) if prob.adaptive else 0)
+    # closed-loop evaluations per step: the stages, less the first of a first-same-as-last pair
+    per_step = S.ADAPTIVE[sim.method].c.shape[0] - 1 if prob.adaptive else S.RK4.b.shape[0]
+    evals = (n + res.rejected) * per_step
     simulated = res.t_end - prob.t0
     print(f"mission            {mission.name} ({args.mission})")
     if prob.adaptive:

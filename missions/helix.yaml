@@ -26,8 +26,8 @@ simulation:
   duration: 400.0       # s
   # Not part of the chapter's case. Adaptive steps of Bogacki-Shampine 3(2). With the
   # printed adaptation gains (diag(10)) on the stand-in vehicle the closed loop is stiff
-  # in the 28 m/s start-up transient (eigenvalues near -4e5 at t = 0.2 s) and mildly so
-  # later (about -1e3): fixed-step RK4 diverges at 0.01, 0.005 and 0.002 s and needs
+  # in the 28 m/s start-up transient (eigenvalues near -4e5 1/s at t = 0.2 s) and mildly
+  # so later (about -1e3 1/s): fixed-step RK4 diverges at 0.01, 0.005 and 0.002 s and needs
   # 0.0005 s (800 000 steps, 3.2 s), where bs3 takes about 177 000 steps of 3
   # evaluations (0.7 s), small ones only where needed, and is more accurate. method:
   # dopri5 (about 134 000 steps of 6) and method: rk4 with step: 0.0005 also run this

@@ -12,7 +12,7 @@ import json
 import subprocess
 import sys
 import warnings
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -44,28 +44,10 @@ def runner() -> CliRunner:
 
 
 # --------------------------------------------------------------------------- a fake core
-@dataclass
-class FakeResult:
-    """Same fields as auvpf.simulate.SimResult."""
-
-    mission: Mission
-    columns: tuple[str, ...]
-    trajectory: np.ndarray
-    estimate_names: tuple[str, ...]
-    estimate_nominal: np.ndarray
-    estimates: np.ndarray
-    status: str = "ok"
-    reason: str = ""
-    t_end: float = 0.0
-    steps: int = 0
-    wall_time_s: float = 0.5
-    extra: dict = field(default_factory=dict)
-
-
 ESTIMATE_NAMES = ("theta1_a", "theta1_b", "theta2_c", "theta3_d", "theta4_e", "theta4_zero")
 
 
-def fake_result(mission: Mission, t_stop: float | None = None) -> FakeResult:
+def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimResult:
     """A helix-like run with known signals, sampled at the mission's output step up to
     its duration (or ``t_stop``): d_e = 60 e^(-t/20) + 0.2 + 0.01 sin t, m;
     tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad."""
@@ -91,8 +73,11 @@ def fake_result(mission: Mission, t_stop: float | None = None) -> FakeResult:
     tr[:, col["tau_p"]], tr[:, col["tau_q"]], tr[:, col["tau_r"]] = 1.5, -2.5, 3.5 * np.sin(t)
     nominal = np.array([215.0, 1.0, 47.3, 0.5, 8.8, 0.0])
     est = np.column_stack([t] + [v * (1 - 0.3 * np.exp(-t / 50.0)) for v in nominal])
-    return FakeResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est,
-                      t_end=float(t[-1]), steps=fake_steps(sim, t[-1]))  # fmt: skip
+    steps = fake_steps(sim, t[-1])
+    step = getattr(sim, "step", None)  # rk4: the step; adaptive: none given
+    integration = {"method": sim.method, "steps": steps, "rejected_steps": 0, "step_min_s": step, "step_max_s": step}
+    return simulate.SimResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
+                              t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration)  # fmt: skip
 
 
 def fake_steps(sim, t_end: float) -> int:
@@ -474,7 +459,7 @@ def test_sigterm_raises_keyboardinterrupt_during_the_run_only(tmp_path, short_mi
     assert signal.getsignal(signal.SIGTERM) == before
 
 
-def with_phase(result: FakeResult, switch: float = 1.0) -> FakeResult:
+def with_phase(result: simulate.SimResult, switch: float = 1.0) -> simulate.SimResult:
     """The fake result with the phase (0 turn, 1 follow) and segment columns at the end."""
     t = result.trajectory[:, 0]
     phase = (t >= switch).astype(float)
