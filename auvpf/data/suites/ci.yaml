@@ -1,0 +1,110 @@
+# Scenario checks run by CI (.ci/run): `auvpf batch suites/ci.yaml`, about 16 s on 2 cores.
+# Covers every mission in missions/ (tests/test_batch.py checks that).
+#
+# Every mission runs in full: the helix missions (adaptive bs3 steps, about 0.7 s per
+# 400 s run) and parking and waypoints (RK4 at 0.002 s). Each steady.* metric is over the
+# last 40 % of the duration (auvpf.report.summarise). The comment after each threshold is
+# the value measured when this file was written; the thresholds leave a margin.
+#
+# Monte Carlo: every mission takes the chapter's dispersion (section 13.7: plant within
+# +-15 % of nominal, the controller believing nominal) plus dispersed disturbances; parking
+# and waypoints also a dispersed initial pose (24 of 24 runs of each passed). The helix
+# keeps its printed start: with the pose dispersed too, 1 run in 12 of seed 13 meets the
+# a_e -> 0 singularity (13.40) near t = 7 s (the path point passes straight below the
+# vehicle), where suites/robustness.yaml (seed 2024) passes 100 of 100.
+name: ci
+scenarios:
+  - name: helix
+    mission: ../missions/helix.yaml
+    expectations:
+      - status == ok
+      - steady.d_e_max <= 0.25           # m; 0.2000 (d_e settles near delta_e = 0.2 m)
+      - steady.d_e_mean <= 0.21          # m; 0.2000
+      - steady.gamma1_abs_max <= 0.1     # rad; 0.0031
+      - steady.gamma2_abs_max <= 0.1     # rad; 0.0034
+      - steady.phi_abs_max <= 0.1        # rad; 0.073
+      - max_abs_tau.tau_u <= 4.0e5       # N; 3.1e5, the start-up peak at t = 0.2 s
+      - max_abs_tau.tau_p <= 3000        # N m; 2115
+      - max_abs_tau.tau_q <= 3000        # N m; 1480
+      - max_abs_tau.tau_r <= 3000        # N m; 2116
+
+  - name: helix-monte-carlo
+    mission: ../missions/helix.yaml
+    runs: 12
+    seed: 13
+    dispersion:
+      parameter_spread: 0.15             # section 13.7
+      disturbance_amplitude_spread: 0.15
+      disturbance_phase: true
+    expectations:
+      - status == ok
+      - steady.d_e_max <= 0.3            # m, every run; 0.2000 at most
+      - p95(steady.d_e_max) <= 0.25      # m
+      - p95(steady.gamma2_abs_max) <= 0.1    # rad; 0.0055 at most
+      - p95(steady.phi_abs_max) <= 0.15  # rad; 0.109 at most
+      - max_abs_tau.tau_u <= 6.0e5       # N; 3.4e5 at most
+
+  - name: helix-turn-first
+    mission: ../missions/helix-turn-first.yaml
+    expectations:
+      - status == ok
+      - switch_time_s <= 30              # s; 17.3 (turn with surge off, section 13.5)
+      - steady.d_e_max <= 0.25           # m; 0.2000
+      - steady.gamma2_abs_max <= 0.1     # rad; 0.0061
+      - steady.phi_abs_max <= 0.15       # rad; 0.076
+      - max_abs_tau.tau_u <= 4.0e5       # N; 2.7e5
+      - max_abs_tau.tau_r <= 6000        # N m; 3994
+
+  - name: parking
+    mission: ../missions/parking.yaml
+    expectations:
+      - status == ok
+      - parking.final_position_error <= 0.7  # m; 0.2000 (d_e settles near delta_e = 0.2 m)
+      - parking.final_heading_error <= 0.01  # rad; 1.2e-4
+      - parking.final_heading_error >= -0.01
+      - parking.final_speed <= 0.01      # m/s; 1.2e-7
+      - steady.d_e_max <= 0.25           # m; 0.2000
+      - max_abs_tau.tau_u <= 5000        # N; 2292
+      - max_abs_tau.tau_q <= 200         # N m; 72
+
+  - name: parking-monte-carlo
+    mission: ../missions/parking.yaml
+    runs: 8
+    seed: 3
+    dispersion: &chapter
+      parameter_spread: 0.15             # section 13.7
+      disturbance_amplitude_spread: 0.15
+      disturbance_phase: true
+      position_sigma: 5.0                # m, per axis
+      attitude_sigma: 0.05               # rad, per angle
+    expectations:
+      - status == ok
+      - parking.final_position_error <= 0.7  # m, every run; 0.2000 at most
+      - p95(parking.final_position_error) <= 0.25   # m
+      - parking.final_speed <= 0.01      # m/s; 1.5e-7 at most
+      - max_abs_tau.tau_u <= 5000        # N; 3422 at most (24 runs)
+
+  - name: waypoints
+    mission: ../missions/waypoints.yaml
+    expectations:
+      - status == ok
+      - waypoints.in_order == true       # every waypoint passed, in order
+      - waypoints.final_distance_to_last <= 0.5  # m; 0.2000
+      - steady.d_e_max <= 0.25           # m; 0.2049
+      - steady.d_e_mean <= 0.21          # m; 0.2007
+      - max_abs_tau.tau_u <= 1000        # N; 548
+      - max_abs_tau.tau_r <= 1000        # N m; 366
+
+  - name: waypoints-monte-carlo
+    mission: ../missions/waypoints.yaml
+    runs: 8
+    seed: 3
+    dispersion: *chapter
+    expectations:
+      - status == ok
+      - waypoints.in_order == true
+      - waypoints.final_distance_to_last <= 0.5  # m, every run; 0.2000 at most
+      - steady.d_e_max <= 0.3            # m, every run; 0.215 at most (24 runs)
+      - p95(steady.d_e_max) <= 0.25      # m
+      - p95(steady.phi_abs_max) <= 0.15  # rad; 0.098 at most
+      - max_abs_tau.tau_u <= 1000        # N; 619 at most
