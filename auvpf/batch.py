@@ -525,7 +525,7 @@ def load_suite(path: str | Path) -> LoadedSuite:
     try:
         suite = Suite.model_validate(dict(data))
     except ValidationError as exc:
-        raise ConfigError(errors + _config.format_errors(exc, path, data)) from None
+        raise ConfigError(errors + _config.format_errors(exc, path, data, model=Suite)) from None
     seen: dict[str, int] = {}
     loaded = []
     probes: dict[str, dict[str, str]] = {}

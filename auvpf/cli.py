@@ -29,6 +29,7 @@ that already holds a run (any file of :data:`auvpf.report.OUTPUT_FILES`) unless
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import sys
@@ -38,7 +39,7 @@ from typing import Callable, Iterator
 
 import click
 
-from auvpf.config import ConfigError, Mission, load_file, load_mission, mission_schema
+from auvpf.config import ConfigError, Mission, file_kind, load_file, load_mission, mission_schema, read_yaml
 
 __all__ = [
     "InputError",
@@ -167,6 +168,17 @@ def summary_line(summary: dict, outdir: Path) -> str:
     )
 
 
+def compile_notice(*methods: str | None) -> None:
+    """On a cold numba cache (:func:`auvpf.simulate.compiled`), say on stderr, before the
+    pause, that the simulation core is being compiled and about how long it takes; on a
+    terminal or not."""
+    from auvpf import simulate
+
+    if not all(simulate.compiled(m) for m in methods):
+        click.echo(f"auvpf: compiling the simulation core, about {simulate.COLD_COMPILE_S} s, once "
+                   "(later runs load it from numba's cache)", err=True)  # fmt: skip
+
+
 def check_output_folder(outdir: Path, force: bool) -> None:
     """Refuse (:class:`InputError`, exit code 2) an output folder that already holds a
     run, unless ``force``, or a path that is not a folder."""
@@ -216,6 +228,8 @@ def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quie
         try:
             from auvpf import report, simulate  # deferred: numba and matplotlib are slow to import
 
+            if not quiet:
+                compile_notice(mission.simulation.method)
             bar = not quiet and _interactive()
             try:
                 with _progress(mission.simulation.progress_total, bar) as progress:
@@ -237,6 +251,18 @@ def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quie
         raise RunFailed(f"{mission.name}: run failed: {result.reason}")
 
 
+def file_kind_of(path: Path) -> str | None:
+    """:func:`auvpf.config.file_kind` of a file, or 'suite' for a mapping with
+    'scenarios' (and no 'kind'); None if it cannot be read (the loader then says why)."""
+    try:
+        data = read_yaml(Path(path), "mission, vehicle, gains or suite")
+    except ConfigError:
+        return None
+    if "kind" not in data and "scenarios" in data:
+        return "suite"
+    return file_kind(data)
+
+
 # --------------------------------------------------------------------------- commands
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="auvpf", prog_name="auvpf")
@@ -255,15 +281,23 @@ def run(mission: Path, outdir: Path | None, plots: bool, quiet: bool, force: boo
 @click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
 @click.pass_context
 def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
-    """Check mission, vehicle and gains FILES without running them: print
+    """Check mission, vehicle, gains and suite FILES without running them: print
     'FILE: OK (kind)', or every problem of every file on stderr (exit code 2).
 
-    A file with a 'kind' key is a mission; otherwise one with 'm11' is a vehicle and one
-    with 'k1' is gains."""
+    A file with a 'kind' key is a mission; otherwise one with 'scenarios' is a suite
+    (its missions and expectations are checked as auvpf batch does, which runs each
+    mission kind for one output step), one with 'm11' a vehicle and one with 'k1' gains."""
     ok = True
     for file in files:
         try:
-            kind, _ = load_file(file)
+            kind = file_kind_of(file)
+            if kind == "suite":
+                from auvpf.batch import load_suite
+
+                compile_notice("rk4", "bs3")
+                load_suite(file)
+            else:
+                kind, _ = load_file(file)
         except ConfigError as exc:
             ok = False
             for line in exc.messages:
@@ -311,6 +345,8 @@ def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | No
 
     if workers is not None and scheduler is not None:
         raise click.UsageError("give --workers or --scheduler, not both")
+    if not quiet:
+        compile_notice("rk4", "bs3")
     with _sigterm_interrupts():
         try:
             with _progress(1, not quiet and _interactive()) as progress:
@@ -329,21 +365,32 @@ def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | No
         ctx.exit(1)  # fmt: skip
 
 
-# --------------------------------------------------------------------------- check, park, waypoints
+# --------------------------------------------------------------------------- init
 @main.command()
-@click.argument("mission", type=click.Path(path_type=Path))
-@click.pass_context
-def check(ctx: click.Context, mission: Path) -> None:
-    """Print the start conditions of MISSION at t0 (13.40, 13.45, 13.77, 13.93, 13.95 and
-    the start rule of section 13.5), each with its value and its margin, the chosen s(t0)
-    and whether the run turns first. Exit code 0 either way; 2 for invalid input."""
-    from auvpf import feasibility, simulate  # deferred: numba is slow to import
+@click.argument("folder", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--force", is_flag=True, help="Overwrite the files of the same names already in FOLDER.")
+def init(folder: Path, force: bool) -> None:
+    """Write the example missions (missions/), the vehicle and gains files they use
+    (configs/) and the scenario suites (suites/) into FOLDER, so that
+    'auvpf run FOLDER/missions/helix.yaml' works from any folder. Files already there are
+    refused (exit code 2) unless --force."""
+    from auvpf import shipped
 
-    m = _load(mission)
-    prob, conditions = feasibility.prepare(simulate.build_problem(m), m)
-    click.echo(feasibility.format_conditions(conditions, prob, m))
+    try:  # a FOLDER that is a file is refused by click (file_okay=False)
+        written, refused = shipped.write_examples(folder, force=force)
+    except OSError as exc:
+        raise RunFailed(f"{folder}: cannot write the examples: {exc.strerror or exc}") from None
+    if refused:
+        shown = ", ".join(refused[:3]) + (f" and {len(refused) - 3} more" if len(refused) > 3 else "")
+        raise InputError([f"auvpf: {folder} already holds {shown} (use --force to overwrite them, or another "
+                          "folder); nothing written"])  # fmt: skip
+    counts = {f: sum(1 for r in written if r.startswith(f + "/")) for f in shipped.FOLDERS}
+    parts = ", ".join(f"{f}/ ({n} files)" for f, n in counts.items())
+    click.echo(f"{os.path.normpath(folder)}: wrote {parts}; run one with: auvpf run "
+               f"{os.path.normpath(folder / 'missions' / 'helix.yaml')}")  # fmt: skip
 
 
+# --------------------------------------------------------------------------- missions built from options
 def _save_mission(mapping: dict, path: Path) -> None:
     import yaml
 
@@ -352,110 +399,312 @@ def _save_mission(mapping: dict, path: Path) -> None:
     write_file_atomic(path, yaml.safe_dump(mapping, sort_keys=False).encode("utf-8"))
 
 
-def _built(mapping: dict, save: Path | None, where: Path) -> Mission:
-    """Validate a mission built from options (relative paths from the current folder)."""
-    from auvpf.config import mission_from_mapping
-
-    try:
-        m = mission_from_mapping(mapping, where)
-    except ConfigError as exc:
-        raise InputError(exc.messages) from None
-    if save is not None:
-        _save_mission(mapping, save)
-    return m
-
-
 def _vec(name: str, metavar: str, help_: str):
     return click.option(name, type=(float, float, float), default=None, metavar=metavar, help=help_)
 
 
 vehicle_option = click.option("--vehicle", type=click.Path(dir_okay=False, path_type=Path), default=None,
-                              help="Vehicle file [default: configs/vehicles/stand-in.yaml].")
+                              help="Vehicle file [default: the stand-in vehicle shipped with auvpf, "
+                                   "configs/vehicles/stand-in.yaml of auvpf init].")  # fmt: skip
 gains_option = click.option("--gains", type=click.Path(dir_okay=False, path_type=Path), default=None,
-                            help="Gains file [default: configs/gains/stand-in.yaml].")
+                            help="Gains file [default: the stand-in gains shipped with auvpf, "
+                                 "configs/gains/stand-in.yaml of auvpf init].")  # fmt: skip
 save_option = click.option("--save-mission", "save", type=click.Path(dir_okay=False, path_type=Path), default=None,
                            help="Write the mission built from the options to FILE (rerun it with auvpf run).")
-start_option = _vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0].")
 attitude_option = _vec("--attitude", "PHI THETA PSI", "Start attitude, rad [default: 0 0 0].")
+target_option = _vec("--target", "X Y Z", "Parking position (x_p, y_p, z_p), m, NED.")
+heading_option = click.option("--heading", type=float, default=None,
+                              help="Parking heading psi_p, rad [default: the horizontal bearing from the start to "
+                                   "--target, atan2(y_p - y, x_p - x)].")  # fmt: skip
+pitch_option = click.option("--pitch", type=float, default=None,
+                            help="Parking pitch theta_p, rad, positive nose up [default: 0].")
+points_option = click.option("--points", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                             help="Waypoints: a CSV file with the header x,y,z, or a YAML list of [x, y, z], m, NED "
+                                  "(or give the file as the positional argument).")  # fmt: skip
+radius_option = click.option("--radius", type=click.FloatRange(min=0.0), default=None,
+                             help="Radius of the arcs at the corners, m [default: 4; 0: sharp corners].")
+PARK_DURATION = 300.0  # s, the default duration of a parking mission built from options
 
 
-def builder_options(command: Callable) -> Callable:
-    """Options shared by the commands that run a mission file or build one (park,
-    waypoints): --start, --attitude, --vehicle, --gains, --save-mission and the output
-    options of run."""
-    for option in reversed((start_option, attitude_option, vehicle_option, gains_option, save_option,
-                            output_option, plots_option, quiet_option, force_option)):  # fmt: skip
-        command = option(command)
-    return command
+def _name_option(kind: str):
+    from auvpf.missions import BUILT_NAMES
+
+    return click.option("--name", default=None,
+                        help=f"Mission name, also the output folder runs/NAME/ [default: {BUILT_NAMES[kind]}].")
 
 
-def _mission_file(mission: Path | None, given: dict, kind: str) -> Mission | None:
-    """The mission file of kind ``kind``, or None when the options are to build one."""
-    if mission is None:
-        return None
-    if any(v is not None for v in given.values()):
-        names = ", ".join("--" + k.replace("_", "-") for k, v in given.items() if v is not None)
-        raise click.UsageError(f"give a {kind} MISSION file or the options that build one, not both ({names})")
-    m = _load(mission)
-    if m.kind != kind:
-        raise InputError([f"{mission}: kind: is {m.kind!r} (expected {kind!r} for auvpf {'park' if kind == 'parking' else kind})"])
+def _duration_option(default: str):
+    return click.option("--duration", type=float, default=None, help=f"Simulated time, s [default: {default}].")
+
+
+_WAYPOINTS_DURATION = "the route length at 1.5 m/s plus 120 s"
+_BUILD_KEYS = ("target", "heading", "pitch", "points", "radius", "start", "attitude", "duration", "name",
+               "vehicle", "gains")  # fmt: skip
+_PARK_KEYS = ("target", "heading", "pitch")
+_WAYPOINT_KEYS = ("points", "radius")
+
+# field path of a built mission -> the option that set it (the longest matching prefix wins)
+_OPTION_OF = {
+    ("name",): "--name",
+    ("vehicle",): "--vehicle",
+    ("gains",): "--gains",
+    ("initial", "position"): "--start",
+    ("initial", "attitude"): "--attitude",
+    ("simulation", "duration"): "--duration",
+    ("parking", "position"): "--target",
+    ("parking", "attitude"): "--pitch",  # the pitch is the one checked (the roll is 0)
+    ("parking", "attitude", 1): "--pitch",
+    ("parking", "attitude", 2): "--heading",
+    ("waypoints", "radius"): "--radius",
+}
+
+
+def _option_name(key: str) -> str:
+    return "--" + key.replace("_", "-")
+
+
+def _labeller(command: str, points_file: Path | None = None, lines: list[int] | None = None):
+    """The ``where`` of :func:`auvpf.config.mission_from_mapping` for a mission built
+    from the options of ``command``: a problem names its option (``--pitch``), or the
+    points file and the line of the waypoint it is about."""
+    import re
+
+    def where(loc: tuple, text: str) -> str:
+        if loc[:2] == ("waypoints", "points") or loc == ("waypoints",):
+            if points_file is None:
+                return f"auvpf {command}: waypoints"
+            idx = loc[2] if len(loc) > 2 and isinstance(loc[2], int) else None
+            if idx is None:
+                m = re.search(r"waypoint (\d+)", text)
+                idx = int(m.group(1)) if m else None
+            if idx is not None and lines and 0 <= idx < len(lines):
+                return f"{points_file}: line {lines[idx]}"
+            return str(points_file)
+        for n in range(len(loc), 0, -1):
+            if loc[:n] in _OPTION_OF:
+                return _OPTION_OF[loc[:n]]
+        return f"auvpf {command}: " + ".".join(str(p) for p in loc)
+
+    return where
+
+
+def _defaults(vehicle: Path | None, gains: Path | None) -> tuple[Path, Path]:
+    """The vehicle and gains files: as given, or the shipped defaults; every missing
+    default is reported at once, naming the option that supplies it."""
+    from auvpf import shipped
+
+    found, missing = {}, []
+    for what, given in (("vehicle", vehicle), ("gains", gains)):
+        found[what] = given if given is not None else shipped.default_file(what)
+        if found[what] is None:
+            missing.append(f"--{what}: the default {what} file {shipped.data_root() / shipped.DEFAULTS[what]} is "
+                           f"missing from this installation of auvpf (give --{what} FILE, or reinstall auvpf)")
+    if missing:
+        raise InputError(missing)
+    return found["vehicle"], found["gains"]
+
+
+def _read_points(path: Path, option: str) -> "object":
+    from auvpf.missions import load_points
+
+    try:
+        return load_points(path)
+    except FileNotFoundError:
+        raise InputError([f"{option}: file not found: {path} (expected a waypoints file)"]) from None
+    except IsADirectoryError:
+        raise InputError([f"{option}: is a folder: {path} (expected a waypoints file)"]) from None
+    except UnicodeDecodeError as exc:
+        raise InputError([f"{path}: not UTF-8 text: {exc.reason} (expected a waypoints file)"]) from None
+    except OSError as exc:
+        raise InputError([f"{option}: cannot read {path}: {exc.strerror or exc}"]) from None
+    except ValueError as exc:
+        raise InputError(str(exc).splitlines()) from None
+
+
+def _build(command: str, kind: str, o: dict) -> Mission:
+    """The mission of ``kind`` ('parking' or 'waypoints') built from the options ``o``
+    (keys of _BUILD_KEYS; relative files from the current folder), validated, and saved
+    to ``o['save']`` if given."""
+    from auvpf.config import mission_from_mapping
+    from auvpf.missions import parking_mission_mapping, waypoints_mission_mapping
+
+    vehicle, gains = _defaults(o["vehicle"], o["gains"])
+    problems: list[str] = []
+    attitude = o["attitude"] or (0.0, 0.0, 0.0)
+    name = {} if o["name"] is None else {"name": o["name"]}
+    if kind == "parking":
+        if o["target"] is None:
+            raise click.UsageError("without a MISSION file, --target is required")
+        start = o["start"] or (0.0, 0.0, 0.0)
+        heading = o["heading"]
+        if heading is None:
+            dx, dy = o["target"][0] - start[0], o["target"][1] - start[1]
+            if math.hypot(dx, dy) > 1e-9:
+                heading = math.atan2(dy, dx)
+            else:  # reported with the other problems
+                problems.append("--heading: required when --target is straight above or below the start "
+                                "(no horizontal bearing to default to)")  # fmt: skip
+                heading = 0.0
+        duration = PARK_DURATION if o["duration"] is None else o["duration"]
+        mapping = parking_mission_mapping(start, attitude, o["target"], heading, 0.0 if o["pitch"] is None else o["pitch"],
+                                          vehicle, gains, duration, **name)  # fmt: skip
+        where = _labeller(command)
+    else:
+        if o["points"] is None:
+            raise click.UsageError("without a MISSION file, a points file is required (POINTS or --points FILE)")
+        pts = _read_points(o["points"], o.get("points_option", "--points"))
+        mapping = waypoints_mission_mapping(o["start"] or pts.points[0], attitude, pts.points,
+                                            4.0 if o["radius"] is None else o["radius"], vehicle, gains,
+                                            o["duration"], **name)  # fmt: skip
+        where = _labeller(command, o["points"], pts.lines)
+    try:
+        m = mission_from_mapping(mapping, Path("options"), where=where)  # relative files: from the current folder
+    except ConfigError as exc:
+        raise InputError(problems + exc.messages) from None
+    if problems:
+        raise InputError(problems)
+    if o.get("save") is not None:  # its files by absolute path: it may be saved and rerun elsewhere
+        _save_mission({**mapping, "vehicle": str(Path(vehicle).absolute()), "gains": str(Path(gains).absolute())},
+                      o["save"])  # fmt: skip
     return m
 
 
+def _given(o: dict, keys) -> list[str]:
+    return [_option_name(k) for k in keys if o.get(k) is not None]
+
+
+def _positional(path: Path, command: str) -> str:
+    """What the positional file of waypoints/check holds, by its content: 'mission' or
+    'points'; an InputError when it cannot be told."""
+    from auvpf.missions import points_file_kind
+
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError, ValueError):
+        return "mission"  # the mission loader says what is wrong with it
+    kind = points_file_kind(text)
+    if kind is None:
+        raise InputError([
+            f"{path}: cannot tell whether this is a mission or a list of waypoints (expected a mission: a YAML "
+            f"mapping with 'kind'; or waypoints: a CSV file whose first line is the header x,y,z, or a YAML list "
+            f"of [x, y, z]); for waypoints give it as --points {path}, which reports the problem by line"
+        ])  # fmt: skip
+    return "mission" if kind == "mission" else "points"
+
+
+def _mission_or_build(command: str, mission: Path | None, o: dict, kind: str | None) -> Mission:
+    """The mission of a simulating or checking command: the MISSION file (of ``kind``
+    if given), or the one built from the options ``o``; for check (kind None) the kind
+    built follows from the options (park's --target, or a points file)."""
+    if mission is not None and _positional(mission, command) == "points" and kind in (None, "waypoints"):
+        if o["points"] is not None:
+            raise click.UsageError(f"give the waypoints once: {mission} or --points {o['points']}")
+        o = {**o, "points": mission, "points_option": "POINTS"}
+        mission = None
+    if mission is not None:
+        given = _given(o, _BUILD_KEYS)
+        if given:
+            what = f"a {kind} MISSION file" if kind else "a MISSION file"
+            raise click.UsageError(f"give {what} or the options that build one, not both ({', '.join(given)})")
+        m = _load(mission)
+        if kind is not None and m.kind != kind:
+            raise InputError([f"{mission}: kind: is {m.kind!r} (expected {kind!r} for auvpf {command})"])
+        return m
+    if kind is None:
+        park, way = _given(o, _PARK_KEYS), _given(o, _WAYPOINT_KEYS)
+        if park and way:
+            raise click.UsageError(f"give the options of a parking mission ({', '.join(park)}) or of a waypoints "
+                                   f"mission ({', '.join(way)}), not both")  # fmt: skip
+        if not park and not way:
+            raise click.UsageError("give a MISSION file, a points file, or the options that build a mission "
+                                   "(--target ... as for auvpf park, or --points as for auvpf waypoints)")  # fmt: skip
+        kind = "parking" if park else "waypoints"
+    return _build(command, kind, o)
+
+
+def _options(**kw) -> dict:
+    return {k: kw.get(k) for k in (*_BUILD_KEYS, "save")}
+
+
 @main.command()
 @click.argument("mission", required=False, type=click.Path(path_type=Path))
-@_vec("--target", "X Y Z", "Parking position (x_p, y_p, z_p), m, NED.")
-@click.option("--heading", type=float, default=None, help="Parking heading psi_p, rad.")
-@click.option("--pitch", type=float, default=None, help="Parking pitch theta_p, rad [default: 0].")
-@builder_options
-def park(mission: Path | None, target, heading, pitch, start, attitude, vehicle, gains, save, outdir, plots,
-         quiet, force) -> None:  # fmt: skip
+@target_option
+@heading_option
+@pitch_option
+@_vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0].")
+@attitude_option
+@_duration_option(f"{PARK_DURATION:g}")
+@_name_option("parking")
+@vehicle_option
+@gains_option
+@save_option
+@output_option
+@plots_option
+@quiet_option
+@force_option
+def park(mission: Path | None, target, heading, pitch, start, attitude, duration, name, vehicle, gains, save,
+         outdir, plots, quiet, force) -> None:  # fmt: skip
     """Park the vehicle (section 13.6.1): run the parking MISSION file, or build one from
-    --target and --heading (and the other options; defaults from configs/)."""
-    from auvpf.missions import parking_mission_mapping
-
-    opts = {"start": start, "attitude": attitude, "target": target, "heading": heading, "pitch": pitch,
-            "vehicle": vehicle, "gains": gains}  # fmt: skip
-    m = _mission_file(mission, opts, "parking")
-    if m is None:
-        if target is None or heading is None:
-            raise click.UsageError("without a MISSION file, --target and --heading are required")
-        try:
-            mapping = parking_mission_mapping(start or (0.0, 0.0, 0.0), attitude or (0.0, 0.0, 0.0), target,
-                                              heading, pitch or 0.0, vehicle, gains)  # fmt: skip
-        except FileNotFoundError as exc:
-            raise InputError([str(exc)]) from None
-        m = _built(mapping, save, Path.cwd() / "park-options.yaml")
-    simulate_and_report(m, outdir, plots, quiet, force)
+    --target (and the other options)."""
+    o = _options(target=target, heading=heading, pitch=pitch, start=start, attitude=attitude, duration=duration,
+                 name=name, vehicle=vehicle, gains=gains, save=save)  # fmt: skip
+    simulate_and_report(_mission_or_build("park", mission, o, "parking"), outdir, plots, quiet, force)
 
 
 @main.command()
-@click.argument("mission", required=False, type=click.Path(path_type=Path))
-@click.option("--points", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Waypoints: a CSV file with the header x,y,z, or a YAML list of [x, y, z], m, NED.")
-@click.option("--radius", type=click.FloatRange(min=0.0), default=None,
-              help="Radius of the arcs at the corners, m [default: 4; 0: sharp corners].")
-@builder_options
-def waypoints(mission: Path | None, points, radius, start, attitude, vehicle, gains, save, outdir, plots, quiet,
-              force) -> None:  # fmt: skip
+@click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
+@points_option
+@radius_option
+@_vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint].")
+@attitude_option
+@_duration_option(_WAYPOINTS_DURATION)
+@_name_option("waypoints")
+@vehicle_option
+@gains_option
+@save_option
+@output_option
+@plots_option
+@quiet_option
+@force_option
+def waypoints(mission: Path | None, points, radius, start, attitude, duration, name, vehicle, gains, save, outdir,
+              plots, quiet, force) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
-    build one from --points (and the other options; defaults from configs/)."""
-    from auvpf.missions import load_points, waypoints_mission_mapping
+    build a mission from a POINTS file (a CSV file with the header x,y,z or a YAML list
+    of [x, y, z], told apart from a mission by its content; or --points FILE) and the
+    other options."""
+    o = _options(points=points, radius=radius, start=start, attitude=attitude, duration=duration, name=name,
+                 vehicle=vehicle, gains=gains, save=save)  # fmt: skip
+    simulate_and_report(_mission_or_build("waypoints", mission, o, "waypoints"), outdir, plots, quiet, force)
 
-    opts = {"points": points, "radius": radius, "start": start, "attitude": attitude, "vehicle": vehicle,
-            "gains": gains}  # fmt: skip
-    m = _mission_file(mission, opts, "waypoints")
-    if m is None:
-        if points is None:
-            raise click.UsageError("without a MISSION file, --points is required")
-        try:
-            pts = load_points(points)
-            mapping = waypoints_mission_mapping(start or pts[0], attitude or (0.0, 0.0, 0.0), pts,
-                                                4.0 if radius is None else radius, vehicle, gains)  # fmt: skip
-        except FileNotFoundError as exc:
-            raise InputError([f"{points}: file not found (expected a waypoints file)" if not Path(points).exists()
-                              else str(exc)]) from None  # fmt: skip
-        except ValueError as exc:
-            raise InputError([str(exc)]) from None
-        m = _built(mapping, save, Path.cwd() / "waypoints-options.yaml")
-    simulate_and_report(m, outdir, plots, quiet, force)
+
+@main.command()
+@click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
+@target_option
+@heading_option
+@pitch_option
+@points_option
+@radius_option
+@_vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0 for parking, the first waypoint for waypoints].")
+@attitude_option
+@click.option("--duration", type=float, default=None,
+              help=f"Simulated time, s [default: {PARK_DURATION:g} for parking, {_WAYPOINTS_DURATION} for waypoints].")
+@click.option("--name", default=None, help="Mission name [default: as for auvpf park and auvpf waypoints].")
+@vehicle_option
+@gains_option
+@save_option
+def check(mission: Path | None, target, heading, pitch, points, radius, start, attitude, duration, name, vehicle,
+          gains, save) -> None:  # fmt: skip
+    """Print the start conditions of a mission at t0 (13.40, 13.45, 13.77, 13.93, 13.95 and
+    the start rule of section 13.5), each with its value, limit, unit and margin and what
+    a run needs of it, the chosen s(t0), whether the run turns first, and a one-line
+    verdict. The mission is the MISSION file, or one built from the options of auvpf
+    park (--target ...) or auvpf waypoints (a POINTS file or --points ...). Exit code 0
+    either way; 2 for invalid input."""
+    o = _options(target=target, heading=heading, pitch=pitch, points=points, radius=radius, start=start,
+                 attitude=attitude, duration=duration, name=name, vehicle=vehicle, gains=gains, save=save)  # fmt: skip
+    m = _mission_or_build("check", mission, o, None)
+    from auvpf import feasibility, simulate  # deferred: numba is slow to import
+
+    compile_notice(None)
+    prob, conditions = feasibility.prepare(simulate.build_problem(m), m)
+    click.echo(feasibility.format_conditions(conditions, prob, m))

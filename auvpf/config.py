@@ -29,11 +29,14 @@ in one place only: :func:`auvpf.simulate.build_problem`.
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import re
+import types
+import typing
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Callable, Literal, Union
 
 import yaml
 from pydantic import (
@@ -772,8 +775,10 @@ def _expanded_size(data: Any, memo: dict) -> int:
 
 
 def _display(path: Path) -> str:
-    """A path as shown in messages: as given, with ``a/../`` folded."""
-    return os.path.normpath(str(path))
+    """A path as shown in messages: as given, with ``a/../`` folded; control characters
+    (a carriage return would split the message line) escaped as in Python."""
+    shown = os.path.normpath(str(path))
+    return shown if shown.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in shown)
 
 
 def _read_yaml(path: Path, what: str) -> _LinedDict:
@@ -928,8 +933,66 @@ _UNION_TAGS = {
 """The tag key of each tagged union of a mission, and what its values are called."""
 
 
-def _describe(err: dict, loc: tuple) -> str:
-    """The "what is wrong (what was expected)" part of a message for one pydantic error."""
+def _members(tp: Any) -> list[Any]:
+    """The types a value of annotation ``tp`` may take: Annotated, Optional and unions unwrapped."""
+    origin = typing.get_origin(tp)
+    if origin is Annotated:
+        return _members(typing.get_args(tp)[0])
+    if origin is Union or origin is types.UnionType:
+        return [m for a in typing.get_args(tp) for m in _members(a)]
+    return [tp]
+
+
+def _is_model(tp: Any) -> bool:
+    return isinstance(tp, type) and issubclass(tp, BaseModel)
+
+
+def _has_tag(model: type[BaseModel], tag: str) -> bool:
+    """Whether a field of ``model`` is a Literal that admits ``tag`` (a union member's tag)."""
+    for f in model.model_fields.values():
+        for m in _members(f.annotation):
+            if typing.get_origin(m) is Literal and tag in typing.get_args(m):
+                return True
+    return False
+
+
+def known_keys(model: type[BaseModel], loc: tuple) -> list[str]:
+    """The keys of the mapping at the raw pydantic location ``loc`` below ``model``
+    (union tags and list indices included in ``loc``, as pydantic gives them)."""
+    cands = [model]
+    for part in loc:
+        flat = [m for c in cands for m in _members(c)]
+        if isinstance(part, int):
+            cands = [a for m in flat if typing.get_origin(m) in (list, tuple) for a in typing.get_args(m)[:1]]
+            continue
+        models = [m for m in flat if _is_model(m)]
+        with_field = [m.model_fields[part].annotation for m in models if part in m.model_fields]
+        values = [typing.get_args(m)[1] for m in flat if typing.get_origin(m) is dict]  # a mapping's key
+        if with_field or values:
+            cands = with_field + values
+        else:  # a union member's tag
+            cands = [m for m in models if _has_tag(m, part)] or models
+    keys: list[str] = []
+    for m in (m for c in cands for m in _members(c)):
+        if _is_model(m):
+            keys.extend(k for k in m.model_fields if k not in keys)
+    return keys
+
+
+def _unknown_key(err: dict, model: type[BaseModel] | None) -> str:
+    """``unknown key (did you mean 'duration'?)`` when a known key of that mapping is
+    close to the given one (difflib), else ``unknown key (not part of the schema)``."""
+    key = err["loc"][-1] if err["loc"] else None
+    if model is not None and isinstance(key, str):
+        close = difflib.get_close_matches(key, known_keys(model, tuple(err["loc"][:-1])), n=1, cutoff=0.7)
+        if close:
+            return f"unknown key (did you mean {close[0]!r}?)"
+    return "unknown key (not part of the schema)"
+
+
+def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> str:
+    """The "what is wrong (what was expected)" part of a message for one pydantic error
+    (``model``: the validated model, for the "did you mean" hint of an unknown key)."""
     typ = err["type"]
     ctx = err.get("ctx") or {}
     got = err.get("input")
@@ -943,7 +1006,7 @@ def _describe(err: dict, loc: tuple) -> str:
                 return "not a key of method rk4 (expected with method: bs3 or dopri5)"
             if field in Simulation.model_fields:
                 return "not a key of the adaptive methods bs3 and dopri5 (expected with method: rk4)"
-        return "unknown key (not part of the schema)"
+        return _unknown_key(err, model)
     if typ == "invalid_key":
         return f"key {'null' if got is None else _show(got)} is not text (expected a key name)"
     if typ == "missing":
@@ -1081,25 +1144,38 @@ def _merge_unions(found: list[tuple[tuple, tuple | None, dict, str]]) -> list[tu
     return out
 
 
-def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: tuple = ()) -> list[str]:
+Where = Callable[[tuple, str], str]
+"""For a mission built from command-line options: ``where(field_path, text)`` is what a
+message says in place of ``FILE: field.path`` (for example ``--pitch``, or a points file
+and its line)."""
+
+
+def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: tuple = (),
+              where: Where | None = None) -> list[str]:  # fmt: skip
     """``FILE: field.path: text (line N)`` for each (loc, line, text), in line order
-    (problems without a line, such as missing top-level keys, last)."""
+    (problems without a line, such as missing top-level keys, last); with ``where``,
+    ``where(loc, text): text``."""
     out = []
     for loc, line, text in sorted(problems, key=lambda p: (p[1] is None, p[1] or 0)):
+        if where is not None:
+            out.append(f"{where(tuple(loc), text)}: {text}")
+            continue
         field = ".".join(_key_text(p) for p in prefix + tuple(loc)) or "(top level)"
-        where = f" (line {line})" if line else ""
-        out.append(f"{file}: {field}: {text}{where}")
+        at = f" (line {line})" if line else ""
+        out.append(f"{file}: {field}: {text}{at}")
     return out
 
 
-def _problems(exc: ValidationError, data: Any, skip: Any = None) -> list[tuple[tuple, int | None, str]]:
-    """(loc, line, text) of every error of ``exc``; errors whose input is ``skip`` are left out."""
+def _problems(exc: ValidationError, data: Any, skip: Any = None,
+              model: type[BaseModel] | None = None) -> list[tuple[tuple, int | None, str]]:  # fmt: skip
+    """(loc, line, text) of every error of ``exc`` (raised by validating ``model``);
+    errors whose input is ``skip`` are left out."""
     found = []
     for err in exc.errors():
         if skip is not None and err.get("input") is skip:
             continue
         loc, union = _error_loc(err, data)
-        found.append((loc, union, err, _describe(err, loc)))
+        found.append((loc, union, err, _describe(err, loc, model)))
     lines = {  # a key that is not text: the line of that key
         id(err): _line_of(data, loc + (err["input"],)) for loc, _, err, _ in found if err["type"] == "invalid_key"
     }
@@ -1109,10 +1185,12 @@ def _problems(exc: ValidationError, data: Any, skip: Any = None) -> list[tuple[t
     ]
 
 
-def _format_errors(exc: ValidationError, file: Path, data: Any, prefix: tuple = ()) -> list[str]:
-    """The messages of every error of ``exc`` for ``data`` read from ``file`` (for other
-    loaders built on this module, such as :mod:`auvpf.batch`)."""
-    return _messages(_problems(exc, data), _display(Path(file)), prefix)
+def _format_errors(exc: ValidationError, file: Path, data: Any, prefix: tuple = (),
+                   model: type[BaseModel] | None = None) -> list[str]:  # fmt: skip
+    """The messages of every error of ``exc`` (raised by validating ``model``) for
+    ``data`` read from ``file`` (for other loaders built on this module, such as
+    :mod:`auvpf.batch`)."""
+    return _messages(_problems(exc, data, model=model), _display(Path(file)), prefix)
 
 
 # --------------------------------------------------------------------------- loading
@@ -1123,7 +1201,7 @@ def _load_model(path: Path, model: type[BaseModel], what: str) -> BaseModel:
     try:
         obj = model.model_validate(dict(data))
     except ValidationError as exc:
-        problems += _problems(exc, data)
+        problems += _problems(exc, data, model=model)
         obj = None
     if problems:
         raise ConfigError(_messages(problems, _display(path)))
@@ -1141,22 +1219,22 @@ def load_gains(path: str | Path) -> Gains:
 
 
 def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field: str,
-               line: int | None, mission_file: str) -> tuple[BaseModel | None, list[str]]:  # fmt: skip
+               line: int | None, mission_file: str, where: Where | None = None,
+               ) -> tuple[BaseModel | None, list[str]]:  # fmt: skip
     """Validate the file that a mission's ``field`` refers to: (model or None, messages)."""
     path = Path(value)
     if not path.is_absolute():
         path = base / path
-    where = f" (line {line})" if line else ""
     shown = _display(path)
     try:
         is_file = path.is_file()
         exists = path.exists()
     except (OSError, ValueError):
         is_file = exists = False
-    if not exists:
-        return None, [f"{mission_file}: {field}: file not found: {shown} (expected an existing {what} file){where}"]
-    if not is_file:
-        return None, [f"{mission_file}: {field}: not a file: {shown} (expected a {what} file){where}"]
+    if not exists or not is_file:
+        text = (f"file not found: {shown} (expected an existing {what} file)" if not exists
+                else f"not a file: {shown} (expected a {what} file)")  # fmt: skip
+        return None, _messages([((field,), line, text)], mission_file, where=where)
     try:
         return _load_model(path, model, what), []
     except ConfigError as exc:
@@ -1166,9 +1244,11 @@ def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field:
 _Placeholder = object()  # stands in for a referenced file that could not be loaded
 
 
-def mission_from_mapping(data: dict, file: Path) -> Mission:
+def mission_from_mapping(data: dict, file: Path, where: Where | None = None) -> Mission:
     """Validate a mission mapping whose file references are relative to ``file``;
-    raise :class:`ConfigError` listing every problem, those of referenced files first."""
+    raise :class:`ConfigError` listing every problem, those of referenced files first.
+    ``where`` (a mission built from options) names each problem's option instead of
+    ``FILE: field.path``."""
     file = Path(file)
     shown = _display(file)
     errors: list[str] = []
@@ -1179,7 +1259,7 @@ def mission_from_mapping(data: dict, file: Path) -> Mission:
         value = resolved.get(key)
         if isinstance(value, str):
             model = Vehicle if what == "vehicle" else Gains
-            got, msgs = _load_part(value, base, model, what, key, lines.get(key), shown)
+            got, msgs = _load_part(value, base, model, what, key, lines.get(key), shown, where)
             errors.extend(msgs)
             # keep the key present so that "missing" is not reported on top
             resolved[key] = _Placeholder if got is None else got
@@ -1187,9 +1267,9 @@ def mission_from_mapping(data: dict, file: Path) -> Mission:
     try:
         mission = Mission.model_validate(resolved)
     except ValidationError as exc:
-        problems += _problems(exc, data, skip=_Placeholder)
+        problems += _problems(exc, data, skip=_Placeholder, model=Mission)
         mission = None
-    errors.extend(_messages(problems, shown))
+    errors.extend(_messages(problems, shown, where=where))
     if errors:
         raise ConfigError(errors)
     return mission
@@ -1231,7 +1311,8 @@ def load_file(path: str | Path) -> tuple[str, BaseModel]:
     if kind is None:
         raise ConfigError([
             f"{_display(path)}: (top level): cannot tell what kind of file this is "
-            "(expected a mission with a 'kind' key, a vehicle with 'm11' or gains with 'k1')"
+            "(expected a mission with a 'kind' key, a vehicle with 'm11', gains with 'k1' or a suite with "
+            "'scenarios')"
         ])  # fmt: skip
     return kind, _load_model(path, Vehicle if kind == "vehicle" else Gains, kind)
 

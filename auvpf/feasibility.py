@@ -32,16 +32,29 @@ import numpy as np
 from . import controller as C
 from .simulate import G_AE, G_AE0, G_CONE, G_DE, Problem, evaluate, start_ok
 
-__all__ = ["prepare", "start_conditions", "choose_s"]
+__all__ = ["ROLES", "prepare", "start_conditions", "choose_s", "format_conditions", "verdict"]
 
 _TANH_BOUND = 0.2785  # |x| - x tanh(x/eps) <= 0.2785 eps (text after 13.64)
 
 
-def _cond(name: str, equation: str, value: float | None, limit: float, margin: float | None) -> dict:
+ROLES = {
+    "required": "the controller is defined only where it holds: a run stops at once without it",
+    "start": "part of the start rule: without it the run turns first, surge off (section 13.5)",
+    "proof": "a sufficient condition of the chapter's proof: a run does not need it",
+}
+"""What a run needs of a condition (its ``role``), as ``auvpf check`` explains it. A
+condition with role ``summary`` sums up others (the start rule) and is not a row of the
+table; its outcome is the first phase."""
+
+
+def _cond(name: str, equation: str, value: float | None, limit: float, margin: float | None,
+          unit: str = "", role: str | None = None) -> dict:  # fmt: skip
+    """One condition: ``value`` against ``limit`` (both in ``unit``), ``margin`` > 0 when
+    it holds; ``role`` a key of :data:`ROLES` (or ``summary``)."""
     holds = margin is not None and math.isfinite(margin) and margin > 0.0
     clean = lambda v: None if v is None or not math.isfinite(v) else float(v)  # noqa: E731
     return {"name": name, "equation": equation, "value": clean(value), "limit": clean(limit),
-            "margin": clean(margin), "holds": bool(holds)}  # fmt: skip
+            "margin": clean(margin), "holds": bool(holds), "unit": unit, "role": role}  # fmt: skip
 
 
 def _eta_norm(x: np.ndarray, aux: np.ndarray) -> float:
@@ -57,14 +70,14 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     cg = aux[C.ACG]
     half = 0.5 * math.pi
     out = [
-        _cond("d_e >= d_e*", "13.40", de, gp[G_DE], de - gp[G_DE]),
-        _cond("a_e >= a_e*", "13.40", ae, gp[G_AE], ae - gp[G_AE]),
-        _cond("|gamma1| < pi/2", "13.40", abs(g1), half, half - abs(g1)),
-        _cond("|gamma2| < pi/2", "13.40", abs(g2), half, half - abs(g2)),
+        _cond("d_e >= d_e*", "13.40", de, gp[G_DE], de - gp[G_DE], "m", "required"),
+        _cond("a_e >= a_e*", "13.40", ae, gp[G_AE], ae - gp[G_AE], "m", "required"),
+        _cond("|gamma1| < pi/2", "13.40", abs(g1), half, half - abs(g1), "rad", "start"),
+        _cond("|gamma2| < pi/2", "13.40", abs(g2), half, half - abs(g2), "rad", "start"),
     ]
     gam = math.acos(max(-1.0, min(1.0, cg)))
-    out.append(_cond("|gamma| < pi/2", "13.45", gam, half, half - gam))
-    out.append(_cond("|theta| < pi/2", "13.2", abs(x[4]), half, half - abs(x[4])))
+    out.append(_cond("|gamma| < pi/2", "13.45", gam, half, half - gam, "rad", "start"))
+    out.append(_cond("|theta| < pi/2", "13.2", abs(x[4]), half, half - abs(x[4]), "rad", "required"))
 
     # --- (13.77), with theta~ = nominal - theta^(t0)
     spread = g.bound_spread
@@ -80,17 +93,19 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     sigma2 = min(1.0, 2.0 * (g.c1 + (1 - spread) * nom.d11) / ((1 - spread) * nom.m11))  # (13.72)
     rho2 = 0.5 * s12 + _TANH_BOUND * float(np.sum(g.epsilon_2))  # (13.72)
     rho_u = math.sqrt(2.0 * rho2 / sigma2)  # (13.74)
-    out.append(_cond("sigma2 > 2 k1", "13.77", sigma2, 2 * k1, sigma2 - 2 * k1))
+    out.append(_cond("sigma2 > 2 k1", "13.77", sigma2, 2 * k1, sigma2 - 2 * k1, "1/s", "proof"))
     out.append(_cond("delta_e >= d_e* + rho_u/k1", "13.77", delta, gp[G_DE] + rho_u / k1,
-                     delta - gp[G_DE] - rho_u / k1))  # fmt: skip
+                     delta - gp[G_DE] - rho_u / k1, "m", "proof"))  # fmt: skip
     if cg > 0.0 and sigma2 > 2 * k1:
         ut = x[6] - aux[C.AUD]
         v2 = 0.5 * nom.m11 * ut * ut + 0.5 * s12  # (13.69)
         alpha_u = math.sqrt(2.0 * v2)  # (13.74)
         need = alpha_u / (0.5 * sigma2 - k1) + delta - rho_u
-        out.append(_cond("d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u", "13.77", de, need, de - need))
+        out.append(_cond("d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u", "13.77", de, need, de - need,
+                         "m", "proof"))  # fmt: skip
     else:
-        out.append(_cond("d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u", "13.77", de, math.nan, None))
+        out.append(_cond("d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u", "13.77", de, math.nan, None,
+                         "m", "proof"))  # fmt: skip
 
     # --- (13.93)
     m2max = (1 + spread) * max(nom.m44, nom.m55, nom.m66)
@@ -102,23 +117,26 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     lhs = math.sqrt(eta**2 + m2max * float(vt @ vt) + s12 + s34) + math.sqrt(2.0 * rho1 / sigma1)
     lim = math.acos(0.5)
     # sqrt(|eta_2gamma|^2 + lambda_max(M2)|v2~|^2 + sum theta~^2/gamma) + sqrt(2 rho1/sigma1)
-    out.append(_cond("bound on |eta_2gamma(t)| < arccos(0.5)", "13.93", lhs, lim, lim - lhs))
-    out.append(_cond("a_e(t0) >= a_e^0", "13.95", ae, gp[G_AE0], ae - gp[G_AE0]))
+    out.append(_cond("bound on |eta_2gamma(t)| < arccos(0.5)", "13.93", lhs, lim, lim - lhs, "rad", "proof"))
+    out.append(_cond("a_e(t0) >= a_e^0", "13.95", ae, gp[G_AE0], ae - gp[G_AE0], "m", "start"))
     # --- the start rule (section 13.5)
-    out.append(_cond("|(phi, gamma1, gamma2)| <= delta_0", "13.93, section 13.5", eta, gp[G_CONE], gp[G_CONE] - eta))
+    out.append(_cond("|(phi, gamma1, gamma2)| <= delta_0", "13.93, section 13.5", eta, gp[G_CONE], gp[G_CONE] - eta,
+                     "rad", "start"))
     ok = bool(start_ok(x, aux, gp))
     out.append({"name": "start rule: path following may start", "equation": "section 13.5",
-                "value": None, "limit": None, "margin": None, "holds": ok})  # fmt: skip
+                "value": None, "limit": None, "margin": None, "holds": ok, "unit": "", "role": "summary"})  # fmt: skip
     return out
 
 
 def choose_s(prob: Problem, mission) -> float:
     """``initial.s: auto`` (section 13.5): among the s of the search window
     (:func:`auvpf.missions.search_window`) whose path point lies inside the vehicle's
-    feasible cone, |(phi, gamma1, gamma2)| <= delta_0, at a_e >= a_e^0, the one nearest the vehicle
-    (smallest d_e, hence the mildest start: u_d = k1 (d_e - delta_e) (13.42)). If no
-    point of the window is inside the cone, the s that the vehicle heads towards best
-    (smallest |(phi, gamma1, gamma2)|): the run then turns first. A grid of 401 points,
+    feasible cone, |(phi, gamma1, gamma2)| <= delta_0, ahead of it (a1 > 0, 13.45), at a_e >= a_e^0,
+    the one nearest the vehicle (smallest d_e, hence the mildest start: u_d = k1 (d_e - delta_e)
+    (13.42)). If no point of the window is inside the cone, the s at a_e >= a_e^0 that the
+    vehicle heads towards best (smallest |(phi, gamma1, gamma2)|, behind it if need be; of
+    points as good, such as those of a line through the vehicle, the farthest): the run
+    then turns first. A grid of 401 points,
     refined around the choice."""
     from .missions import mission_path, search_window
 
@@ -127,20 +145,23 @@ def choose_s(prob: Problem, mission) -> float:
     x = prob.x0.copy()
     cone = prob.gp[G_CONE]
 
-    def measure(s: float) -> tuple[float, float]:
+    def measure(s: float) -> tuple[float, float, float]:
         x[C.X_S] = s
         _, aux, _ = evaluate(prob, prob.t0, x, phase=C.TURN)
-        # the start rule's own conditions: a_e >= a_e^0 (13.95), a1 > 0 (13.45)
-        if not (aux[C.ADE] > prob.gp[G_DE] and aux[C.AAE] >= prob.gp[G_AE0] and aux[C.ACG] > 0.0):
-            return math.inf, math.inf
-        return _eta_norm(x, aux), float(aux[C.ADE])
+        # a start at all: d_e > d_e* (13.40), a_e >= a_e^0 (13.95); the turn may start there
+        if not (aux[C.ADE] > prob.gp[G_DE] and aux[C.AAE] >= prob.gp[G_AE0]):
+            return math.inf, math.inf, 0.0
+        # path following may start at once only ahead of the vehicle, a1 > 0 (13.45)
+        return _eta_norm(x, aux), float(aux[C.ADE]), float(aux[C.ACG] > 0.0)
 
     def pick(grid: np.ndarray) -> float:
-        eta, de = np.array([measure(s) for s in grid]).T
-        inside = eta <= cone
+        eta, de, ahead = np.array([measure(s) for s in grid]).T
+        inside = (eta <= cone) & (ahead > 0.0)
         if inside.any():
             return float(grid[np.flatnonzero(inside)[np.argmin(de[inside])]])
-        return float(grid[int(np.argmin(eta))])
+        # the best heading; among points as good (collinear ones), the farthest: room to turn
+        best = np.flatnonzero(eta <= eta.min() + 1e-9)
+        return float(grid[best[np.argmax(de[best])]])
 
     grid = np.linspace(lo, hi, 401)
     s0 = pick(grid)
@@ -163,19 +184,60 @@ def prepare(prob: Problem, mission) -> tuple[Problem, list[dict]]:
 
 
 def format_conditions(conditions: list[dict], prob: Problem, mission) -> str:
-    """The conditions as a table for ``auvpf check``, then s(t0) and the first phase."""
+    """The conditions as a table for ``auvpf check`` (one row per condition, driven by
+    the fields of each: equation, name, value, limit, unit, margin, holds, role), what
+    each role means, s(t0) and the first phase, then a one-line verdict. ``holds`` reads
+    ``-`` where a condition has no limit (it could not be evaluated)."""
 
     def num(v):
         return "-" if v is None else f"{v:.6g}"
 
-    rows = [("equation", "condition", "value", "limit", "margin", "holds")]
-    for c in conditions:
-        rows.append((c["equation"], c["name"], num(c["value"]), num(c["limit"]), num(c["margin"]),
-                     "yes" if c["holds"] else "no"))  # fmt: skip
-    widths = [max(len(r[i]) for r in rows) for i in range(6)]
+    rows = [("equation", "condition", "value", "limit", "unit", "margin", "holds", "role")]
+    table = [c for c in conditions if c.get("role") != "summary"]
+    for c in table:
+        holds = "-" if c["limit"] is None else ("yes" if c["holds"] else "no")
+        rows.append((c["equation"], c["name"], num(c["value"]), num(c["limit"]), c.get("unit") or "-",
+                     num(c["margin"]), holds, c.get("role") or "-"))  # fmt: skip
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(cell.ljust(w) for cell, w in zip(r, widths)).rstrip() for r in rows]
+    roles = [r for r in ROLES if any(c.get("role") == r for c in table)]
+    lines.extend(f"{r}: {ROLES[r]}" for r in roles)
     s0 = prob.x0[C.X_S]
     how = "auto" if mission.initial.s == "auto" else "given"
     phase = "follow (path following from t0)" if prob.phase0 == C.FOLLOW else "turn (section 13.5: turn first, surge off)"
     lines.append(f"s(t0) = {s0:.6g} ({how}); first phase: {phase}")
+    lines.append(verdict(table, prob))
     return "\n".join(lines)
+
+
+def verdict(conditions: list[dict], prob: Problem) -> str:
+    """One line: whether the run can start, how (path following or the turn first), and
+    how many of the proof's sufficient conditions hold."""
+
+    def names(cs):
+        return ", ".join(f"{c['name']} ({c['equation']})" for c in cs)
+
+    failed = [c for c in conditions if c["limit"] is not None and not c["holds"]]
+    required = [c for c in failed if c.get("role") == "required"]
+    start = [c for c in failed if c.get("role") == "start"]
+    if required:
+        head = f"verdict: the run stops at t0 (required, not met: {names(required)})"
+    elif prob.phase0 == C.FOLLOW:
+        head = "verdict: the run can start, following the path from t0"
+    else:
+        head = "verdict: the run can start, turning first (section 13.5" + (
+            f"; start rule, not met: {names(start)})" if start else ")")
+    proof = [c for c in conditions if c.get("role") == "proof"]
+    if not proof:
+        return head
+    unmet = [c for c in proof if c["limit"] is not None and not c["holds"]]
+    unknown = [c for c in proof if c["limit"] is None]
+    if not unmet and not unknown:
+        return f"{head}; proof: all {len(proof)} sufficient conditions met"
+    parts = []
+    if unmet:
+        eqs = ", ".join(dict.fromkeys(c["equation"] for c in unmet))
+        parts.append(f"{len(unmet)} of {len(proof)} sufficient conditions not met ({eqs})")
+    if unknown:
+        parts.append(f"{len(unknown)} not evaluated")
+    return f"{head}; proof: {', '.join(parts)}; a run does not need them"

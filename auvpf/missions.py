@@ -42,6 +42,9 @@ __all__ = [
     "parking_metrics",
     "waypoint_metrics",
     "default_config",
+    "BUILT_NAMES",
+    "Points",
+    "points_file_kind",
     "load_points",
     "parking_mission_mapping",
     "waypoints_mission_mapping",
@@ -102,9 +105,11 @@ def search_window(mission, mp: MissionPath, position: np.ndarray) -> tuple[float
       the chain;
     * parking: with s_v the vehicle's position along the approach line (s = 0 at p_p),
       L = approach_length or max(20 m, d_0/2) (d_0 the distance to p_p) and
-      W = max(2 d_c, 20 m): [s_v, -L] when s_v < -L (a point ahead of the vehicle that
-      leaves at least L of straight approach), else [-L - W - (s_v + L), -L] (a point
-      behind both p_p and the vehicle, which turns first if it faces away)."""
+      W = max(2 d_c, 20 m): [min(s_v, -L - W), -L] when s_v < -L (a point ahead of the
+      vehicle that leaves at least L of straight approach; the window reaches behind the
+      vehicle when it would be shorter than W, where no point ahead may be far enough,
+      a_e >= a_e^0), else [-L - W - (s_v + L), -L] (a point behind both p_p and the
+      vehicle, which turns first if it faces away)."""
     if mission.kind == "parking":
         pp = np.asarray(mp.end_point)
         e = mp.prm[3:6]
@@ -112,8 +117,8 @@ def search_window(mission, mp: MissionPath, position: np.ndarray) -> tuple[float
         d0 = float(np.linalg.norm(position - pp))
         dc = float(np.linalg.norm((position - pp) - sv * e))
         L = mission.parking.approach_length or max(20.0, 0.5 * d0)
-        if sv < -L:  # the vehicle is behind the approach zone: a point ahead of it, before -L
-            return sv, -L
+        if sv < -L:  # the vehicle is behind the approach zone: a point ahead of it, before -L,
+            return min(sv, -L - max(2.0 * dc, 20.0)), -L  # or behind it when that leaves less than W
         return -L - max(2.0 * dc, 20.0) - (sv + L), -L  # a point behind p_p and the vehicle
     sign = 1.0 if mission.speed.u0_star > 0 else -1.0
     if mp.kind == LINE:
@@ -188,49 +193,102 @@ DEFAULT_PARKING_SPEED = {"law": "13.96", "u0_star": 2.0, "chi1": 0.1, "chi2": 0.
 DEFAULT_SIMULATION = {"step": 0.002, "output_step": 0.1}
 
 
+BUILT_NAMES = {"parking": "park-from-options", "waypoints": "waypoints-from-options"}
+"""Default names (and output folders runs/NAME/) of the missions that auvpf park and auvpf
+waypoints build from options: not those of the example missions (parking, waypoints), so
+that a built run never takes an example's output folder."""
+
+
 def default_config(kind: str, name: str) -> Path:
-    """configs/<kind>/<name>.yaml, looked up in the current directory, then beside the
-    auvpf package (a source checkout or an editable install)."""
-    for root in (Path.cwd(), Path(__file__).resolve().parents[1]):
-        path = root / "configs" / kind / f"{name}.yaml"
-        if path.is_file():
-            return path.resolve()
-    raise FileNotFoundError(
-        f"configs/{kind}/{name}.yaml: default {kind[:-1]} file not found (expected it in ./configs or "
-        "beside the auvpf package; give the file explicitly)"
-    )
+    """The shipped configs/<kind>/<name>.yaml (auvpf/data/, :mod:`auvpf.shipped`).
+    FileNotFoundError if the installation lacks it."""
+    from .shipped import data_root
+
+    path = data_root() / "configs" / kind / f"{name}.yaml"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: default {kind[:-1]} file not found (auvpf is installed without its data)")
+    return path
 
 
-def load_points(path: Path) -> list[list[float]]:
+class Points(NamedTuple):
+    points: list[list[float]]  # (x, y, z) of each waypoint, NED, m
+    lines: list[int]  # the line of each point in its file
+
+
+def points_file_kind(text: str) -> str | None:
+    """What a file given as waypoints holds, told apart by its content: ``"csv"`` (its
+    first line that is not empty is the header ``x,y,z``), ``"yaml"`` (a YAML list),
+    ``"mission"`` (a YAML mapping, or text that is not YAML at all, which the mission
+    loader then reports), or None when it cannot be told (for example numbers without
+    the CSV header)."""
+    first = next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
+    if first.replace(" ", "").lower() == "x,y,z":
+        return "csv"
+    import yaml
+
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return None if "," in first and ":" not in first else "mission"
+    except RecursionError:
+        return None
+    if isinstance(data, list):
+        return "yaml"
+    if isinstance(data, dict):
+        return "mission"
+    return None
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def load_points(path: Path, text: str | None = None) -> Points:
     """Waypoints from a CSV file with the header line ``x,y,z`` or a YAML list of
-    [x, y, z]. Raises ValueError with the file and the line of the problem."""
-    text = Path(path).read_text(encoding="utf-8")
-    if Path(path).suffix.lower() == ".csv":
-        lines = [ln.strip() for ln in text.splitlines()]
-        if not lines or lines[0].replace(" ", "") != "x,y,z":
-            raise ValueError(f"{path}: line 1: header must be 'x,y,z' (got {lines[0] if lines else ''!r})")
-        out = []
-        for i, ln in enumerate(lines[1:], start=2):
+    [x, y, z] (m, NED), with the line of each point. Raises ValueError listing every
+    problem, one line each, as ``FILE: line N: what is wrong (what was expected)``."""
+    text = Path(path).read_text(encoding="utf-8") if text is None else text
+    kind = points_file_kind(text)
+    problems: list[str] = []
+    points: list[list[float]] = []
+    lines: list[int] = []
+    if kind == "csv":
+        rows = text.splitlines()
+        start = next(i for i, ln in enumerate(rows) if ln.strip()) + 1  # the header's index, plus one
+        for i, ln in enumerate(rows[start:], start=start + 1):
+            ln = ln.strip()
             if not ln:
                 continue
-            parts = ln.split(",")
+            parts = [p.strip() for p in ln.split(",")]
             try:
                 vals = [float(p) for p in parts]
             except ValueError:
-                raise ValueError(f"{path}: line {i}: expected three numbers x,y,z (got {ln!r})") from None
+                vals = []
             if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
-                raise ValueError(f"{path}: line {i}: expected three finite numbers x,y,z (got {ln!r})")
-            out.append(vals)
-        return out
-    import yaml
+                problems.append(f"{path}: line {i}: expected three finite numbers x,y,z (got {ln!r})")
+                continue
+            points.append(vals)
+            lines.append(i)
+    elif kind == "yaml":
+        import yaml
 
-    data = yaml.safe_load(text)
-    if not isinstance(data, list) or not all(
-        isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
-        for p in data
-    ):
-        raise ValueError(f"{path}: expected a YAML list of [x, y, z] numbers")
-    return [[float(v) for v in p] for p in data]
+        node = yaml.compose(text)
+        for item, value in zip(node.value, yaml.safe_load(text)):
+            line = item.start_mark.line + 1
+            if not (isinstance(value, list) and len(value) == 3 and all(_is_number(v) for v in value)):
+                problems.append(f"{path}: line {line}: expected [x, y, z], three finite numbers (got {value!r})")
+                continue
+            points.append([float(v) for v in value])
+            lines.append(line)
+    else:
+        first = next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
+        problems.append(f"{path}: line 1: not a points file: expected the CSV header 'x,y,z' or a YAML list of "
+                        f"[x, y, z] (got {first[:40]!r})")  # fmt: skip
+    if not problems and len(points) < 2:
+        problems.append(f"{path}: at least two waypoints are needed (got {len(points)})")
+    if problems:
+        raise ValueError("\n".join(problems))
+    return Points(points, lines)
 
 
 def _common(name, kind, start, attitude, vehicle, gains, duration) -> dict:
@@ -247,7 +305,7 @@ def _common(name, kind, start, attitude, vehicle, gains, duration) -> dict:
 
 
 def parking_mission_mapping(start, attitude, target, heading, pitch=0.0, vehicle=None, gains=None,
-                            duration=300.0, name="parking") -> dict:  # fmt: skip
+                            duration=300.0, name=BUILT_NAMES["parking"]) -> dict:  # fmt: skip
     """A parking mission (section 13.6.1) as a mapping, with defaults from configs/."""
     m = _common(name, "parking", start, attitude, vehicle, gains, duration)
     m["parking"] = {"position": list(target), "attitude": [0.0, pitch, heading]}
@@ -255,7 +313,7 @@ def parking_mission_mapping(start, attitude, target, heading, pitch=0.0, vehicle
 
 
 def waypoints_mission_mapping(start, attitude, points, radius=4.0, vehicle=None, gains=None,
-                              duration=None, name="waypoints") -> dict:  # fmt: skip
+                              duration=None, name=BUILT_NAMES["waypoints"]) -> dict:  # fmt: skip
     """A waypoints mission (section 13.6.2) as a mapping, with defaults from configs/.
     The default duration allows the route at 1.5 m/s plus 120 s."""
     if duration is None:

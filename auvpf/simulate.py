@@ -51,6 +51,8 @@ __all__ = [
     "TRAJECTORY_COLUMNS",
     "build_problem",
     "closed_loop_rhs",
+    "compiled",
+    "COLD_COMPILE_S",
     "integrate",
     "integrate_adaptive",
     "run",
@@ -658,6 +660,29 @@ def evaluate(prob: Problem, t: float, x: np.ndarray, phase: int | None = None):
                     prob.bound, prob.mu, prob.db, prob.da, prob.dw, prob.dph, prob.calm,
                     e, ed, F, G, aux, tau_e, dx)  # fmt: skip
     return dx, aux, e
+
+
+COLD_COMPILE_S = 10
+"""How long compiling the core takes on a cold cache, s (rounded): 10.5 s on 2 shared
+cores, measured as the wall time of ``NUMBA_CACHE_DIR=$(mktemp -d) auvpf run
+missions/helix.yaml --no-plots -q`` (13.1 s) minus that of the same run on the then warm
+cache (2.5 s)."""
+
+
+def compiled(method: str | None) -> bool:
+    """Whether numba's cache holds, fresh for the current sources, the compiled code that
+    a run with integration ``method`` ('rk4', 'bs3', 'dopri5') calls from Python, or
+    (``method`` None) what evaluating the start conditions calls (auvpf check). Read
+    from each entry point's cache index, the file numba itself consults (an index
+    written for other sources or another numba version counts as absent). If the cache
+    cannot be inspected, True: nothing is announced that may not happen."""
+    entries = [closed_loop_rhs, start_ok]
+    if method is not None:
+        entries.append(integrate if method == "rk4" else integrate_adaptive)
+    try:
+        return all(bool(d._cache._cache_file._load_index()) for d in entries)
+    except Exception:  # noqa: BLE001 - numba internals: a cache we cannot read
+        return True
 
 
 class Integration(NamedTuple):

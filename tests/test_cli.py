@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import inspect
 import json
+import os
 import subprocess
 import sys
 import warnings
@@ -41,6 +42,17 @@ def runner() -> CliRunner:
     if "mix_stderr" in inspect.signature(CliRunner.__init__).parameters:
         return CliRunner(mix_stderr=False)
     return CliRunner()
+
+
+NOTICE = (f"auvpf: compiling the simulation core, about {simulate.COLD_COMPILE_S} s, once (later runs load it "
+          "from numba's cache)\n")  # fmt: skip
+
+
+@pytest.fixture(autouse=True)
+def _warm_core(monkeypatch):
+    """The fake core compiles nothing: the compile notice is left out here (its own
+    tests, in test_notice_*, switch it back on)."""
+    monkeypatch.setattr(simulate, "compiled", lambda method: True)
 
 
 # --------------------------------------------------------------------------- a fake core
@@ -244,6 +256,35 @@ def test_progress_bar_follows_the_core_callbacks_on_a_terminal(tmp_path, short_m
     assert seen[1] is None, "--quiet: no progress bar"
 
 
+def test_notice_on_a_cold_cache_comes_first_on_stderr_without_a_terminal(tmp_path, short_mission, fake_core,
+                                                                         monkeypatch):  # fmt: skip
+    """CliRunner's stderr is not a terminal: the notice is printed all the same, before
+    the core runs; --quiet leaves it out."""
+    asked = []
+    monkeypatch.setattr(simulate, "compiled", lambda method: asked.append(method) or False)
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    assert res.stderr == NOTICE and asked == ["bs3"] and len(fake_core) == 1
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots", "-q", "--force"])
+    assert (res.exit_code, res.stderr) == (0, "")
+    monkeypatch.setattr(simulate, "compiled", lambda method: method is None)  # check needs no integrator
+    res = runner().invoke(main, ["check", str(short_mission)])
+    assert (res.exit_code, res.stderr) == (0, "")
+
+
+def test_compiled_reads_the_numba_cache_of_the_core(tmp_path):
+    """On an empty NUMBA_CACHE_DIR nothing is compiled; after auvpf check there, what check
+    calls is, and the integrators are still not (the notice of a run is still due)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    code = "from auvpf import simulate as S; print(S.compiled(None), S.compiled('rk4'), S.compiled('bs3'))"
+    ask = [sys.executable, "-c", code]
+    assert subprocess.run(ask, env=env, cwd=tmp_path, capture_output=True, text=True).stdout == "False False False\n"
+    res = subprocess.run([sys.executable, "-m", "auvpf", "check", str(HELIX)], env=env, cwd=tmp_path,
+                         capture_output=True, text=True)  # fmt: skip
+    assert res.returncode == 0 and res.stderr == NOTICE, res.stderr
+    assert subprocess.run(ask, env=env, cwd=tmp_path, capture_output=True, text=True).stdout == "True False False\n"
+
+
 def test_run_defaults_to_runs_name_under_the_current_directory(tmp_path, short_mission, fake_core, monkeypatch):
     monkeypatch.chdir(tmp_path)
     res = runner().invoke(main, ["run", str(short_mission), "--no-plots", "--quiet"])
@@ -303,15 +344,29 @@ def test_validate_reports_ok_and_every_error(tmp_path, short_mission):
     assert res.stderr == f"{bad}: path.colour: unknown key (not part of the schema) (line {n})\n"
 
 
-def test_validate_takes_vehicle_and_gains_files_and_says_which_kind(monkeypatch):
-    monkeypatch.chdir(ROOT)
-    files = ["missions/helix.yaml", "configs/vehicles/stand-in.yaml", "configs/gains/section-13.7.yaml"]
+def test_validate_takes_vehicle_gains_and_suite_files_and_says_which_kind():
+    """In the files that auvpf init writes into the (empty) current folder."""
+    assert runner().invoke(main, ["init", "."]).exit_code == 0
+    files = ["missions/helix.yaml", "configs/vehicles/stand-in.yaml", "configs/gains/section-13.7.yaml",
+             "suites/ci.yaml"]  # fmt: skip
     res = runner().invoke(main, ["validate", *files])
     assert (res.exit_code, res.stderr) == (0, "")
     assert res.stdout.splitlines() == [
         "missions/helix.yaml: OK (mission)",
         "configs/vehicles/stand-in.yaml: OK (vehicle)",
         "configs/gains/section-13.7.yaml: OK (gains)",
+        "suites/ci.yaml: OK (suite)",
+    ]
+
+
+def test_validate_reports_the_problems_of_a_suite(tmp_path):
+    suite = tmp_path / "s.yaml"
+    suite.write_text(f"scenarios:\n  - name: a\n    mision: {HELIX}\n")
+    res = runner().invoke(main, ["validate", str(suite)])
+    assert res.exit_code == 2 and res.stdout == ""
+    assert res.stderr.splitlines() == [
+        f"{suite}: scenarios.0.mission: missing required field (line 2)",
+        f"{suite}: scenarios.0.mision: unknown key (did you mean 'mission'?) (line 3)",
     ]
 
 
@@ -596,61 +651,61 @@ def test_real_run_with_no_plots_writes_no_png(real_runs):
 
 # --------------------------------------------------------------------------- check, park, waypoints
 def test_check_prints_every_condition_and_the_turn(tmp_path):
-    res = CliRunner().invoke(main, ["check", str(ROOT / "missions" / "helix-turn-first.yaml")])
+    res = runner().invoke(main, ["check", str(ROOT / "missions" / "helix-turn-first.yaml")])
     assert res.exit_code == 0, res.output
-    lines = res.output.splitlines()
-    assert lines[0].split() == ["equation", "condition", "value", "limit", "margin", "holds"]
-    assert any(ln.startswith("13.45") and ln.rstrip().endswith("no") for ln in lines)
+    lines = res.stdout.splitlines()
+    assert lines[0].split() == ["equation", "condition", "value", "limit", "unit", "margin", "holds", "role"]
+    assert any(ln.startswith("13.45") and ln.split()[-2:] == ["no", "start"] for ln in lines)
     assert any(ln.startswith("13.77") for ln in lines) and any(ln.startswith("13.95") for ln in lines)
-    assert lines[-1].startswith("s(t0) = ") and lines[-1].endswith("first phase: turn (section 13.5: turn first, surge off)")
+    assert lines[-2].startswith("s(t0) = ") and lines[-2].endswith("first phase: turn (section 13.5: turn first, surge off)")
+    assert lines[-1].startswith("verdict: the run can start, turning first (section 13.5; start rule, not met: ")
 
 
 def test_check_of_a_feasible_start_follows_at_once():
-    res = CliRunner().invoke(main, ["check", str(ROOT / "missions" / "helix.yaml")])
+    res = runner().invoke(main, ["check", str(ROOT / "missions" / "helix.yaml")])
     assert res.exit_code == 0
-    assert res.output.splitlines()[-1] == "s(t0) = 0 (given); first phase: follow (path following from t0)"
+    assert res.stdout.splitlines()[-2] == "s(t0) = 0 (given); first phase: follow (path following from t0)"
+    assert res.stdout.splitlines()[-1].startswith("verdict: the run can start, following the path from t0; proof: ")
 
 
-def test_park_from_options_saves_a_mission_that_reruns(tmp_path, monkeypatch):
-    monkeypatch.chdir(ROOT)
+def test_park_from_options_saves_a_mission_that_reruns(tmp_path):
     save = tmp_path / "p.yaml"
     args = ["park", "--start", "-40", "-8", "5", "--attitude", "0", "0", "0.2", "--target", "0", "0", "10",
             "--heading", "0", "--save-mission", str(save), "-o", str(tmp_path / "a"), "--no-plots", "--quiet"]
-    res = CliRunner().invoke(main, args)
+    res = runner().invoke(main, args)
     assert res.exit_code == 0, res.output
     summary = json.loads((tmp_path / "a" / "summary.json").read_text())
     assert summary["parking"]["final_position_error"] <= 0.7
-    res = CliRunner().invoke(main, ["run", str(save), "-o", str(tmp_path / "b"), "--no-plots", "--quiet"])
+    res = runner().invoke(main, ["run", str(save), "-o", str(tmp_path / "b"), "--no-plots", "--quiet"])
     assert res.exit_code == 0, res.output
     assert (tmp_path / "a" / "trajectory.csv").read_bytes() == (tmp_path / "b" / "trajectory.csv").read_bytes()
 
 
-def test_park_needs_target_and_heading_or_a_file(tmp_path):
-    res = CliRunner().invoke(main, ["park", "--target", "0", "0", "10"])
+def test_park_needs_target_or_a_file(tmp_path):
+    res = runner().invoke(main, ["park", "--heading", "0"])
     assert res.exit_code == 2
-    assert "without a MISSION file, --target and --heading are required" in res.output
-    res = CliRunner().invoke(main, ["park", str(ROOT / "missions" / "parking.yaml"), "--heading", "0"])
+    assert "without a MISSION file, --target is required" in res.stderr
+    res = runner().invoke(main, ["park", str(ROOT / "missions" / "parking.yaml"), "--heading", "0"])
     assert res.exit_code == 2
-    assert "give a parking MISSION file or the options that build one, not both (--heading)" in res.output
-    res = CliRunner().invoke(main, ["park", str(ROOT / "missions" / "helix.yaml")])
+    assert "give a parking MISSION file or the options that build one, not both (--heading)" in res.stderr
+    res = runner().invoke(main, ["park", str(ROOT / "missions" / "helix.yaml")])
     assert res.exit_code == 2
-    assert "kind: is 'path_following' (expected 'parking' for auvpf park)" in res.output
+    assert res.stderr == (f"{ROOT / 'missions' / 'helix.yaml'}: kind: is 'path_following' "
+                          "(expected 'parking' for auvpf park)\n")  # fmt: skip
 
 
-def test_park_refuses_a_parking_roll_and_vertical_pitch(tmp_path, monkeypatch):
-    monkeypatch.chdir(ROOT)
-    res = CliRunner().invoke(main, ["park", "--target", "0", "0", "10", "--heading", "0", "--pitch", "1.6"])
+def test_park_refuses_a_parking_roll_and_vertical_pitch(tmp_path):
+    res = runner().invoke(main, ["park", "--target", "0", "0", "10", "--heading", "0", "--pitch", "1.6"])
     assert res.exit_code == 2
-    assert "parking.attitude: parking pitch |theta_p| must be < pi/2 - 0.05 (got 1.6)" in res.output
-    assert "Traceback" not in res.output
+    assert res.stderr == ("--pitch: parking pitch |theta_p| must be < pi/2 - 0.05 (got 1.6): a vertical approach "
+                          "line breaks Assumption 13.1\n")  # fmt: skip
 
 
-def test_waypoints_from_csv(tmp_path, monkeypatch):
-    monkeypatch.chdir(ROOT)
+def test_waypoints_from_csv(tmp_path):
     pts = tmp_path / "pts.csv"
     pts.write_text("x,y,z\n0,0,0\n40,0,5\n40,40,10\n")
-    res = CliRunner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w"), "--no-plots",
-                                    "--quiet"])  # the start defaults to the first point  # fmt: skip
+    res = runner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w"), "--no-plots",
+                                 "--quiet"])  # the start defaults to the first point  # fmt: skip
     assert res.exit_code == 0, res.output
     summary = json.loads((tmp_path / "w" / "summary.json").read_text())
     assert summary["waypoints"]["in_order"]
@@ -662,18 +717,18 @@ def test_waypoints_from_csv(tmp_path, monkeypatch):
 @pytest.mark.parametrize(
     "text,message",
     [
-        ("x,y\n0,0\n", "line 1: header must be 'x,y,z' (got 'x,y')"),
-        ("x,y,z\n0,0,0\n1,a,2\n", "line 3: expected three numbers x,y,z (got '1,a,2')"),
-        ("x,y,z\n0,0,0\n0,0,40\n", "waypoints: the leg from waypoint 0 to waypoint 1 is vertical"),
+        ("x,y\n0,0\n", "line 1: not a points file: expected the CSV header 'x,y,z' or a YAML list of [x, y, z] "
+                        "(got 'x,y')"),
+        ("x,y,z\n0,0,0\n1,a,2\n", "line 3: expected three finite numbers x,y,z (got '1,a,2')"),
+        ("x,y,z\n0,0,0\n0,0,40\n", "line 2: the leg from waypoint 0 to waypoint 1 is vertical"),
     ],
 )
-def test_waypoints_bad_points_exit_2(tmp_path, monkeypatch, text, message):
-    monkeypatch.chdir(ROOT)
+def test_waypoints_bad_points_exit_2(tmp_path, text, message):
     pts = tmp_path / "pts.csv"
     pts.write_text(text)
-    res = CliRunner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w")])
+    res = runner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w")])
     assert res.exit_code == 2, res.output
-    assert message in res.output and "Traceback" not in res.output
+    assert res.stderr.startswith(f"{pts}: {message}") and res.stderr.count("\n") == 1
     assert not (tmp_path / "w").exists()
 
 

@@ -60,7 +60,42 @@ def test_unknown_key_is_rejected_with_its_line(tmp_path):
     text = helix_text().replace("  radius: 90.0", "  radius: 90.0\n  radiuss: 3.0")
     path = write_mission(tmp_path, text)
     n = line_of(text, "radiuss")
-    assert messages(path) == [f"{path}: path.radiuss: unknown key (not part of the schema) (line {n})"]
+    assert messages(path) == [f"{path}: path.radiuss: unknown key (did you mean 'radius'?) (line {n})"]
+
+
+def test_unknown_keys_get_the_close_known_key_of_their_own_mapping(tmp_path):
+    """difflib against the keys of the mapping the key is in (issue 9), in missions,
+    vehicles and gains; no hint when no key is close."""
+    vehicle = tmp_path / "v.yaml"
+    vehicle.write_text(VEHICLE.read_text().replace("m11:", "m_11:"))
+    gains = tmp_path / "g.yaml"
+    gains.write_text(GAINS.read_text().replace("delta_e:", "delta_E:"))
+    text = (helix_text().replace("duration: 400.0", "duraton: 400.0").replace("  preset: chapter", "  presett: chapter")
+            .replace(VEHICLE.as_posix(), "v.yaml").replace(GAINS.as_posix(), "g.yaml")
+            .replace("kind: path_following", "kind: path_following\ninital: {}"))  # fmt: skip
+    path = write_mission(tmp_path, text)
+    got = messages(path)
+    v, g = vehicle.read_text(), gains.read_text()
+    assert got[:4] == [
+        f"{vehicle}: m_11: unknown key (did you mean 'm11'?) (line {line_of(v, 'm_11:')})",
+        f"{vehicle}: m11: missing required field",
+        f"{gains}: delta_E: unknown key (did you mean 'delta_e'?) (line {line_of(g, 'delta_E:')})",
+        f"{gains}: delta_e: missing required field",
+    ]
+    assert f"{path}: inital: unknown key (did you mean 'initial'?) (line {line_of(text, 'inital:')})" in got
+    assert f"{path}: disturbance.presett: unknown key (did you mean 'preset'?) (line {line_of(text, 'presett:')})" in got
+    assert f"{path}: simulation.duraton: unknown key (did you mean 'duration'?) (line {line_of(text, 'duraton:')})" in got
+
+
+def test_known_keys_follow_unions_lists_and_mappings():
+    from auvpf.batch import Suite
+
+    assert "duration" in config.known_keys(config.Mission, ("simulation", "bs3"))
+    assert "rtol" not in config.known_keys(config.Mission, ("simulation", "rk4"))
+    assert config.known_keys(config.Mission, ("path", "helix")) == list(config.Helix.model_fields)
+    assert "amplitude" in config.known_keys(config.Mission, ("disturbance", "axes", "u", "sinusoids", 0))
+    assert config.known_keys(Suite, ("scenarios", 3)) == ["name", "mission", "overrides", "runs", "seed",
+                                                         "dispersion", "expectations"]  # fmt: skip
 
 
 def test_unknown_top_level_key_is_rejected(tmp_path):
@@ -409,7 +444,7 @@ def test_load_file_tells_the_kinds_apart(tmp_path):
         config.load_file(other)
     assert info.value.messages == [
         f"{other}: (top level): cannot tell what kind of file this is (expected a mission with a 'kind' key, "
-        "a vehicle with 'm11' or gains with 'k1')"
+        "a vehicle with 'm11', gains with 'k1' or a suite with 'scenarios')"
     ]
 
 
@@ -546,3 +581,10 @@ def test_adaptive_defaults_and_output_times():
         "bs3", 1e-6, 1e-6, 1e-4, 1e-8, 100_000_000)
     assert sim.n_outputs == 11, "samples at 0, 0.1, ..., 1.0 and the end, 1.05 s"
     assert sim.progress_total == 11
+
+
+def test_a_file_name_with_a_control_character_keeps_the_message_on_one_line(tmp_path):
+    path = write_mission(tmp_path, 'gains: "a\\rb"\n')
+    got = messages(path)
+    assert got[0] == f"{path}: gains: file not found: {tmp_path}/a\\rb (expected an existing gains file) (line 1)"
+    assert all("\r" not in m for m in got)

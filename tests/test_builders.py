@@ -1,0 +1,266 @@
+"""Missions built from options (issue 9): auvpf park, auvpf waypoints and auvpf check
+with the builder options, their defaults as --help prints them, points files given by
+position, and messages that name the option or the points file and its line.
+
+Most tests use ``auvpf check --save-mission``, which builds and validates the mission
+without simulating it."""
+
+from __future__ import annotations
+
+import inspect
+import json
+import math
+import os
+
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from auvpf import shipped
+from auvpf.cli import main
+from auvpf.config import load_mission
+from auvpf.missions import BUILT_NAMES
+from helpers import ROOT
+
+
+def runner() -> CliRunner:
+    if "mix_stderr" in inspect.signature(CliRunner.__init__).parameters:
+        return CliRunner(mix_stderr=False)
+    return CliRunner()
+
+
+def built(tmp_path, *args) -> dict:
+    """The mission that ``auvpf check ARGS`` builds, as saved by --save-mission."""
+    save = tmp_path / "built.yaml"
+    res = runner().invoke(main, ["check", *args, "--save-mission", str(save)])
+    assert res.exit_code == 0, res.output
+    assert res.stdout.splitlines()[-1].startswith("verdict: ")
+    return yaml.safe_load(save.read_text())
+
+
+def help_text(command: str) -> str:
+    return " ".join(runner().invoke(main, [command, "--help"]).stdout.split())
+
+
+# --------------------------------------------------------------------------- defaults
+def test_park_heading_defaults_to_the_bearing_and_pitch_to_0(tmp_path):
+    m = built(tmp_path, "--start", "0", "0", "5", "--target", "50", "20", "10")
+    assert m["parking"]["attitude"] == [0.0, 0.0, pytest.approx(math.atan2(20.0, 50.0), abs=1e-15)]
+    assert m["parking"]["position"] == [50.0, 20.0, 10.0] and m["initial"]["position"] == [0.0, 0.0, 5.0]
+    assert m["simulation"]["duration"] == 300.0 and m["name"] == "park-from-options"
+    m = built(tmp_path, "--target", "-10", "-10", "0", "--heading", "0.4", "--pitch", "0.1")
+    assert m["parking"]["attitude"] == [0.0, 0.1, 0.4] and m["initial"]["position"] == [0.0, 0.0, 0.0]
+
+
+def test_help_prints_the_defaults_that_are_used(tmp_path):
+    park = help_text("park")
+    for text in ("--heading FLOAT Parking heading psi_p, rad [default: the horizontal bearing from the start to "
+                 "--target, atan2(y_p - y, x_p - x)]", "--pitch FLOAT Parking pitch theta_p, rad, positive nose up "
+                 "[default: 0]", "--start X Y Z Start position, m, NED [default: 0 0 0]", "--duration FLOAT "
+                 "Simulated time, s [default: 300]", f"[default: {BUILT_NAMES['parking']}]"):  # fmt: skip
+        assert text in park
+    way = help_text("waypoints")
+    for text in ("--start X Y Z Start position, m, NED [default: the first waypoint]",
+                 "[default: the route length at 1.5 m/s plus 120 s]", f"[default: {BUILT_NAMES['waypoints']}]"):
+        assert text in way
+    pts = tmp_path / "pts.csv"
+    pts.write_text("x,y,z\n5,-3,2\n40,0,5\n")
+    m = built(tmp_path, str(pts))
+    assert m["initial"]["position"] == [5.0, -3.0, 2.0], "the start is the first waypoint, as --help says"
+    route = math.dist((5, -3, 2), (40, 0, 5))
+    assert m["simulation"]["duration"] == round(route / 1.5 + 120.0, 1)
+    assert m["name"] == "waypoints-from-options"
+
+
+def test_duration_and_name_on_both(tmp_path):
+    m = built(tmp_path, "--target", "30", "0", "5", "--duration", "42", "--name", "dock")
+    assert (m["name"], m["simulation"]["duration"]) == ("dock", 42.0)
+    pts = tmp_path / "pts.csv"
+    pts.write_text("x,y,z\n0,0,0\n40,0,5\n")
+    m = built(tmp_path, "--points", str(pts), "--duration", "7.5", "--name", "route")
+    assert (m["name"], m["simulation"]["duration"]) == ("route", 7.5)
+
+
+def test_built_names_do_not_take_the_output_folder_of_an_example():
+    names = {load_mission(p).name for p in (ROOT / "missions").glob("*.yaml")}
+    assert names and not names & set(BUILT_NAMES.values())
+
+
+def test_park_then_the_parking_example_run_in_the_same_folder(tmp_path):
+    """The folder of `auvpf park` is not that of missions/parking.yaml (issue 9)."""
+    res = runner().invoke(main, ["park", "--target", "20", "5", "5", "--duration", "2", "--no-plots", "-q"])
+    assert res.exit_code == 0, res.output
+    short = tmp_path / "parking.yaml"
+    short.write_text((shipped.data_root() / "missions" / "parking.yaml").read_text()
+                     .replace("../configs/", f"{shipped.data_root() / 'configs'}/")
+                     .replace("duration: 300", "duration: 2"))  # fmt: skip
+    res = runner().invoke(main, ["run", str(short), "--no-plots", "-q"])
+    assert res.exit_code == 0, res.output
+    assert json.loads(open("runs/park-from-options/summary.json").read())["mission"] == "park-from-options"
+    assert json.loads(open("runs/parking/summary.json").read())["mission"] == "parking"
+
+
+# --------------------------------------------------------------------------- points files
+def test_waypoints_points_file_as_the_positional_argument(tmp_path):
+    csv = tmp_path / "pts.csv"
+    csv.write_text("x, y, z\n0,0,0\n40,0,5\n\n40,40,10\n")
+    lst = tmp_path / "pts.yaml"
+    lst.write_text("# a route\n- [0, 0, 0]\n- [40, 0, 5]\n- [40, 40, 10.0]\n")
+    a, b, c = built(tmp_path, str(csv)), built(tmp_path, str(lst)), built(tmp_path, "--points", str(lst))
+    assert a["waypoints"]["points"] == b["waypoints"]["points"] == c["waypoints"]["points"] == [
+        [0.0, 0.0, 0.0], [40.0, 0.0, 5.0], [40.0, 40.0, 10.0]]  # fmt: skip
+    res = runner().invoke(main, ["waypoints", str(csv), "--duration", "3", "-o", str(tmp_path / "w"), "--no-plots",
+                                 "-q"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    assert json.loads((tmp_path / "w" / "summary.json").read_text())["mission"] == "waypoints-from-options"
+    res = runner().invoke(main, ["waypoints", str(ROOT / "missions" / "waypoints.yaml"), "--duration", "3"])
+    assert res.exit_code == 2, "a mission file is a mission: no builder options with it"
+    assert "give a waypoints MISSION file or the options that build one, not both (--duration)" in res.stderr
+
+
+def test_an_ambiguous_file_names_the_option_to_use(tmp_path):
+    pts = tmp_path / "pts.txt"
+    pts.write_text("0,0,0\n40,0,5\n")
+    res = runner().invoke(main, ["waypoints", str(pts)])
+    assert res.exit_code == 2 and res.stdout == ""
+    assert res.stderr == (
+        f"{pts}: cannot tell whether this is a mission or a list of waypoints (expected a mission: a YAML mapping "
+        "with 'kind'; or waypoints: a CSV file whose first line is the header x,y,z, or a YAML list of [x, y, z]); "
+        f"for waypoints give it as --points {pts}, which reports the problem by line\n"
+    )
+    res = runner().invoke(main, ["waypoints", "--points", str(pts)])
+    assert res.stderr == (f"{pts}: line 1: not a points file: expected the CSV header 'x,y,z' or a YAML list of "
+                          "[x, y, z] (got '0,0,0')\n")  # fmt: skip
+    res = runner().invoke(main, ["waypoints", str(tmp_path / "pts.csv"), "--points", str(pts)])
+    assert res.exit_code == 2, "a points file by position is not also --points"
+
+
+def test_points_file_problems_name_the_file_and_each_line(tmp_path):
+    csv = tmp_path / "pts.csv"
+    csv.write_text("x,y,z\n0,0,0\n1,a,2\n3,4\n5,6,inf\n")
+    res = runner().invoke(main, ["waypoints", str(csv)])
+    assert res.exit_code == 2
+    assert res.stderr.splitlines() == [
+        f"{csv}: line 3: expected three finite numbers x,y,z (got '1,a,2')",
+        f"{csv}: line 4: expected three finite numbers x,y,z (got '3,4')",
+        f"{csv}: line 5: expected three finite numbers x,y,z (got '5,6,inf')",
+    ]
+    lst = tmp_path / "pts.yaml"
+    lst.write_text("- [0, 0, 0]\n- [40, true, 5]\n-\n  - 1\n  - 2\n")
+    res = runner().invoke(main, ["waypoints", str(lst)])
+    assert res.stderr.splitlines() == [
+        f"{lst}: line 2: expected [x, y, z], three finite numbers (got [40, True, 5])",
+        f"{lst}: line 4: expected [x, y, z], three finite numbers (got [1, 2])",
+    ]
+    one = tmp_path / "one.csv"
+    one.write_text("x,y,z\n0,0,0\n")
+    res = runner().invoke(main, ["waypoints", str(one)])
+    assert res.stderr == f"{one}: at least two waypoints are needed (got 1)\n"
+    res = runner().invoke(main, ["waypoints", "--points", str(tmp_path / "nope.csv")])
+    assert res.stderr == f"--points: file not found: {tmp_path / 'nope.csv'} (expected a waypoints file)\n"
+
+
+def test_a_problem_of_the_path_names_the_line_of_its_waypoint(tmp_path):
+    lst = tmp_path / "pts.yaml"
+    lst.write_text("- [0, 0, 0]\n- [40, 0, 5]\n\n- [40, 0, 30]\n")
+    res = runner().invoke(main, ["check", str(lst)])
+    assert res.exit_code == 2
+    assert res.stderr.startswith(f"{lst}: line 2: the leg from waypoint 1 to waypoint 2 is vertical")
+
+
+# --------------------------------------------------------------------------- option problems
+def test_option_problems_name_the_option_all_at_once(tmp_path):
+    res = runner().invoke(main, ["park", "--target", "50", "20", "10", "--pitch", "1.6", "--duration", "-1",
+                                 "--name", "a b", "--vehicle", "nope.yaml"])  # fmt: skip
+    assert res.exit_code == 2 and res.stdout == ""
+    assert res.stderr.splitlines() == [
+        "--vehicle: file not found: nope.yaml (expected an existing vehicle file)",
+        "--name: must contain only letters, digits, '_', '.' and '-' (got 'a b')",
+        "--pitch: parking pitch |theta_p| must be < pi/2 - 0.05 (got 1.6): a vertical approach line breaks "
+        "Assumption 13.1",
+        "--duration: must be > 0 (got -1.0)",
+    ]
+    res = runner().invoke(main, ["park", "--target", "50", "20", "10", "--heading", "nan", "--start", "0", "0", "inf"])
+    assert res.stderr.splitlines() == ["--heading: must be a finite number (got nan)",
+                                       "--start: must be a finite number (got inf)"]  # fmt: skip
+    res = runner().invoke(main, ["park", "--target", "0", "0", "10", "--start", "0", "0", "2"])
+    assert res.stderr == ("--heading: required when --target is straight above or below the start (no horizontal "
+                          "bearing to default to)\n")  # fmt: skip
+
+
+def test_no_message_names_a_file_that_does_not_exist(tmp_path):
+    """Messages of built missions name options or real files (issue 9: today
+    .../park-options.yaml)."""
+    cases = [
+        ["park", "--target", "50", "20", "10", "--pitch", "2"],
+        ["park", "--target", "50", "20", "10", "--attitude", "0", "1.6", "0"],
+        ["waypoints", "--points", str(tmp_path / "p.csv"), "--radius", "0", "--start", "0", "0", "inf"],
+    ]
+    (tmp_path / "p.csv").write_text("x,y,z\n0,0,0\n40,0,5\n")
+    for args in cases:
+        res = runner().invoke(main, args)
+        assert res.exit_code == 2, res.output
+        for line in res.stderr.splitlines():
+            head = line.split(": ", 1)[0]
+            assert head.startswith("--") or os.path.exists(head), line
+
+
+# --------------------------------------------------------------------------- check
+def test_check_takes_the_builder_options_of_both_kinds(tmp_path):
+    res = runner().invoke(main, ["check", "--start", "0", "0", "5", "--target", "50", "20", "10"])
+    assert res.exit_code == 0, res.output
+    assert res.stdout.splitlines()[-1].startswith("verdict: the run can start")
+    pts = tmp_path / "pts.csv"
+    pts.write_text("x,y,z\n0,0,0\n40,0,5\n")
+    res = runner().invoke(main, ["check", "--target", "1", "2", "3", "--points", str(pts)])
+    assert res.exit_code == 2
+    assert ("give the options of a parking mission (--target) or of a waypoints mission (--points), not both"
+            in res.stderr)  # fmt: skip
+    res = runner().invoke(main, ["check", "--start", "1", "2", "3"])
+    assert res.exit_code == 2 and "give a MISSION file, a points file, or the options that build a mission" in res.stderr
+    res = runner().invoke(main, ["check", str(ROOT / "missions" / "parking.yaml"), "--pitch", "0"])
+    assert res.exit_code == 2 and "give a MISSION file or the options that build one, not both (--pitch)" in res.stderr
+
+
+# --------------------------------------------------------------------------- the default heading
+def _park(target, psi0):
+    from pathlib import Path
+
+    from auvpf.config import mission_from_mapping
+    from auvpf.missions import parking_mission_mapping
+
+    heading = math.atan2(target[1], target[0])  # the default: the bearing from the start (0, 0, 0)
+    mapping = parking_mission_mapping((0.0, 0.0, 0.0), (0.0, 0.0, psi0), target, heading, 0.0,
+                                      shipped.default_file("vehicle"), shipped.default_file("gains"))  # fmt: skip
+    return mission_from_mapping(mapping, Path("options"))
+
+
+def _target(d, dz, bearing):
+    return (d * math.cos(bearing), d * math.sin(bearing), dz)
+
+
+def test_the_default_heading_leaves_a_start_at_every_distance_and_facing():
+    """With the default heading the start lies in the vertical plane of the approach line;
+    s(t0) = auto still finds a start that a run can take (a_e >= a_e^0, 13.95; 13.40),
+    whichever way the vehicle faces and however far the target is."""
+    from auvpf import feasibility, simulate
+
+    for d in (10.0, 20.0, 20.5, 25.0, 60.0):
+        for dz in (0.0, 5.0):
+            for bearing in (0.4, 2.0, -2.5):
+                for psi0 in (0.0, 3.0):
+                    m = _park(_target(d, dz, bearing), psi0)
+                    _, conds = feasibility.prepare(simulate.build_problem(m), m)
+                    bad = [c["name"] for c in conds if c["role"] == "required" and not c["holds"]]
+                    assert not bad, (d, dz, bearing, psi0, bad)
+
+
+@pytest.mark.parametrize("d,dz,bearing,psi0", [(20.5, 5.0, 0.0, 3.0), (20.0, 0.0, 2.0, 3.0), (60.0, 0.0, 2.0, 0.0)])
+def test_park_with_the_default_heading_parks(d, dz, bearing, psi0):
+    """Starts that failed before (a_e = 0 at t0, or a turn towards a point 1 m away)."""
+    from auvpf import simulate
+    from auvpf.missions import parking_metrics
+
+    r = simulate.run(_park(_target(d, dz, bearing), psi0))
+    assert r.status == "ok", r.reason
+    assert parking_metrics(r)["final_position_error"] < 0.5
