@@ -232,7 +232,7 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
         look = u0 * rho / (de * sig)
         ud = k1 * (de - delta) - lat / a1 + look  # (13.42)
         ut = u - ud  # (13.41)
-        dudv = -a2 / a1  # du_d/dv (reading-notes trap 6)
+        dudv = -a2 / a1  # du_d/dv (docs/reading-notes.md, trap 6)
         dudw = -a3 / a1  # du_d/dw
         # known part of u_d': everything but (du_d/dv) v' + (du_d/dw) w'  (13.47)
         dlook = (du0 * rho + u0 * drho) / (de * sig) - look * (dde / de + dsig / sig)
@@ -428,7 +428,7 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
             ft += F[j, i] * th3[i]
         for i in range(NSH + 16 * j, NSH + 16 * j + 16):
             ft += F[j, i] * th3[i]
-        sg = 0.0  # sum_i |g_ji| theta4^_i (reading-notes trap 5)
+        sg = 0.0  # sum_i |g_ji| theta4^_i (docs/reading-notes.md, trap 5)
         for i in range(4 * j, 4 * j + 4):
             sg += abs(G[j, i]) * th4[i]
         robj = rob * sg * math.tanh(vt[j] * sg / cp[CE4 + j])

@@ -10,7 +10,7 @@ Given the vehicle pose and the path parameter s, :func:`error_coordinates` compu
     gamma1 = theta + theta_d,   gamma2 = wrap(psi - psi_d)           (13.35)
 
 13.35 prints theta_d = arccos(a_e/d_e) and psi_d = arccos(x_e/a_e), which lose the
-sign; the atan2 forms agree with (13.32) (reading-notes trap 2). With
+sign; the atan2 forms agree with (13.32) (docs/reading-notes.md, trap 2). With
 w_th = grad theta_d(p_e) and w_ps = grad psi_d(p_e),
 
     w_th = (-z_e x_e/(a_e d_e^2), -z_e y_e/(a_e d_e^2), a_e/d_e^2)

@@ -1,7 +1,7 @@
 """Reference paths p_d(s) (13.13) with their first and second derivatives in s.
 
 A path is packed as an integer kind and a float64 parameter array; both loops of the
-controller need p_d, p_d' = dp_d/ds and p_d'' = d^2 p_d/ds^2 (reading-notes trap 6).
+controller need p_d, p_d' = dp_d/ds and p_d'' = d^2 p_d/ds^2 (docs/reading-notes.md, trap 6).
 Earth frame NED, m; s in rad for a helix and in m for a line.
 
 Kinds

@@ -64,7 +64,7 @@ def pack_vehicle(vehicle) -> np.ndarray:
 def j1(phi, theta, psi):
     """J1(eta2) of (13.2), body to earth (NED), as a row-major 9-tuple.
 
-    The printed matrix is typeset garbled (reading-notes trap 1); this is the usual
+    The printed matrix is typeset garbled (docs/reading-notes.md, trap 1); this is the usual
     z-y-x rotation R_z(psi) R_y(theta) R_x(phi)."""
     return j1_trig(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi))
 

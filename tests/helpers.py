@@ -32,7 +32,7 @@ def helix_mission(**sim):
 
 def ce_problem(mission=None):
     """Certainty equivalence: estimates at their true values, adaptation off, robust
-    terms off, no disturbance (reading-notes, "How to trust it"); fixed-step RK4 at
+    terms off, no disturbance (docs/reading-notes.md, "How to trust it"); fixed-step RK4 at
     0.01 s unless ``mission`` says otherwise."""
     m = mission or helix_mission(step=0.01)
     m = m.model_copy(update={"disturbance": Disturbance(preset="none")})
