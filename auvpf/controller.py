@@ -34,17 +34,21 @@ Packed inputs (built only in :func:`auvpf.simulate.build_problem`):
 
 from __future__ import annotations
 
+import itertools
 import math
+import re
 
 import numpy as np
 from numba import njit
 
 from . import errors as E
 from .errors import error_coordinates, error_rates
+from .vehicle import VEHICLE_KEYS
 
 __all__ = [
     "N1", "N2", "N3", "N4", "NTH", "X_TH", "NX", "NCP", "NAUX",
-    "THETA_NAMES", "THETA_EXPR", "theta_nominal", "proj", "u0_law", "control",
+    "THETA_NAMES", "THETA_EXPR", "THETA_MONOMIALS", "TAU_MAX_KEYS", "BOX_KEYS", "theta_nominal",
+    "theta_bounds", "proj", "u0_law", "control",
     "U0_PATH", "U0_PARK", "U0_ARRIVE", "TURN", "FOLLOW",
 ]  # fmt: skip
 
@@ -118,20 +122,72 @@ THETA_NAMES = tuple(
 assert len(THETA_EXPR) == NTH
 
 
+TAU_MAX_KEYS = ("tau_Eu_max", "tau_Ev_max", "tau_Ew_max", "tau_Ep_max", "tau_Eq_max", "tau_Er_max")
+"""The six disturbance bounds tau_E,i^max of (13.9), N and N m, as named in THETA_EXPR."""
+BOX_KEYS = VEHICLE_KEYS + TAU_MAX_KEYS
+"""The constants every estimated quantity is a product of: the plant parameters (13.3)-(13.6)
+and the disturbance bounds (13.9)."""
+
+
+def _monomial(expr: str) -> tuple[tuple[str, int], ...]:
+    """``expr`` of THETA_EXPR as (name, exponent) pairs: factors joined by '*' and '/',
+    read left to right as Python does (a/b*c = (a/b) c), each with an optional '^n'."""
+    powers: dict[str, int] = {}
+    for sign, factor in zip([1] + [1 if op == "*" else -1 for op in re.findall(r"[*/]", expr)],
+                            re.split(r"[*/]", expr)):  # fmt: skip
+        name, _, n = factor.partition("^")
+        if name not in BOX_KEYS:
+            raise ValueError(f"THETA_EXPR entry {expr!r}: unknown factor {name!r}")
+        powers[name] = powers.get(name, 0) + sign * (int(n) if n else 1)
+    return tuple((k, e) for k, e in powers.items() if e != 0)
+
+
+THETA_MONOMIALS = tuple(_monomial(expr) for expr in THETA_EXPR)
+"""Each entry of THETA_EXPR as a monomial: ((name, exponent), ...)."""
+
+
+def _box_values(vehicle, tau_max) -> dict[str, float]:
+    get = vehicle.__getitem__ if isinstance(vehicle, dict) else lambda k: getattr(vehicle, k)
+    env = {k: float(get(k)) for k in VEHICLE_KEYS}
+    env.update({k: float(v) for k, v in zip(TAU_MAX_KEYS, tau_max, strict=True)})
+    return env
+
+
+def _monomial_value(mono, env: dict[str, float], factor: dict[str, float] | None = None) -> float:
+    out = 1.0
+    for name, e in mono:
+        out *= (env[name] * (1.0 if factor is None else factor[name])) ** e
+    return out
+
+
 def theta_nominal(vehicle, tau_max) -> np.ndarray:
     """Values of every estimated quantity (:data:`THETA_EXPR`) for a vehicle
     (:class:`auvpf.config.Vehicle` or mapping of the chapter's keys) and the six
     disturbance bounds tau_E^max (13.9), N and N m."""
-    get = vehicle.__getitem__ if isinstance(vehicle, dict) else lambda k: getattr(vehicle, k)
-    env = {k: float(get(k)) for k in (
-        "m11", "m22", "m33", "m44", "m55", "m66", "d11", "d22", "d33", "d44", "d55", "d66",
-        "d_u2", "d_u3", "d_v2", "d_v3", "d_w2", "d_w3", "d_p2", "d_p3", "d_q2", "d_q3",
-        "d_r2", "d_r3", "restoring_roll", "restoring_pitch")}  # fmt: skip
-    for name, val in zip(("tau_Eu_max", "tau_Ev_max", "tau_Ew_max", "tau_Ep_max", "tau_Eq_max", "tau_Er_max"), tau_max):
-        env[name] = float(val)
+    env = _box_values(vehicle, tau_max)
+    return np.array([_monomial_value(mono, env) for mono in THETA_MONOMIALS])
+
+
+def theta_bounds(vehicle, tau_max, spread: float) -> np.ndarray:
+    """omega_M of every estimate (13.52): the largest |theta_i| over the box in which
+    every constant of :data:`BOX_KEYS` lies between (1 - spread) and (1 + spread) times
+    its value in ``vehicle`` and ``tau_max`` (the nominal ones), 0 <= spread < 1.
+
+    Each theta_i is a monomial prod_k c_k^(e_k) in constants c_k >= 0, so |theta_i| is
+    monotone in each c_k over the box and its maximum lies at a corner. All 2^n corners
+    of its n factors are evaluated (n <= 4): the maximum is exact, not sampled. It equals
+    |nominal_i| (1 + spread)^P / (1 - spread)^N, with P and N the sums of the positive and
+    of the negative exponents (for m11*m33/m22: 1.15^2/0.85 = 1.556 |nominal| at 15 %)."""
+    if not 0.0 <= spread < 1.0:
+        raise ValueError(f"spread must be in [0, 1) (got {spread!r})")
+    env = _box_values(vehicle, tau_max)
     out = np.empty(NTH)
-    for i, expr in enumerate(THETA_EXPR):
-        out[i] = eval(expr.replace("^", "**"), {"__builtins__": {}}, env)  # noqa: S307 - our own table
+    for i, mono in enumerate(THETA_MONOMIALS):
+        names = [name for name, _ in mono]
+        out[i] = max(
+            abs(_monomial_value(mono, env, dict(zip(names, corner))))
+            for corner in itertools.product((1.0 - spread, 1.0 + spread), repeat=len(names))
+        )
     return out
 
 

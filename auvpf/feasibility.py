@@ -15,12 +15,27 @@ and its margin (positive when it holds):
 * the start rule used to decide the turn (docs/controller.md): |(phi, gamma1, gamma2)|
   <= delta_0, a1 > 0, a_e >= a_e^0, |theta| < pi/2 - margin.
 
-(13.77) and (13.93) are the proof's sufficient conditions. They need the parameter
-errors theta~(t0), which the controller cannot know: they are evaluated as if the
-nominal vehicle were the truth, theta~(t0) = nominal - theta^(t0), with the minimum
-values m11_min = (1 - spread) m11 and d11_min = (1 - spread) d11 in sigma2 (13.72) and
-lambda_max(M2) = (1 + spread) max(m44, m55, m66). They are reported, not enforced: a run
-starts whenever the start rule holds.
+(13.77) and (13.93) are the proof's sufficient conditions. Their constants are taken
+over the box in which every plant parameter lies within (1 -+ spread) times nominal
+(``gains.bound_spread``): m11_min = (1 - spread) m11 and d11_min = (1 - spread) d11 in
+sigma2 (13.72), lambda_max(M2) = (1 + spread) max(m44, m55, m66) and
+lambda_min(D20 + K3) = min_j ((1 - spread) d_jj + k3j) in sigma1 (13.66).
+
+rho1 and rho2 (13.66, 13.72) must bound 1/2 theta~^T Gamma^-1 theta~ for all time.
+The projection (13.52) keeps every estimate in |theta^_i| <= omega_M,i + mu_i, and the
+premise of 13.52 is |theta_i| <= omega_M,i, so |theta~_i| <= 2 omega_M,i + mu_i at every
+t >= t0: :func:`rho_bounds` takes that worst case,
+rho = 1/2 sum_i (2 omega_M,i + mu_i)^2/gamma_i + 0.2785 sum_i epsilon_i.
+The terms at t0 (V2(t0) in alpha_u of 13.74, the sum in 13.93) need theta~(t0), which the
+controller cannot know: they are evaluated as if the nominal vehicle were the truth,
+theta~(t0) = nominal - theta^(t0). All are reported, not enforced: a run starts whenever
+the start rule holds.
+
+The premise of the projection, reported as two warning rows (:func:`premise_conditions`):
+the mission's plant parameters and the bounds of its applied disturbance lie in that box
+about ``nominal_vehicle`` and the controller's tau_E^max (13.9), and every true theta_i
+lies within its omega_M,i. A plant outside the box is a warning, not a refusal: the run
+still starts, without the proof's guarantee.
 """
 
 from __future__ import annotations
@@ -30,9 +45,11 @@ import math
 import numpy as np
 
 from . import controller as C
+from .config import AXES
 from .simulate import G_AE, G_AE0, G_CONE, G_DE, Problem, evaluate, start_ok
+from .vehicle import VEHICLE_KEYS
 
-__all__ = ["prepare", "start_conditions", "choose_s"]
+__all__ = ["prepare", "start_conditions", "premise_conditions", "rho_bounds", "choose_s"]
 
 _TANH_BOUND = 0.2785  # |x| - x tanh(x/eps) <= 0.2785 eps (text after 13.64)
 
@@ -66,23 +83,20 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     out.append(_cond("|gamma| < pi/2", "13.45", gam, half, half - gam))
     out.append(_cond("|theta| < pi/2", "13.2", abs(x[4]), half, half - abs(x[4])))
 
-    # --- (13.77), with theta~ = nominal - theta^(t0)
+    # --- (13.77); theta~(t0) = nominal - theta^(t0), rho2 over the projection's set
     spread = g.bound_spread
     nom = mission.nominal
     err = prob.nominal - x[C.X_TH :]
-    gam_all = np.concatenate([
-        np.full(C.N1, cp[C.CG1]), np.full(C.N2, cp[C.CG2]), np.full(C.N3, cp[C.CG3]), np.full(C.N4, cp[C.CG4]),
-    ])  # fmt: skip
-    w = err**2 / gam_all
+    w = err**2 / _gammas(cp)
     s12 = float(w[: C.N1 + C.N2].sum())
     s34 = float(w[C.N1 + C.N2 :].sum())
+    rho1, rho2 = rho_bounds(prob, mission)
     k1, delta = cp[C.CK1], cp[C.CDELTA]
     sigma2 = min(1.0, 2.0 * (g.c1 + (1 - spread) * nom.d11) / ((1 - spread) * nom.m11))  # (13.72)
-    rho2 = 0.5 * s12 + _TANH_BOUND * float(np.sum(g.epsilon_2))  # (13.72)
     rho_u = math.sqrt(2.0 * rho2 / sigma2)  # (13.74)
     out.append(_cond("sigma2 > 2 k1", "13.77", sigma2, 2 * k1, sigma2 - 2 * k1))
-    out.append(_cond("delta_e >= d_e* + rho_u/k1", "13.77", delta, gp[G_DE] + rho_u / k1,
-                     delta - gp[G_DE] - rho_u / k1))  # fmt: skip
+    out.append(_cond("delta_e >= d_e* + rho_u/k1 (rho2 over the projection set)", "13.77", delta,
+                     gp[G_DE] + rho_u / k1, delta - gp[G_DE] - rho_u / k1))  # fmt: skip
     if cg > 0.0 and sigma2 > 2 * k1:
         ut = x[6] - aux[C.AUD]
         v2 = 0.5 * nom.m11 * ut * ut + 0.5 * s12  # (13.69)
@@ -94,22 +108,89 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
 
     # --- (13.93)
     m2max = (1 + spread) * max(nom.m44, nom.m55, nom.m66)
-    d20k3 = min(nom.d44 + g.K3[0], nom.d55 + g.K3[1], nom.d66 + g.K3[2]) * (1 - spread)
-    sigma1 = min(1.0, 2.0 * min(g.K2), 2.0 * d20k3 / m2max)  # (13.66)
-    rho1 = 0.5 * s34 + _TANH_BOUND * float(np.sum(g.epsilon_4))  # (13.66)
+    sigma1 = _sigma1(mission)
     vt = aux[C.AVT1 : C.AVT3 + 1]
     eta = _eta_norm(x, aux)
     lhs = math.sqrt(eta**2 + m2max * float(vt @ vt) + s12 + s34) + math.sqrt(2.0 * rho1 / sigma1)
     lim = math.acos(0.5)
     # sqrt(|eta_2gamma|^2 + lambda_max(M2)|v2~|^2 + sum theta~^2/gamma) + sqrt(2 rho1/sigma1)
-    out.append(_cond("bound on |eta_2gamma(t)| < arccos(0.5)", "13.93", lhs, lim, lim - lhs))
+    out.append(_cond("bound on |eta_2gamma(t)| < arccos(0.5) (rho1 over the projection set)", "13.93", lhs, lim,
+                     lim - lhs))  # fmt: skip
     out.append(_cond("a_e(t0) >= a_e^0", "13.95", ae, gp[G_AE0], ae - gp[G_AE0]))
     # --- the start rule (section 13.5)
     out.append(_cond("|(phi, gamma1, gamma2)| <= delta_0", "13.93, section 13.5", eta, gp[G_CONE], gp[G_CONE] - eta))
     ok = bool(start_ok(x, aux, gp))
     out.append({"name": "start rule: path following may start", "equation": "section 13.5",
                 "value": None, "limit": None, "margin": None, "holds": ok})  # fmt: skip
-    return out
+    return out + premise_conditions(prob, mission)
+
+
+def _gammas(cp: np.ndarray) -> np.ndarray:
+    """The adaptation gain of every estimate (Gamma_1..Gamma_4 of 13.49, 13.60)."""
+    return np.concatenate([
+        np.full(C.N1, cp[C.CG1]), np.full(C.N2, cp[C.CG2]), np.full(C.N3, cp[C.CG3]), np.full(C.N4, cp[C.CG4]),
+    ])  # fmt: skip
+
+
+def _sigma1(mission) -> float:
+    """sigma1 of (13.66), 1/s: min(1, 2 lambda_min(K2), 2 lambda_min(D20 + K3)/lambda_max(M2)),
+    with the smallest damping and the largest inertia of the box (module docstring)."""
+    g, nom, spread = mission.gains, mission.nominal, mission.gains.bound_spread
+    m2max = (1 + spread) * max(nom.m44, nom.m55, nom.m66)
+    d20k3 = min((1 - spread) * d + k for d, k in zip((nom.d44, nom.d55, nom.d66), g.K3))
+    return min(1.0, 2.0 * min(g.K2), 2.0 * d20k3 / m2max)
+
+
+def rho_bounds(prob: Problem, mission) -> tuple[float, float]:
+    """(rho1, rho2) of (13.66) and (13.72), J, from the worst case over the set that the
+    projection (13.52) keeps: |theta~_i| <= 2 omega_M,i + mu_i for all t (module docstring);
+    rho1 over theta3, theta4 and epsilon_4, rho2 over theta1, theta2 and epsilon_2."""
+    g = mission.gains
+    w = (2.0 * prob.bound + prob.mu) ** 2 / _gammas(prob.cp)
+    n12 = C.N1 + C.N2
+    rho1 = 0.5 * float(w[n12:].sum()) + _TANH_BOUND * float(np.sum(g.epsilon_4))  # (13.66)
+    rho2 = 0.5 * float(w[:n12].sum()) + _TANH_BOUND * float(np.sum(g.epsilon_2))  # (13.72)
+    return rho1, rho2
+
+
+def _true_box_values(mission) -> tuple[dict[str, float], dict[str, float]]:
+    """The constants of controller.BOX_KEYS: (the plant's, with the bounds of the applied
+    disturbance; the controller's nominal ones, with its tau_E^max)."""
+    axes = mission.disturbance_axes()
+    true = {k: float(getattr(mission.vehicle, k)) for k in VEHICLE_KEYS}
+    true.update(zip(C.TAU_MAX_KEYS, (axes[a].bound() for a in AXES)))
+    nominal = {k: float(getattr(mission.nominal, k)) for k in VEHICLE_KEYS}
+    nominal.update(zip(C.TAU_MAX_KEYS, (float(b) for b in mission.disturbance_bound())))
+    return true, nominal
+
+
+def premise_conditions(prob: Problem, mission) -> list[dict]:
+    """The premise |theta_i| <= omega_M,i of the projection (13.52), for the mission's true
+    plant: two warning rows (role "warning", dimensionless values), each naming its worst
+    entry. (1) Every constant of the box (plant parameter or disturbance bound) within
+    nominal x [1 - spread, 1 + spread]: value max |c/c_nominal - 1|, limit the spread.
+    (2) Every true theta_i (the plant's, with the applied disturbance's bounds) within its
+    bound: value max |theta_i|/omega_M,i, limit 1. (1) implies (2); (2) can hold without (1)."""
+    spread = mission.gains.bound_spread
+    true, nominal = _true_box_values(mission)
+
+    def deviation(k: str) -> float:
+        if nominal[k] == 0.0:
+            return 0.0 if true[k] == 0.0 else math.inf
+        return abs(true[k] / nominal[k] - 1.0)
+
+    dev = {k: deviation(k) for k in C.BOX_KEYS}
+    kmax = max(C.BOX_KEYS, key=lambda k: dev[k])
+    theta = np.abs(C.theta_nominal(true, [true[k] for k in C.TAU_MAX_KEYS]))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(prob.bound > 0.0, theta / prob.bound, np.where(theta > 0.0, np.inf, 0.0))
+    i = int(np.argmax(ratio))
+    return [
+        {**_cond(f"plant and disturbance bounds within nominal +-{spread:g} (worst: {kmax})", "13.52, premise",
+                 dev[kmax], spread, spread - dev[kmax]), "unit": "1", "role": "warning"},
+        {**_cond(f"|theta_i| <= omega_M,i for every true theta_i (worst: {C.THETA_NAMES[i]} = {C.THETA_EXPR[i]})",
+                 "13.52, premise", float(ratio[i]), 1.0, 1.0 - float(ratio[i])), "unit": "1", "role": "warning"},
+    ]  # fmt: skip
 
 
 def choose_s(prob: Problem, mission) -> float:

@@ -28,7 +28,7 @@ from numba import njit
 
 from . import controller as C
 from .config import AXES, Mission
-from .controller import NAUX, NCP, NTH, NX, THETA_NAMES, control, theta_nominal
+from .controller import NAUX, NCP, NTH, NX, THETA_NAMES, control, theta_bounds, theta_nominal
 from .errors import NE, NED_
 from .errors import CF as E_CF
 from .errors import CT as E_CT
@@ -220,8 +220,10 @@ def build_problem(mission: Mission) -> Problem:
     from .missions import mission_path
 
     g = mission.gains
-    nominal = theta_nominal(mission.nominal, mission.disturbance_bound())
-    bound = (1.0 + g.bound_spread) * np.abs(nominal)
+    tau_max = mission.disturbance_bound()
+    nominal = theta_nominal(mission.nominal, tau_max)
+    # omega_M (13.52): the largest |theta_i| over the box nominal x [1 - spread, 1 + spread]
+    bound = theta_bounds(mission.nominal, tau_max, g.bound_spread)
     mu = np.where(bound > 0.0, g.mu * bound, g.mu)
     theta0 = g.initial_fraction * nominal
     cp = np.zeros(NCP)

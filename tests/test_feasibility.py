@@ -1,0 +1,184 @@
+"""Projection bounds over the plant box (13.52), the premise rows of `auvpf check`, and
+rho1, rho2 (13.66, 13.72) over the set that the projection keeps."""
+
+import math
+
+import numpy as np
+import pytest
+import yaml
+from click.testing import CliRunner
+from helpers import HELIX, helix_mission
+
+from auvpf import controller as C
+from auvpf import feasibility as FZ
+from auvpf import simulate as S
+from auvpf.batch import Dispersion, draw_mission
+from auvpf.cli import main
+from auvpf.config import AXES
+
+SPREAD = 0.15
+
+
+def _box(m):
+    """(nominal constants of controller.BOX_KEYS as an array, tau_max) of a mission."""
+    tau = m.disturbance_bound()
+    return np.array([float(getattr(m.nominal, k)) for k in C.BOX_KEYS[: -6]] + list(tau)), tau
+
+
+def _theta_at(values):
+    """Every theta at the constants ``values`` (controller.BOX_KEYS order)."""
+    env = dict(zip(C.BOX_KEYS, values))
+    return C.theta_nominal(env, values[-6:])
+
+
+def test_bounds_are_the_closed_form_over_the_box():
+    """omega_M,i = |nominal_i| (1 + s)^P / (1 - s)^N, P and N the sums of the positive and
+    negative exponents of the monomial theta_i."""
+    m = helix_mission()
+    nom = C.theta_nominal(m.nominal, m.disturbance_bound())
+    bound = C.theta_bounds(m.nominal, m.disturbance_bound(), SPREAD)
+    for i, mono in enumerate(C.THETA_MONOMIALS):
+        P = sum(e for _, e in mono if e > 0)
+        N = -sum(e for _, e in mono if e < 0)
+        assert bound[i] == pytest.approx(abs(nom[i]) * (1 + SPREAD) ** P / (1 - SPREAD) ** N, rel=1e-14), C.THETA_NAMES[i]
+    # the monomials are the table: m11*m33/m22 is m11 m33 m22^-1, m11^2/m22 is m11^2 m22^-1
+    assert C.THETA_MONOMIALS[6] == (("m11", 1), ("m33", 1), ("m22", -1))
+    assert C.THETA_MONOMIALS[7] == (("m11", 2), ("m22", -1))
+    assert C.THETA_MONOMIALS[C.N1 + 1] == (("m11", 1), ("m22", -1), ("tau_Ev_max", 1))
+
+
+def test_bounds_against_brute_force_sampling_of_the_box():
+    """An independent check of the corner enumeration: 20 000 random points of the whole
+    30-dimensional box (uniform and its corners) never exceed the bound, and the random
+    corners reach it exactly for every entry."""
+    m = helix_mission()
+    c0, tau = _box(m)
+    bound = C.theta_bounds(m.nominal, tau, SPREAD)
+    rng = np.random.default_rng(5)
+    inside = np.max([np.abs(_theta_at(c0 * rng.uniform(1 - SPREAD, 1 + SPREAD, c0.size))) for _ in range(10000)], axis=0)
+    corners = np.max([np.abs(_theta_at(c0 * rng.choice([1 - SPREAD, 1 + SPREAD], c0.size))) for _ in range(10000)],
+                     axis=0)  # fmt: skip
+    assert np.all(inside <= bound * (1 + 1e-13)) and np.all(corners <= bound * (1 + 1e-13))
+    np.testing.assert_allclose(corners, bound, rtol=1e-13, err_msg="the largest corner is the bound")
+    assert np.all(inside >= 0.9 * bound)  # uniform samples come close, from below
+
+
+def test_the_old_bound_missed_most_of_the_box():
+    """The issue's figures: with omega_M = 1.15 |nominal|, 58 of the 81 theta1 and theta3
+    entries could lie outside their bound, the worst by 1.15^2/0.85 = 1.556."""
+    m = helix_mission()
+    nom = np.abs(C.theta_nominal(m.nominal, m.disturbance_bound()))
+    ratio = C.theta_bounds(m.nominal, m.disturbance_bound(), SPREAD) / nom
+    parametric = np.r_[0 : C.N1, C.N1 + C.N2 : C.N1 + C.N2 + C.N3]
+    assert int(np.sum(ratio[parametric] > 1.15 + 1e-12)) == 58
+    assert ratio.max() == pytest.approx(1.15**2 / 0.85, rel=1e-14)
+    assert ratio.min() == pytest.approx(1.15, rel=1e-14)  # theta1_1 = m22, theta2_1 = tau_Eu_max, ...
+
+
+def _true_theta(m):
+    axes = m.disturbance_axes()
+    return np.abs(C.theta_nominal(m.vehicle, [axes[a].bound() for a in AXES]))
+
+
+def test_random_plants_inside_the_box_keep_every_theta_within_its_bound():
+    """Plants and disturbances drawn as suites/robustness.yaml does (every parameter and
+    disturbance amplitude within +-15 %): every true theta within omega_M, and both
+    premise rows hold."""
+    m = helix_mission()
+    disp = Dispersion(parameter_spread=SPREAD, disturbance_amplitude_spread=SPREAD, disturbance_phase=True)
+    worst = 0.0
+    for run in range(60):
+        d = draw_mission(m, disp, 11, run)
+        prob = S.build_problem(d)
+        np.testing.assert_array_equal(prob.bound, S.build_problem(m).bound)  # bounds from nominal only
+        ratio = _true_theta(d) / prob.bound
+        assert np.all(ratio <= 1.0), f"run {run}: {C.THETA_NAMES[int(np.argmax(ratio))]}"
+        worst = max(worst, float(ratio.max()))
+        rows = FZ.premise_conditions(prob, d)
+        assert [r["holds"] for r in rows] == [True, True], rows
+        assert all(r["role"] == "warning" and r["unit"] == "1" for r in rows)
+    assert worst > 0.8  # the draws do reach into the box
+
+
+def _outside(tmp_path, factor=1.3):
+    """helix.yaml with the stand-in as nominal_vehicle and a plant whose m22 is ``factor``
+    times nominal."""
+    data = yaml.safe_load(HELIX.read_text())
+    vehicle = yaml.safe_load((HELIX.parent / data["vehicle"]).read_text())
+    data["vehicle"] = {**vehicle, "m22": vehicle["m22"] * factor}
+    data["nominal_vehicle"] = vehicle
+    data["gains"] = str(HELIX.parent / data["gains"])
+    path = tmp_path / "outside.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_a_plant_outside_the_box_is_a_warning_row_not_a_refusal(tmp_path):
+    res = CliRunner().invoke(main, ["check", str(_outside(tmp_path))])
+    assert res.exit_code == 0, res.output
+    rows = [ln for ln in res.output.splitlines() if ln.startswith("13.52, premise")]
+    assert len(rows) == 2 and all(ln.rstrip().endswith("no") for ln in rows), res.output
+    assert rows[0].split()[-4:] == ["0.3", "0.15", "-0.15", "no"] and "(worst: m22)" in rows[0]  # |1.3 - 1|
+    # theta1_1 = m22 has the smallest bound relative to m22: 1.15 m22_nominal; 1.3/1.15 = 1.13043
+    assert rows[1].split()[-4:] == ["1.13043", "1", "-0.130435", "no"] and "(worst: theta1_1 = m22)" in rows[1]
+    res = CliRunner().invoke(main, ["check", str(_outside(tmp_path, 1.1))])
+    rows = [ln for ln in res.output.splitlines() if ln.startswith("13.52, premise")]
+    assert all(ln.rstrip().endswith("yes") for ln in rows), res.output
+
+
+def test_rho_is_the_worst_case_over_the_projection_set():
+    """rho1, rho2 (13.66, 13.72) = 1/2 sum (2 omega_M + mu)^2/gamma + 0.2785 sum eps, and no
+    estimate of the invariant set |est| <= omega_M + mu, with any true theta within its
+    bound, gives a larger 1/2 theta~^T Gamma^-1 theta~ + 0.2785 sum eps."""
+    m = helix_mission()
+    prob = S.build_problem(m)
+    rho1, rho2 = FZ.rho_bounds(prob, m)
+    g = m.gains
+    n12 = C.N1 + C.N2
+    gam = np.array([g.gamma_theta1] * C.N1 + [g.gamma_theta2] * C.N2 + [g.gamma_theta3] * C.N3 + [g.gamma_theta4] * C.N4)
+    w = (2 * prob.bound + prob.mu) ** 2 / gam
+    assert rho2 == pytest.approx(0.5 * w[:n12].sum() + 0.2785 * sum(g.epsilon_2), rel=1e-14)
+    assert rho1 == pytest.approx(0.5 * w[n12:].sum() + 0.2785 * sum(g.epsilon_4), rel=1e-14)
+    rng = np.random.default_rng(3)
+    lim = prob.bound + prob.mu
+    for _ in range(2000):
+        est = rng.uniform(-1, 1, C.NTH) * lim
+        theta = rng.uniform(-1, 1, C.NTH) * prob.bound
+        v = 0.5 * (theta - est) ** 2 / gam
+        assert v[:n12].sum() + 0.2785 * sum(g.epsilon_2) <= rho2
+        assert v[n12:].sum() + 0.2785 * sum(g.epsilon_4) <= rho1
+    # the corner est = -(omega_M + mu), theta = omega_M attains it
+    v = 0.5 * (prob.bound + lim) ** 2 / gam
+    assert v[:n12].sum() + 0.2785 * sum(g.epsilon_2) == pytest.approx(rho2, rel=1e-14)
+
+
+def test_rho_bounds_the_estimate_errors_along_a_run():
+    """Along 30 s of the helix run, 1/2 theta~^T Gamma^-1 theta~ of each loop stays below the
+    parameter part of rho2 and rho1."""
+    m = helix_mission(duration=30.0)
+    res = S.run(m)
+    prob = S.build_problem(m)
+    rho1, rho2 = FZ.rho_bounds(prob, m)
+    g = m.gains
+    err = C.theta_nominal(m.vehicle, m.disturbance_bound()) - res.estimates[:, 1:]
+    n12 = C.N1 + C.N2
+    gam = np.array([g.gamma_theta1] * C.N1 + [g.gamma_theta2] * C.N2 + [g.gamma_theta3] * C.N3 + [g.gamma_theta4] * C.N4)
+    v = 0.5 * err**2 / gam
+    assert np.max(v[:, :n12].sum(axis=1)) <= rho2 - 0.2785 * sum(g.epsilon_2)
+    assert np.max(v[:, n12:].sum(axis=1)) <= rho1 - 0.2785 * sum(g.epsilon_4)
+
+
+def test_check_says_where_rho_comes_from():
+    rows = {c["equation"] + " " + c["name"]: c for c in FZ.prepare(S.build_problem(helix_mission()), helix_mission())[1]}
+    assert "13.77 delta_e >= d_e* + rho_u/k1 (rho2 over the projection set)" in rows
+    assert "13.93 bound on |eta_2gamma(t)| < arccos(0.5) (rho1 over the projection set)" in rows
+
+
+def test_sigma1_uses_the_smallest_damping_of_the_box_plus_k3():
+    """sigma1 (13.66) = min(1, 2 min K2, 2 min_j((1 - s) d_jj + k3j) / ((1 + s) max m_jj))."""
+    m = helix_mission()
+    base = m.gains.model_copy(update={"K2": [1.0, 1.0, 1.0]})  # so that the D20 + K3 term decides
+    mm = m.model_copy(update={"gains": base})
+    expected = 2 * (0.85 * 30.0 + 2.0) / (1.15 * 80.0)
+    assert FZ._sigma1(mm) == pytest.approx(min(1.0, expected), rel=1e-14)
+    assert math.isclose(FZ._sigma1(m), 0.1)  # 2 lambda_min(K2) for section 13.7
