@@ -10,17 +10,38 @@ import numpy as np
 
 from auvpf import controller as C
 from auvpf import simulate as S
-from auvpf.config import Disturbance, Simulation, load_mission
+from auvpf.config import Disturbance, Simulation, Vehicle, load_mission
 from auvpf.paths import path_eval
 
 ROOT = Path(__file__).resolve().parents[1]
 HELIX = ROOT / "missions" / "helix.yaml"
 
 
-def helix_mission(**sim):
+DISTINCT = Vehicle(
+    name="distinct test vehicle",
+    m11=215.0, m22=265.0, m33=290.0, m44=40.0, m55=80.0, m66=95.0,
+    d11=70.0, d22=100.0, d33=120.0, d44=30.0, d55=50.0, d66=60.0,
+    d_u2=105.0, d_u3=11.0, d_v2=200.0, d_v3=20.0, d_w2=230.0, d_w3=24.0,
+    d_p2=9.0, d_p3=1.3, d_q2=112.0, d_q3=13.0, d_r2=125.0, d_r3=15.0,
+    restoring_roll=36.3, restoring_pitch=44.0,
+)  # fmt: skip
+"""A test vehicle whose 26 parameters all differ from one another. On the stand-in,
+m22 = m33, m55 = m66, d22 = d33, ... make the roll Coriolis terms (m22 - m33) v w and
+(m55 - m66) q r vanish and hide any swap of such a pair."""
+
+PAIRS = (("m22", "m33"), ("m55", "m66"), ("d22", "d33"), ("d_v2", "d_w2"), ("d_v3", "d_w3"),
+         ("d55", "d66"), ("d_q2", "d_r2"), ("d_q3", "d_r3"), ("restoring_roll", "restoring_pitch"))  # fmt: skip
+"""The pairs of parameters that are equal on the stand-in vehicle."""
+
+
+def helix_mission(vehicle: Vehicle | None = None, nominal: Vehicle | None = None, **sim):
     """missions/helix.yaml (adaptive bs3) with simulation fields replaced; given a
-    ``step``, fixed-step RK4 at that step instead."""
+    ``step``, fixed-step RK4 at that step instead. ``vehicle`` replaces the plant (and
+    the chapter disturbance follows its m_ii), ``nominal`` what the controller believes
+    (default: the plant)."""
     m = load_mission(HELIX)
+    if vehicle is not None or nominal is not None:
+        m = m.model_copy(update={"vehicle": vehicle or m.vehicle, "nominal_vehicle": nominal})
     if "step" in sim:
         cur = m.simulation
         fields = {"duration": cur.duration, "output_step": cur.output_step, **sim}

@@ -5,23 +5,27 @@ import math
 
 import numpy as np
 import pytest
-from helpers import ce_problem, evaluate, helix_mission, random_feasible_state
+from helpers import DISTINCT, PAIRS, ce_problem, evaluate, helix_mission, random_feasible_state
 
 from auvpf import controller as C
 from auvpf import simulate as S
-from auvpf.vehicle import j2
+from auvpf.config import AXES
+from auvpf.vehicle import VEHICLE_KEYS, j2
 
 SEEDS = range(8)
+VEHICLES = {"stand-in": None, "distinct": DISTINCT}
+"""The stand-in vehicle, and one whose parameters all differ (tests/helpers.DISTINCT)."""
 
 
-@pytest.fixture(scope="module")
-def prob():
-    return S.build_problem(helix_mission())
+@pytest.fixture(scope="module", params=list(VEHICLES))
+def prob(request):
+    return S.build_problem(helix_mission(VEHICLES[request.param]))
 
 
-@pytest.fixture(scope="module")
-def ce():
-    return ce_problem()
+@pytest.fixture(scope="module", params=list(VEHICLES))
+def ce(request):
+    vehicle = VEHICLES[request.param]
+    return ce_problem(None if vehicle is None else helix_mission(vehicle, step=0.01))
 
 
 def _kinematic_direction(dx):
@@ -181,30 +185,136 @@ def test_ce_attitude_error_dynamics(ce, seed):
     np.testing.assert_allclose(np.diag(vp[3:6]) @ dvt, rhs, rtol=1e-5, atol=1e-5, err_msg="M2 v2~'")
 
 
-@pytest.mark.parametrize("seed", SEEDS)
-def test_regressors_reproduce_13_57_with_disturbance(seed):
-    """M2 v2~' = -C2 v2~ - D2 v2~ + F theta3 + G theta4(t) + tau_2 (13.57), where theta4(t)
-    holds the instantaneous disturbances: checks every column of F and G."""
-    m = helix_mission()
-    p = S.build_problem(m)
-    p.cp[C.CG1 : C.CG4 + 1] = 0.0
-    x = random_feasible_state(p, np.random.default_rng(100 + seed))
-    t = 5.0
+def _true_theta(m):
+    """The true value of every estimated quantity: the plant's parameters and the bounds
+    of the applied disturbance (13.9)."""
+    axes = m.disturbance_axes()
+    return C.theta_nominal(m.vehicle, [axes[a].bound() for a in AXES])
+
+
+def _d2(vp, p, q, r):
+    """D2 + Dn2(v2) (13.5) at (p, q, r), diagonal."""
+    return np.diag([vp[9] + vp[18] * abs(p) + vp[19] * p * p,
+                    vp[10] + vp[20] * abs(q) + vp[21] * q * q,
+                    vp[11] + vp[22] * abs(r) + vp[23] * r * r])  # fmt: skip
+
+
+def _surge_identity(p, m, t, x):
+    """(m11 u~' by a central difference of the closed loop, right side of (13.53) with every
+    term): m11 u~' = -(c1 + d11 + d_u2 |u| + d_u3 u^2) u~ + theta1~^T f1 - (the three robust
+    terms of 13.48) + tau_Eu - (m11/m22)(du_d/dv) tau_Ev - (m11/m33)(du_d/dw) tau_Ew, with
+    theta1~ = theta1 - theta1^ (the plant's true theta1, from ``m``). f1 is the table of
+    (13.50), written here from the chapter and not taken from the controller."""
+    dx, aux, e, ed, F, G, tau_e = evaluate(p, t, x)
+    dut = _fd(p, t, x, dx, 1e-6, lambda r: r[1][C.AUT])
+    veh = m.vehicle
+    u, v, w, pr, q, r = x[6:12]
+    ud, udk, dv, dw, ut = aux[C.AUD], aux[C.AUDK], aux[C.ADUDV], aux[C.ADUDW], aux[C.AUT]
+    f1 = np.array([v * r, -w * q, -ud, -abs(u) * ud, -u * u * ud, -udk,
+                   -dv * w * pr, dv * u * r, dv * v, dv * abs(v) * v, dv * v**3,
+                   -dw * u * q, dw * v * pr, dw * w, dw * abs(w) * w, dw * w**3])  # fmt: skip
+    th1 = _true_theta(m)[: C.N1]
+    th1h = x[C.O1 : C.O1 + C.N1]
+    a, b, c = x[C.O2 : C.O2 + C.N2]
+    e1, e2, e3 = p.cp[C.CE2 : C.CE2 + 3]
+    robust = p.cp[C.CROB] * (a * math.tanh(ut * a / e1) + b * dv * math.tanh(dv * ut * b / e2)
+                             + c * dw * math.tanh(dw * ut * c / e3))  # fmt: skip
+    dist = tau_e[0] - veh.m11 / veh.m22 * dv * tau_e[1] - veh.m11 / veh.m33 * dw * tau_e[2]
+    damp = p.cp[C.CC1] + veh.d11 + veh.d_u2 * abs(u) + veh.d_u3 * u * u
+    return veh.m11 * dut, -damp * ut + (th1 - th1h) @ f1 - robust + dist
+
+
+def _theta4_now(m, tau_e):
+    """theta4(t) of (13.57): the instantaneous disturbance products, row by row."""
+    v = m.vehicle
+    return np.array([[tau_e[3 + j], (mj / v.m11) * tau_e[0], (mj / v.m22) * tau_e[1], (mj / v.m33) * tau_e[2]]
+                     for j, mj in enumerate((v.m44, v.m55, v.m66))]).ravel()  # fmt: skip
+
+
+def _attitude_identity(p, m, t, x, law=False):
+    """(M2 v2~' by a central difference, right side of 13.57 with the plant's M2, C2, D2
+    and true theta3, theta4(t)). With ``law``, tau2 is replaced by the control law
+    13.59 with the robust term of 13.61 (docs/controller.md, section 4.6), written here."""
     dx, aux, e, ed, F, G, tau_e = evaluate(p, t, x)
     dvt = _fd(p, t, x, dx, 1e-6, lambda r: r[1][C.AVT1 : C.AVT3 + 1])
-    vp = p.vp
-    th3 = p.nominal[C.N1 + C.N2 : C.N1 + C.N2 + C.N3]
-    m11, m22, m33, m44, m55, m66 = vp[:6]
-    th4 = np.array([[tau_e[3 + j], (mj / m11) * tau_e[0], (mj / m22) * tau_e[1], (mj / m33) * tau_e[2]]
-                    for j, mj in enumerate((m44, m55, m66))]).ravel()  # fmt: skip
+    veh = m.vehicle
+    vp = S.pack_vehicle(veh)
     pq, qq, rq = x[9:12]
     vt = aux[C.AVT1 : C.AVT3 + 1]
-    D2 = np.diag([vp[9] + vp[18] * abs(pq) + vp[19] * pq * pq,
-                  vp[10] + vp[20] * abs(qq) + vp[21] * qq * qq,
-                  vp[11] + vp[22] * abs(rq) + vp[23] * rq * rq])  # fmt: skip
-    tau2 = aux[C.ATP : C.ATR + 1]
-    rhs = -_c2(m44, m55, m66, pq, qq, rq) @ vt - D2 @ vt + F @ th3 + G @ th4 + tau2
-    np.testing.assert_allclose(np.diag(vp[3:6]) @ dvt, rhs, rtol=1e-5, atol=1e-5, err_msg="(13.57)")
+    o3 = C.N1 + C.N2
+    th3 = _true_theta(m)[o3 : o3 + C.N3]
+    rhs = -_c2(veh.m44, veh.m55, veh.m66, pq, qq, rq) @ vt - _d2(vp, pq, qq, rq) @ vt + F @ th3 + G @ _theta4_now(m, tau_e)
+    if law:
+        th3h, th4h = x[C.O3 : C.O3 + C.N3], x[C.O4 : C.O4 + C.N4]
+        eta = np.array([x[3], aux[C.AG1], aux[C.AG2]])
+        T = np.array(j2(x[3], x[4])).reshape(3, 3)
+        sg = np.abs(G) @ th4h
+        robust = p.cp[C.CROB] * sg * np.tanh(vt * sg / p.cp[C.CE4 : C.CE4 + 3])
+        rhs += -p.cp[C.CK3 : C.CK3 + 3] * vt - T.T @ eta - F @ th3h - robust
+    else:
+        rhs += aux[C.ATP : C.ATR + 1]
+    return np.array([veh.m44, veh.m55, veh.m66]) * dvt, rhs
+
+
+def _away_problem(vehicle, seed):
+    """The helix problem with plant ``vehicle`` (stand-in when None) and the stand-in as
+    the controller's nominal vehicle, chapter disturbance and robust terms on; a random
+    feasible state whose estimates are uniform within their bounds, away from the truth."""
+    m = helix_mission(vehicle, nominal=helix_mission().vehicle)
+    p = S.build_problem(m)
+    return m, p, random_feasible_state(p, np.random.default_rng(100 + seed))
+
+
+@pytest.mark.parametrize("vehicle", list(VEHICLES))
+@pytest.mark.parametrize("seed", SEEDS)
+def test_regressors_reproduce_13_57_with_disturbance(vehicle, seed):
+    """M2 v2~' = -C2 v2~ - D2 v2~ + F theta3 + G theta4(t) + tau_2 (13.57), where theta4(t)
+    holds the instantaneous disturbances: checks every column of F and G, row by row."""
+    m, p, x = _away_problem(VEHICLES[vehicle], seed)
+    lhs, rhs = _attitude_identity(p, m, 5.0, x)
+    for j, row in enumerate("pqr"):
+        assert lhs[j] == pytest.approx(rhs[j], rel=1e-5, abs=1e-5), f"(13.57), row {row}"
+
+
+@pytest.mark.parametrize("vehicle", list(VEHICLES))
+@pytest.mark.parametrize("seed", SEEDS)
+def test_attitude_law_13_59_with_every_term(vehicle, seed):
+    """13.57 with tau_2 of 13.59 and the robust term of 13.61 written out, the chapter
+    disturbance on, estimates away from the truth:
+    M2 v2~' = -C2 v2~ - (D2 + K3) v2~ - J2^T eta_2gamma + F theta3~ + G theta4(t) - robust."""
+    m, p, x = _away_problem(VEHICLES[vehicle], seed)
+    lhs, rhs = _attitude_identity(p, m, 2.5, x, law=True)
+    for j, row in enumerate("pqr"):
+        assert lhs[j] == pytest.approx(rhs[j], rel=1e-5, abs=1e-5), f"(13.59) in (13.57), row {row}"
+
+
+@pytest.mark.parametrize("vehicle", list(VEHICLES))
+@pytest.mark.parametrize("seed", SEEDS)
+def test_surge_identity_13_53_with_every_term(vehicle, seed):
+    """13.53 with the disturbance and the robust terms on and the estimates away from their
+    true values (see _surge_identity)."""
+    m, p, x = _away_problem(VEHICLES[vehicle], seed)
+    lhs, rhs = _surge_identity(p, m, 3.7, x)
+    assert lhs == pytest.approx(rhs, rel=1e-5, abs=1e-5), "m11 u~' (13.53)"
+
+
+@pytest.mark.parametrize("pair", PAIRS, ids=["-".join(pr) for pr in PAIRS])
+def test_the_identities_see_a_swap_of_every_equal_pair(pair):
+    """On the distinct vehicle, a plant with one pair of the stand-in's equal parameters
+    swapped breaks 13.53 or 13.57 far beyond their tolerance: the tests above can tell
+    those parameters apart (on the stand-in the swap changes nothing)."""
+    m, p, x = _away_problem(DISTINCT, 0)
+    i, k = VEHICLE_KEYS.index(pair[0]), VEHICLE_KEYS.index(pair[1])
+    vp = p.vp.copy()
+    vp[i], vp[k] = vp[k], vp[i]
+    bad = p._replace(vp=vp)
+    worst = 0.0
+    for seed in range(3):
+        x = random_feasible_state(p, np.random.default_rng(200 + seed))
+        x[9:12] *= 3.0  # body rates up to 0.9 rad/s, so that the cubic damping terms count
+        for lhs, rhs in (_surge_identity(bad, m, 3.7, x), _attitude_identity(bad, m, 5.0, x)):
+            worst = max(worst, float(np.max(np.abs(np.asarray(lhs) - np.asarray(rhs)) / (1e-5 + 1e-5 * np.abs(rhs)))))
+    assert worst > 100.0, f"swapping {pair} moved the identities by only {worst:.3g} x their tolerance"
 
 
 # ---------------------------------------------------------------- projection (13.52)

@@ -4,16 +4,17 @@ import math
 
 import numpy as np
 import pytest
-from helpers import evaluate, helix_mission, random_feasible_state
+from helpers import DISTINCT, evaluate, helix_mission, random_feasible_state
 
 from auvpf import controller as C
 from auvpf import errors as E
 from auvpf import simulate as S
 
 
-@pytest.fixture(scope="module")
-def prob():
-    return S.build_problem(helix_mission())
+@pytest.fixture(scope="module", params=["stand-in", "distinct"])
+def prob(request):
+    """The helix problem on the stand-in vehicle and on one whose parameters all differ."""
+    return S.build_problem(helix_mission(DISTINCT if request.param == "distinct" else None))
 
 
 def _rec(p, x):
