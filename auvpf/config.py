@@ -50,6 +50,8 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from .layout import ESTIMATE_GROUPS, TRAJECTORY_COLUMNS
+
 __all__ = [
     "read_yaml",
     "line_of",
@@ -94,11 +96,10 @@ MAX_STEPS = 2e8
 MEMORY_BUDGET = 4 * 2**30
 """Bytes, 4 GiB: the largest size of the saved trajectory and estimate arrays."""
 
-OUTPUT_COLUMNS = 36 + 97
-"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: 36 trajectory
-columns (the 34 of :data:`auvpf.simulate.TRAJECTORY_COLUMNS` plus phase and segment)
-and 97 of the estimates (t and 96 estimates). An upper bound is enough here; the test
-suite checks that it is one."""
+OUTPUT_COLUMNS = len(TRAJECTORY_COLUMNS) + 1 + sum(ESTIMATE_GROUPS)
+"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: the columns of
+:data:`auvpf.layout.TRAJECTORY_COLUMNS`, then t and every estimate
+(:data:`auvpf.layout.ESTIMATE_GROUPS`) of estimates.csv."""
 
 
 class ConfigError(Exception):

@@ -43,6 +43,7 @@ from numba import njit
 
 from . import errors as E
 from .errors import error_coordinates, error_rates
+from .layout import ESTIMATE_GROUPS
 from .vehicle import VEHICLE_KEYS
 
 __all__ = [
@@ -53,7 +54,7 @@ __all__ = [
 ]  # fmt: skip
 
 # --- sizes and offsets of the estimates in the closed-loop state x
-N1, N2, N3, N4 = 16, 3, 65, 12
+N1, N2, N3, N4 = ESTIMATE_GROUPS
 NSH = 17  # theta3 entries shared by the three rows of M2; then a block of 16 per row
 NTH = N1 + N2 + N3 + N4
 X_S = 12  # path parameter s

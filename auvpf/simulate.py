@@ -36,6 +36,7 @@ from .errors import PD as E_PD
 from .errors import RJ as E_RJ
 from .errors import SF as E_SF
 from .errors import ST as E_ST
+from .layout import TRAJECTORY_COLUMNS
 from .paths import path_segment
 from .vehicle import disturbance, pack_vehicle, plant_rhs_trig
 
@@ -141,16 +142,6 @@ AE_STAR = 1e-3
 GUARD_MARGIN = 0.01
 """rad: the run stops when |gamma|, |gamma1|, |gamma2| or |theta| comes this close to pi/2."""
 
-TRAJECTORY_COLUMNS = (
-    "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "s",
-    "x_d", "y_d", "z_d", "d_e", "gamma1", "gamma2", "u_d", "p_d", "q_d", "r_d",
-    "tau_u", "tau_p", "tau_q", "tau_r",
-    "tau_Eu", "tau_Ev", "tau_Ew", "tau_Ep", "tau_Eq", "tau_Er", "phase", "segment",
-)  # fmt: skip
-"""Columns of trajectory.csv: SI units and rad; u_d, p_d, q_d, r_d are the virtual
-controls (13.42), (13.55) (u_d is 0 in the TURN phase, where it is not defined);
-tau_E* are the disturbances actually applied (13.8); phase is 0 (turn, section 13.5)
-or 1 (follow); segment is the index of the path segment that holds s (waypoints)."""
 NCOL = len(TRAJECTORY_COLUMNS)
 
 GUARD_REASONS = {

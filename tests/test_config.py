@@ -354,11 +354,11 @@ def test_outputs_too_large_for_memory_name_rows_and_bytes(tmp_path):
     ]
 
 
-def test_memory_columns_bound_the_real_outputs():
+def test_memory_columns_are_the_real_outputs():
     from auvpf import simulate
     from auvpf.controller import THETA_NAMES
 
-    assert config.OUTPUT_COLUMNS >= len(simulate.TRAJECTORY_COLUMNS) + 1 + len(THETA_NAMES)
+    assert config.OUTPUT_COLUMNS == len(simulate.TRAJECTORY_COLUMNS) + 1 + len(THETA_NAMES) == 133
 
 
 def test_line_through_one_point_is_refused(tmp_path):
