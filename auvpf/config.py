@@ -195,8 +195,9 @@ class Gains(_Strict):
         0.15,
         gt=0,
         lt=1,
-        description="Relative spread of the true parameters about nominal: projection bound "
-        "omega_M = (1 + spread)|nominal|, minimum values (1 - spread) nominal (section 13.7: 0.15).",
+        description="Relative spread of the true parameters and disturbance bounds about nominal: "
+        "projection bound omega_M = the largest |theta| over the box nominal x [1 - spread, 1 + spread] "
+        "(13.52), minimum values (1 - spread) nominal (section 13.7: 0.15).",
     )
     initial_fraction: Num = Field(
         0.7,

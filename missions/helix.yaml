@@ -28,9 +28,9 @@ simulation:
   # printed adaptation gains (diag(10)) on the stand-in vehicle the closed loop is stiff
   # in the 28 m/s start-up transient (eigenvalues near -4e5 1/s at t = 0.2 s) and mildly
   # so later (about -1e3 1/s): fixed-step RK4 diverges at 0.01, 0.005 and 0.002 s and needs
-  # 0.0005 s (800 000 steps, 3.2 s), where bs3 takes about 177 000 steps of 3
+  # 0.0005 s (800 000 steps, 3.2 s), where bs3 takes about 170 000 steps of 3
   # evaluations (0.7 s), small ones only where needed, and is more accurate. method:
-  # dopri5 (about 134 000 steps of 6) and method: rk4 with step: 0.0005 also run this
+  # dopri5 (about 128 000 steps of 6) and method: rk4 with step: 0.0005 also run this
   # case; see docs/controller.md, "Integration and step size".
   method: bs3
   rtol: 1.0e-6          # per-step error tolerances

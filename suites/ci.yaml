@@ -4,7 +4,8 @@
 # Every mission runs in full: the helix missions (adaptive bs3 steps, about 0.7 s per
 # 400 s run) and parking and waypoints (RK4 at 0.002 s). Each steady.* metric is over the
 # last 40 % of the duration (auvpf.report.summarise). The comment after each threshold is
-# the value measured when this file was written; the thresholds leave a margin.
+# the value measured with the projection bounds over the +-15 % box (docs/controller.md,
+# section 4.7); "at most" is over the scenario's runs. The thresholds leave a margin.
 #
 # Monte Carlo: every mission takes the chapter's dispersion (section 13.7: plant within
 # +-15 % of nominal, the controller believing nominal) plus dispersed disturbances; parking
@@ -20,13 +21,13 @@ scenarios:
       - status == ok
       - steady.d_e_max <= 0.25           # m; 0.2000 (d_e settles near delta_e = 0.2 m)
       - steady.d_e_mean <= 0.21          # m; 0.2000
-      - steady.gamma1_abs_max <= 0.1     # rad; 0.0031
-      - steady.gamma2_abs_max <= 0.1     # rad; 0.0034
+      - steady.gamma1_abs_max <= 0.1     # rad; 0.0026
+      - steady.gamma2_abs_max <= 0.1     # rad; 0.0030
       - steady.phi_abs_max <= 0.1        # rad; 0.073
       - max_abs_tau.tau_u <= 4.0e5       # N; 3.1e5, the start-up peak at t = 0.2 s
-      - max_abs_tau.tau_p <= 3000        # N m; 2115
-      - max_abs_tau.tau_q <= 3000        # N m; 1480
-      - max_abs_tau.tau_r <= 3000        # N m; 2116
+      - max_abs_tau.tau_p <= 3000        # N m; 2037
+      - max_abs_tau.tau_q <= 3000        # N m; 1479
+      - max_abs_tau.tau_r <= 3000        # N m; 1941
 
   - name: helix-monte-carlo
     mission: ../missions/helix.yaml
@@ -40,8 +41,8 @@ scenarios:
       - status == ok
       - steady.d_e_max <= 0.3            # m, every run; 0.2000 at most
       - p95(steady.d_e_max) <= 0.25      # m
-      - p95(steady.gamma2_abs_max) <= 0.1    # rad; 0.0055 at most
-      - p95(steady.phi_abs_max) <= 0.15  # rad; 0.109 at most
+      - p95(steady.gamma2_abs_max) <= 0.1    # rad; 0.0060 at most
+      - p95(steady.phi_abs_max) <= 0.15  # rad; 0.106 at most
       - max_abs_tau.tau_u <= 6.0e5       # N; 3.4e5 at most
 
   - name: helix-turn-first
@@ -50,10 +51,10 @@ scenarios:
       - status == ok
       - switch_time_s <= 30              # s; 17.3 (turn with surge off, section 13.5)
       - steady.d_e_max <= 0.25           # m; 0.2000
-      - steady.gamma2_abs_max <= 0.1     # rad; 0.0061
+      - steady.gamma2_abs_max <= 0.1     # rad; 0.0057
       - steady.phi_abs_max <= 0.15       # rad; 0.076
       - max_abs_tau.tau_u <= 4.0e5       # N; 2.7e5
-      - max_abs_tau.tau_r <= 6000        # N m; 3994
+      - max_abs_tau.tau_r <= 6000        # N m; 3996
 
   - name: parking
     mission: ../missions/parking.yaml
@@ -64,7 +65,7 @@ scenarios:
       - parking.final_heading_error >= -0.01
       - parking.final_speed <= 0.01      # m/s; 1.2e-7
       - steady.d_e_max <= 0.25           # m; 0.2000
-      - max_abs_tau.tau_u <= 5000        # N; 2292
+      - max_abs_tau.tau_u <= 5000        # N; 2342
       - max_abs_tau.tau_q <= 200         # N m; 72
 
   - name: parking-monte-carlo
@@ -82,7 +83,7 @@ scenarios:
       - parking.final_position_error <= 0.7  # m, every run; 0.2000 at most
       - p95(parking.final_position_error) <= 0.25   # m
       - parking.final_speed <= 0.01      # m/s; 1.5e-7 at most
-      - max_abs_tau.tau_u <= 5000        # N; 3422 at most (24 runs)
+      - max_abs_tau.tau_u <= 5000        # N; 3468 at most
 
   - name: waypoints
     mission: ../missions/waypoints.yaml
@@ -93,7 +94,7 @@ scenarios:
       - steady.d_e_max <= 0.25           # m; 0.2049
       - steady.d_e_mean <= 0.21          # m; 0.2007
       - max_abs_tau.tau_u <= 1000        # N; 548
-      - max_abs_tau.tau_r <= 1000        # N m; 366
+      - max_abs_tau.tau_r <= 1000        # N m; 436
 
   - name: waypoints-monte-carlo
     mission: ../missions/waypoints.yaml
@@ -104,7 +105,7 @@ scenarios:
       - status == ok
       - waypoints.in_order == true
       - waypoints.final_distance_to_last <= 0.5  # m, every run; 0.2000 at most
-      - steady.d_e_max <= 0.3            # m, every run; 0.215 at most (24 runs)
+      - steady.d_e_max <= 0.3            # m, every run; 0.2071 at most
       - p95(steady.d_e_max) <= 0.25      # m
-      - p95(steady.phi_abs_max) <= 0.15  # rad; 0.098 at most
-      - max_abs_tau.tau_u <= 1000        # N; 619 at most
+      - p95(steady.phi_abs_max) <= 0.15  # rad; 0.049 at most
+      - max_abs_tau.tau_u <= 1000        # N; 590 at most

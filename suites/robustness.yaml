@@ -2,7 +2,10 @@
 # true plant parameters within +-15 % of nominal (the controller believes nominal),
 # disturbance biases and amplitudes within +-15 % with random phases, and a dispersed
 # initial pose. Full 400 s runs with the mission's adaptive bs3 steps: 100 runs take
-# about 47 s on 2 cores, and all 100 pass.
+# about 49 s on 2 cores, and all 100 pass. With the projection bounds over the +-15 % box
+# (docs/controller.md, section 4.7) every draw keeps its true theta within the bounds; with
+# the earlier 1.15 |nominal|, 93 of these 100 draws had at least one outside. The comment
+# after each threshold is the value measured over the 100 runs.
 #
 #     auvpf batch suites/robustness.yaml --workers 2
 #
@@ -25,7 +28,7 @@ scenarios:
       attitude_sigma: 0.05               # rad, per angle
     expectations:
       - status == ok
-      - steady.d_e_max <= 0.5            # m, every run
-      - p95(steady.d_e_max) <= 0.25      # m
-      - p95(steady.gamma1_abs_max) <= 0.2    # rad
-      - p95(steady.gamma2_abs_max) <= 0.2    # rad
+      - steady.d_e_max <= 0.5            # m, every run; 0.2002 at most
+      - p95(steady.d_e_max) <= 0.25      # m; 0.2000
+      - p95(steady.gamma1_abs_max) <= 0.2    # rad; 0.0051
+      - p95(steady.gamma2_abs_max) <= 0.2    # rad; 0.0059
