@@ -774,8 +774,10 @@ def _expanded_size(data: Any, memo: dict) -> int:
 
 
 def _display(path: Path) -> str:
-    """A path as shown in messages: as given, with ``a/../`` folded."""
-    return os.path.normpath(str(path))
+    """A path as shown in messages: as given, with ``a/../`` folded, and any character that
+    is not printable (a line or record separator would split the message) escaped."""
+    shown = os.path.normpath(str(path))
+    return shown if shown.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in shown)
 
 
 def _read_yaml(path: Path, what: str) -> _LinedDict:

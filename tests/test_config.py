@@ -117,6 +117,17 @@ def test_missing_vehicle_file_is_reported_with_the_other_problems(tmp_path):
     ]
 
 
+def test_a_file_name_with_a_control_character_is_escaped_in_its_message(tmp_path):
+    """A record separator in a referenced file name would split the message in two lines
+    (str.splitlines): it is shown escaped (found by tests/test_fuzz_missions.py)."""
+    text = helix_text().replace(VEHICLE.as_posix(), '"\\x1e"')  # YAML's escape of U+001E
+    path = write_mission(tmp_path, text)
+    msg = messages(path)[0]
+    assert msg == (f"{path}: vehicle: file not found: {tmp_path}/\\x1e (expected an existing vehicle file) "
+                   f"(line {line_of(text, 'vehicle:')})")  # fmt: skip
+    assert len(msg.splitlines()) == 1
+
+
 def test_missing_mission_file(tmp_path):
     path = tmp_path / "absent.yaml"
     assert messages(path) == [f"{path}: file not found (expected an existing mission file)"]
