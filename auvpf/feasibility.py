@@ -142,9 +142,10 @@ def _sigma1(mission) -> float:
 
 
 def rho_bounds(prob: Problem, mission) -> tuple[float, float]:
-    """(rho1, rho2) of (13.66) and (13.72), J, from the worst case over the set that the
-    projection (13.52) keeps: |theta~_i| <= 2 omega_M,i + mu_i for all t (module docstring);
-    rho1 over theta3, theta4 and epsilon_4, rho2 over theta1, theta2 and epsilon_2."""
+    """(rho1, rho2) of (13.66) and (13.72), in the units of V1 (13.63) and V2 (13.69), from
+    the worst case over the set that the projection (13.52) keeps: |theta~_i| <=
+    2 omega_M,i + mu_i for all t (module docstring); rho1 over theta3, theta4 and
+    epsilon_4, rho2 over theta1, theta2 and epsilon_2."""
     g = mission.gains
     w = (2.0 * prob.bound + prob.mu) ** 2 / _gammas(prob.cp)
     n12 = C.N1 + C.N2
@@ -186,7 +187,8 @@ def premise_conditions(prob: Problem, mission) -> list[dict]:
         ratio = np.where(prob.bound > 0.0, theta / prob.bound, np.where(theta > 0.0, np.inf, 0.0))
     i = int(np.argmax(ratio))
     return [
-        {**_cond(f"plant and disturbance bounds within nominal +-{spread:g} (worst: {kmax})", "13.52, premise",
+        {**_cond(f"plant and disturbance bounds within nominal +-{spread:g} "
+                 f"({'worst: ' + kmax if dev[kmax] > 0.0 else 'plant = nominal'})", "13.52, premise",
                  dev[kmax], spread, spread - dev[kmax]), "unit": "1", "role": "warning"},
         {**_cond(f"|theta_i| <= omega_M,i for every true theta_i (worst: {C.THETA_NAMES[i]} = {C.THETA_EXPR[i]})",
                  "13.52, premise", float(ratio[i]), 1.0, 1.0 - float(ratio[i])), "unit": "1", "role": "warning"},
