@@ -118,12 +118,20 @@ force_option = click.option(
 )
 
 
-def run_options(command: Callable) -> Callable:
-    """MISSION [-o DIR] [--no-plots] [--quiet] [--force]: the options of every simulating
-    command (its function takes mission, outdir, plots, quiet, force)."""
-    for option in reversed((mission_argument, output_option, plots_option, quiet_option, force_option)):
-        command = option(command)
-    return command
+def _stack(*options: Callable) -> Callable:
+    """Apply click options in the order listed (the first is the first in --help)."""
+
+    def apply(command: Callable) -> Callable:
+        for option in reversed(options):
+            command = option(command)
+        return command
+
+    return apply
+
+
+run_options = _stack(mission_argument, output_option, plots_option, quiet_option, force_option)
+"""MISSION [-o DIR] [--no-plots] [--quiet] [--force]: the options of every simulating
+command (its function takes mission, outdir, plots, quiet, force)."""
 
 
 # --------------------------------------------------------------------------- running
@@ -504,19 +512,15 @@ def _defaults(vehicle: Path | None, gains: Path | None) -> tuple[Path, Path]:
     return found["vehicle"], found["gains"]
 
 
-def _read_points(path: Path, option: str) -> "object":
+def _read_points(path: Path):
+    """The waypoints of a points file (:func:`auvpf.missions.load_points`), or InputError."""
+    from auvpf.config import read_text
     from auvpf.missions import load_points
 
     try:
-        return load_points(path)
-    except FileNotFoundError:
-        raise InputError([f"{option}: file not found: {path} (expected a waypoints file)"]) from None
-    except IsADirectoryError:
-        raise InputError([f"{option}: is a folder: {path} (expected a waypoints file)"]) from None
-    except UnicodeDecodeError as exc:
-        raise InputError([f"{path}: not UTF-8 text: {exc.reason} (expected a waypoints file)"]) from None
-    except OSError as exc:
-        raise InputError([f"{option}: cannot read {path}: {exc.strerror or exc}"]) from None
+        return load_points(path, read_text(path, "waypoints"))
+    except ConfigError as exc:
+        raise InputError(exc.messages) from None
     except ValueError as exc:
         raise InputError(str(exc).splitlines()) from None
 
@@ -552,7 +556,7 @@ def _build(command: str, kind: str, o: dict) -> Mission:
     else:
         if o["points"] is None:
             raise click.UsageError("without a MISSION file, a points file is required (POINTS or --points FILE)")
-        pts = _read_points(o["points"], o.get("points_option", "--points"))
+        pts = _read_points(o["points"])
         mapping = waypoints_mission_mapping(o["start"] or pts.points[0], attitude, pts.points,
                                             4.0 if o["radius"] is None else o["radius"], vehicle, gains,
                                             o["duration"], **name)  # fmt: skip
@@ -573,15 +577,16 @@ def _given(o: dict, keys) -> list[str]:
     return [_option_name(k) for k in keys if o.get(k) is not None]
 
 
-def _positional(path: Path, command: str) -> str:
+def _positional(path: Path) -> str:
     """What the positional file of waypoints/check holds, by its content: 'mission' or
     'points'; an InputError when it cannot be told."""
+    from auvpf.config import read_text
     from auvpf.missions import points_file_kind
 
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError, ValueError):
-        return "mission"  # the mission loader says what is wrong with it
+        text = read_text(path, "mission or waypoints")
+    except ConfigError as exc:
+        raise InputError(exc.messages) from None
     kind = points_file_kind(text)
     if kind is None:
         raise InputError([
@@ -596,10 +601,10 @@ def _mission_or_build(command: str, mission: Path | None, o: dict, kind: str | N
     """The mission of a simulating or checking command: the MISSION file (of ``kind``
     if given), or the one built from the options ``o``; for check (kind None) the kind
     built follows from the options (park's --target, or a points file)."""
-    if mission is not None and _positional(mission, command) == "points" and kind in (None, "waypoints"):
+    if mission is not None and kind in (None, "waypoints") and _positional(mission) == "points":
         if o["points"] is not None:
             raise click.UsageError(f"give the waypoints once: {mission} or --points {o['points']}")
-        o = {**o, "points": mission, "points_option": "POINTS"}
+        o = {**o, "points": mission}
         mission = None
     if mission is not None:
         given = _given(o, _BUILD_KEYS)
@@ -622,26 +627,17 @@ def _mission_or_build(command: str, mission: Path | None, o: dict, kind: str | N
     return _build(command, kind, o)
 
 
+_RUN_OPTIONS = (vehicle_option, gains_option, save_option, output_option, plots_option, quiet_option, force_option)
+
+
 def _options(**kw) -> dict:
     return {k: kw.get(k) for k in (*_BUILD_KEYS, "save")}
 
 
 @main.command()
 @click.argument("mission", required=False, type=click.Path(path_type=Path))
-@target_option
-@heading_option
-@pitch_option
-@_vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0].")
-@attitude_option
-@_duration_option(f"{PARK_DURATION:g}")
-@_name_option("parking")
-@vehicle_option
-@gains_option
-@save_option
-@output_option
-@plots_option
-@quiet_option
-@force_option
+@_stack(target_option, heading_option, pitch_option, _vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0]."),
+        attitude_option, _duration_option(f"{PARK_DURATION:g}"), _name_option("parking"), *_RUN_OPTIONS)
 def park(mission: Path | None, target, heading, pitch, start, attitude, duration, name, vehicle, gains, save,
          outdir, plots, quiet, force) -> None:  # fmt: skip
     """Park the vehicle (section 13.6.1): run the parking MISSION file, or build one from
@@ -653,19 +649,8 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, duration
 
 @main.command()
 @click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
-@points_option
-@radius_option
-@_vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint].")
-@attitude_option
-@_duration_option(_WAYPOINTS_DURATION)
-@_name_option("waypoints")
-@vehicle_option
-@gains_option
-@save_option
-@output_option
-@plots_option
-@quiet_option
-@force_option
+@_stack(points_option, radius_option, _vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint]."),
+        attitude_option, _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
 def waypoints(mission: Path | None, points, radius, start, attitude, duration, name, vehicle, gains, save, outdir,
               plots, quiet, force) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or

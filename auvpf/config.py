@@ -53,10 +53,13 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from .layout import ESTIMATE_GROUPS, TRAJECTORY_COLUMNS
+
 __all__ = [
     "read_yaml",
     "line_of",
     "format_errors",
+    "read_text",
     "duplicate_keys",
     "ConfigError",
     "Vehicle",
@@ -97,11 +100,10 @@ MAX_STEPS = 2e8
 MEMORY_BUDGET = 4 * 2**30
 """Bytes, 4 GiB: the largest size of the saved trajectory and estimate arrays."""
 
-OUTPUT_COLUMNS = 36 + 97
-"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: 36 trajectory
-columns (the 34 of :data:`auvpf.simulate.TRAJECTORY_COLUMNS` plus phase and segment)
-and 97 of the estimates (t and 96 estimates). An upper bound is enough here; the test
-suite checks that it is one."""
+OUTPUT_COLUMNS = len(TRAJECTORY_COLUMNS) + 1 + sum(ESTIMATE_GROUPS)
+"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: the columns of
+:data:`auvpf.layout.TRAJECTORY_COLUMNS`, then t and every estimate
+(:data:`auvpf.layout.ESTIMATE_GROUPS`) of estimates.csv."""
 
 
 class ConfigError(Exception):
@@ -197,8 +199,9 @@ class Gains(_Strict):
         0.15,
         gt=0,
         lt=1,
-        description="Relative spread of the true parameters about nominal: projection bound "
-        "omega_M = (1 + spread)|nominal|, minimum values (1 - spread) nominal (section 13.7: 0.15).",
+        description="Relative spread of the true parameters and disturbance bounds about nominal: "
+        "projection bound omega_M = the largest |theta| over the box nominal x [1 - spread, 1 + spread] "
+        "(13.52), minimum values (1 - spread) nominal (section 13.7: 0.15).",
     )
     initial_fraction: Num = Field(
         0.7,
@@ -775,19 +778,18 @@ def _expanded_size(data: Any, memo: dict) -> int:
 
 
 def _display(path: Path) -> str:
-    """A path as shown in messages: as given, with ``a/../`` folded; control characters
-    (a carriage return would split the message line) escaped as in Python."""
+    """A path as shown in messages: as given, with ``a/../`` folded, and any character that
+    is not printable (a line or record separator would split the message) escaped."""
     shown = os.path.normpath(str(path))
     return shown if shown.isprintable() else "".join(c if c.isprintable() else repr(c)[1:-1] for c in shown)
 
 
-def _read_yaml(path: Path, what: str) -> _LinedDict:
-    """The top-level mapping of a YAML file; :class:`ConfigError` for a file that is
-    missing, unreadable, not YAML, empty or not a mapping. Duplicate keys are not
-    raised here: they are in ``duplicates`` of each mapping (see :func:`_duplicates`)."""
+def read_text(path: Path, what: str) -> str:
+    """The text of an input file (a ``what`` file: mission, vehicle, waypoints ...);
+    :class:`ConfigError` for a file that is missing, a directory, unreadable or not UTF-8."""
     name = _display(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError([f"{name}: file not found (expected an existing {what} file)"]) from None
     except IsADirectoryError:
@@ -796,6 +798,14 @@ def _read_yaml(path: Path, what: str) -> _LinedDict:
         raise ConfigError([f"{name}: not UTF-8 text: {exc.reason} (expected a YAML {what} file)"]) from None
     except (OSError, ValueError) as exc:
         raise ConfigError([f"{name}: cannot read: {getattr(exc, 'strerror', None) or exc}"]) from None
+
+
+def _read_yaml(path: Path, what: str) -> _LinedDict:
+    """The top-level mapping of a YAML file; :class:`ConfigError` for a file that is
+    missing, unreadable, not YAML, empty or not a mapping. Duplicate keys are not
+    raised here: they are in ``duplicates`` of each mapping (see :func:`_duplicates`)."""
+    name = _display(path)
+    text = read_text(path, what)
     try:
         data = yaml.load(text, Loader=_LineLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:

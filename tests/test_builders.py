@@ -157,7 +157,9 @@ def test_points_file_problems_name_the_file_and_each_line(tmp_path):
     res = runner().invoke(main, ["waypoints", str(one)])
     assert res.stderr == f"{one}: at least two waypoints are needed (got 1)\n"
     res = runner().invoke(main, ["waypoints", "--points", str(tmp_path / "nope.csv")])
-    assert res.stderr == f"--points: file not found: {tmp_path / 'nope.csv'} (expected a waypoints file)\n"
+    assert res.stderr == f"{tmp_path / 'nope.csv'}: file not found (expected an existing waypoints file)\n"
+    res = runner().invoke(main, ["waypoints", str(tmp_path / "nope.csv")])
+    assert res.stderr == f"{tmp_path / 'nope.csv'}: file not found (expected an existing mission or waypoints file)\n"
 
 
 def test_a_problem_of_the_path_names_the_line_of_its_waypoint(tmp_path):

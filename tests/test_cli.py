@@ -661,6 +661,21 @@ def test_check_prints_every_condition_and_the_turn(tmp_path):
     assert lines[-1].startswith("verdict: the run can start, turning first (section 13.5; start rule, not met: ")
 
 
+def test_check_rows_have_a_unit_a_role_and_no_verdict_without_a_limit():
+    from auvpf.feasibility import ROLES
+
+    res = runner().invoke(main, ["check", str(ROOT / "missions" / "helix-turn-first.yaml")])
+    lines = res.stdout.splitlines()
+    rows = [ln.split() for ln in lines[1:] if ln[:2] in ("13", "se")]
+    assert len(rows) >= 12
+    for r in rows:
+        limit, unit, margin, holds, role = r[-5:]
+        assert role in ROLES and unit in ("m", "rad", "1/s", "1"), r
+        assert holds == ("-" if limit == "-" else ("yes" if float(margin) > 0 else "no")), r
+    assert any(r[-5] == "-" for r in rows), "the case has a row that cannot be evaluated"
+    assert [ln.split(":")[0] for ln in lines if ln.split(":")[0] in ROLES] == list(ROLES)
+
+
 def test_check_of_a_feasible_start_follows_at_once():
     res = runner().invoke(main, ["check", str(ROOT / "missions" / "helix.yaml")])
     assert res.exit_code == 0
