@@ -1,10 +1,12 @@
-"""The ``auvpf`` command line: ``run``, ``validate`` and ``schema``.
+"""The ``auvpf`` command line: ``run``, ``check``, ``park``, ``waypoints``, ``batch``,
+``init``, ``validate`` and ``schema``.
 
 The commands are thin: each parses its options, loads the mission with
-:func:`auvpf.config.load_mission`, and calls the core (:func:`auvpf.simulate.run`) and
-the output writer (:func:`auvpf.report.write_outputs`). Options shared by several
-commands are defined once below (:func:`run_options`), for ``run`` and for the mission
-kinds still to come.
+:func:`auvpf.config.load_mission` (or builds one from the options of ``park``,
+``waypoints`` and ``check``, on the files shipped in the package, :mod:`auvpf.shipped`),
+and calls the core (:func:`auvpf.simulate.run`) and the output writer
+(:func:`auvpf.report.write_outputs`). Options shared by several commands are defined
+once below.
 
 Errors are click exceptions, so that click prints them and sets the exit code:
 
@@ -673,16 +675,17 @@ def waypoints(mission: Path | None, points, radius, start, attitude, duration, n
 @attitude_option
 @click.option("--duration", type=float, default=None,
               help=f"Simulated time, s [default: {PARK_DURATION:g} for parking, {_WAYPOINTS_DURATION} for waypoints].")
-@click.option("--name", default=None, help="Mission name [default: as for auvpf park and auvpf waypoints].")
+@click.option("--name", default=None, help="Mission name [default: park-from-options for parking, "
+                                            "waypoints-from-options for waypoints].")
 @vehicle_option
 @gains_option
 @save_option
 def check(mission: Path | None, target, heading, pitch, points, radius, start, attitude, duration, name, vehicle,
           gains, save) -> None:  # fmt: skip
     """Print the start conditions of a mission at t0 (13.40, 13.45, 13.77, 13.93, 13.95 and
-    the start rule of section 13.5), each with its value, limit, unit and margin and what
-    a run needs of it, the chosen s(t0), whether the run turns first, and a one-line
-    verdict. The mission is the MISSION file, or one built from the options of auvpf
+    the start rule of section 13.5) and the premise of the projection (13.52), each with
+    its value, limit, unit and margin and what a run needs of it (its role), the chosen
+    s(t0), whether the run turns first, and a one-line verdict. The mission is the MISSION file, or one built from the options of auvpf
     park (--target ...) or auvpf waypoints (a POINTS file or --points ...). Exit code 0
     either way; 2 for invalid input."""
     o = _options(target=target, heading=heading, pitch=pitch, points=points, radius=radius, start=start,
