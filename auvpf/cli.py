@@ -38,7 +38,7 @@ from typing import Callable, Iterator
 
 import click
 
-from auvpf.config import ConfigError, Mission, load_file, load_mission, mission_schema
+from auvpf.config import DEFAULT_CORNER_RADIUS, ConfigError, Mission, load_file, load_mission, mission_schema
 
 __all__ = [
     "InputError",
@@ -150,19 +150,51 @@ def _interactive() -> bool:
     return sys.stderr.isatty()
 
 
-def _fmt(value: float | None, unit: str) -> str:
-    return "n/a" if value is None else f"{value:.4g} {unit}"
+def _fmt(value: float | None, unit: str, digits: int = 4) -> str:
+    return "n/a" if value is None else f"{value:#.{digits}g} {unit}"
+
+
+def _pair(a: float | None, b: float | None, unit: str) -> tuple[str, str]:
+    """Two values with enough significant digits (4 to 10) that they read differently
+    when they differ, e.g. '0.2000' against '0.2001' rather than '0.2' and '0.2'."""
+    if a is None or b is None or a == b:
+        return _fmt(a, unit), _fmt(b, unit)
+    digits = 4
+    while digits < 10 and f"{a:#.{digits}g}" == f"{b:#.{digits}g}":
+        digits += 1
+    return _fmt(a, unit, digits), _fmt(b, unit, digits)
+
+
+def _kind_part(summary: dict) -> str:
+    """The outcome of a parking or waypoints mission for the summary line ('' otherwise)."""
+    if "parking" in summary:
+        pk = summary["parking"]
+        return (f"; final position error {_fmt(pk['final_position_error'], 'm')}, "
+                f"heading error {_fmt(pk['final_heading_error'], 'rad')}")  # fmt: skip
+    if "waypoints" in summary:
+        wp = summary["waypoints"]
+        known = [(w["closest_approach"], w["index"]) for w in wp["waypoints"] if w["closest_approach"] is not None]
+        missed = len(wp["waypoints"]) - len(known)
+        worst = f"worst closest approach {_fmt(max(known)[0], 'm')} (waypoint {max(known)[1]})" if known else ""
+        order = "in order" if wp["in_order"] else "NOT in order"
+        return f"; waypoints {order}" + (f", {worst}" if worst else "") + (f", {missed} not reached" if missed else "")
+    return ""
 
 
 def summary_line(summary: dict, outdir: Path) -> str:
-    """One line for stdout from the summary dict of :func:`auvpf.report.summarise`."""
+    """One line for stdout from the summary dict of :func:`auvpf.report.summarise`: the
+    status and the converged verdict, the steady d_e and true distance to the path, the
+    outcome of a parking or waypoints mission, the peak surge force."""
     st = summary["steady"]
+    d_max, d_mean = _pair(st["d_e_max"], st["d_e_mean"], "m")
+    p_max, p_mean = _pair(st["dist_path_max"], st["dist_path_mean"], "m")
+    verdict = "converged" if summary["converged"] else "NOT converged"
     return (
-        f"{summary['mission']}: {summary['status']}, t_end {_fmt(summary['t_end'], 's')}, "
-        f"{summary['steps']} steps in {_fmt(summary['wall_time_s'], 's')}; "
-        f"steady (t >= {st['from_t']:g} s): d_e max {_fmt(st['d_e_max'], 'm')}, "
-        f"mean {_fmt(st['d_e_mean'], 'm')}, |gamma1| max {_fmt(st['gamma1_abs_max'], 'rad')}, "
-        f"|gamma2| max {_fmt(st['gamma2_abs_max'], 'rad')}; "
+        f"{summary['mission']}: {summary['status']}, {verdict} (within {_fmt(summary['converged_within_m'], 'm')}), "
+        f"t_end {_fmt(summary['t_end'], 's')}, {summary['steps']} steps in {_fmt(summary['wall_time_s'], 's')}; "
+        f"steady (t >= {st['from_t']:g} s): distance to the path max {p_max}, mean {p_mean}; "
+        f"d_e max {d_max}, mean {d_mean}; |gamma1| max {_fmt(st['gamma1_abs_max'], 'rad')}, "
+        f"|gamma2| max {_fmt(st['gamma2_abs_max'], 'rad')}{_kind_part(summary)}; "
         f"max |tau_u| {_fmt(summary['max_abs_tau']['tau_u'], 'N')} -> {outdir}"
     )
 
@@ -434,16 +466,18 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, vehicle,
 @click.option("--points", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Waypoints: a CSV file with the header x,y,z, or a YAML list of [x, y, z], m, NED.")
 @click.option("--radius", type=click.FloatRange(min=0.0), default=None,
-              help="Radius of the arcs at the corners, m [default: 4; 0: sharp corners].")
+              help=f"Radius of the arcs of the corner curves, m [default: {DEFAULT_CORNER_RADIUS:g}; 0: sharp corners].")
+@click.option("--corners", type=click.Choice(["through", "cut"]), default=None,
+              help="Corner curves: 'through' each waypoint, or 'cut': one arc inside it [default: through].")
 @builder_options
-def waypoints(mission: Path | None, points, radius, start, attitude, vehicle, gains, save, outdir, plots, quiet,
-              force) -> None:  # fmt: skip
+def waypoints(mission: Path | None, points, radius, corners, start, attitude, vehicle, gains, save, outdir, plots,
+              quiet, force) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
     build one from --points (and the other options; defaults from configs/)."""
     from auvpf.missions import load_points, waypoints_mission_mapping
 
-    opts = {"points": points, "radius": radius, "start": start, "attitude": attitude, "vehicle": vehicle,
-            "gains": gains}  # fmt: skip
+    opts = {"points": points, "radius": radius, "corners": corners, "start": start, "attitude": attitude,
+            "vehicle": vehicle, "gains": gains}  # fmt: skip
     m = _mission_file(mission, opts, "waypoints")
     if m is None:
         if points is None:
@@ -451,7 +485,8 @@ def waypoints(mission: Path | None, points, radius, start, attitude, vehicle, ga
         try:
             pts = load_points(points)
             mapping = waypoints_mission_mapping(start or pts[0], attitude or (0.0, 0.0, 0.0), pts,
-                                                4.0 if radius is None else radius, vehicle, gains)  # fmt: skip
+                                                DEFAULT_CORNER_RADIUS if radius is None else radius, vehicle,
+                                                gains, corners=corners or "through")  # fmt: skip
         except FileNotFoundError as exc:
             raise InputError([f"{points}: file not found (expected a waypoints file)" if not Path(points).exists()
                               else str(exc)]) from None  # fmt: skip

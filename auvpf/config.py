@@ -56,6 +56,7 @@ __all__ = [
     "format_errors",
     "duplicate_keys",
     "ConfigError",
+    "DEFAULT_CORNER_RADIUS",
     "Vehicle",
     "Gains",
     "Helix",
@@ -94,9 +95,9 @@ MAX_STEPS = 2e8
 MEMORY_BUDGET = 4 * 2**30
 """Bytes, 4 GiB: the largest size of the saved trajectory and estimate arrays."""
 
-OUTPUT_COLUMNS = 36 + 97
-"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: 36 trajectory
-columns (the 34 of :data:`auvpf.simulate.TRAJECTORY_COLUMNS` plus phase and segment)
+OUTPUT_COLUMNS = 37 + 97
+"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: the 37 columns of
+:data:`auvpf.simulate.TRAJECTORY_COLUMNS` (phase, segment and dist_path included)
 and 97 of the estimates (t and 96 estimates). An upper bound is enough here; the test
 suite checks that it is one."""
 
@@ -372,6 +373,26 @@ class Parking(_Strict):
         return v
 
 
+DEFAULT_CORNER_RADIUS = 4.0
+"""m: the corner radius of a waypoints mission when none is given, in a mission file
+(``waypoints.radius``) and on the command line (``auvpf waypoints --radius``)."""
+
+S_MAX = 1e6
+"""The largest |initial.s| of a helix (rad) or a line (m): beyond it p_d(s0) is more than
+1e6 |p_d'| from the path's reference point, and s has lost 10 of its 16 digits."""
+
+SHARP_TURN_MAX = math.radians(45.0)
+"""rad: the largest turn a sharp corner (radius 0) may take. Measured on the stand-in
+vehicle and gains (docs/controller.md section 6.3): sharp turns of 50 degrees pass, of 55
+degrees and more the run fails at the corner."""
+
+CORNER_RADIUS_PER_DELTA = 2.5
+"""A corner that turns more than SHARP_TURN_MAX needs a radius of at least this many
+times delta_e (0.5 m at delta_e = 0.2 m): the vehicle trails the virtual vessel by about
+delta_e, and a curve much tighter than that jumps past it (measured: a 179 degree turn
+fails at 0.2 m and passes at 0.5 m; section 6.3)."""
+
+
 class Waypoints(_Strict):
     """Point-to-point navigation of section 13.6.2 through ``points`` in order."""
 
@@ -379,7 +400,13 @@ class Waypoints(_Strict):
         description="Waypoints (x, y, z), earth frame NED, m; at least two."
     )
     radius: NonNeg = Field(
-        0.0, description="Radius of the circular arc blended into every corner, m; 0: sharp corners."
+        DEFAULT_CORNER_RADIUS,
+        description="Radius of the arcs of the corner curve at every interior waypoint, m; 0: sharp corners.",
+    )
+    corners: Literal["through", "cut"] = Field(
+        "through",
+        description="Corner curves: 'through' passes through each waypoint (four arcs of the radius); "
+        "'cut' is one arc tangent to both legs, which cuts inside the waypoint by R (1/cos(a/2) - 1).",
     )
     calm_radius: Num = Field(
         10.0,
@@ -400,7 +427,7 @@ class Waypoints(_Strict):
     def _legs(self) -> "Waypoints":
         from .paths import chain_from_waypoints
 
-        chain_from_waypoints(self.points, self.radius)  # raises ValueError naming the waypoint
+        chain_from_waypoints(self.points, self.radius, self.corners)  # raises ValueError naming the waypoint
         return self
 
 
@@ -657,6 +684,42 @@ class Mission(_Strict):
             raise ValueError("speed.law: path following uses (13.44) (expected law: '13.44')")
         if self.kind != "path_following" and law != "13.96":
             raise ValueError(f"speed.law: a {self.kind} mission stops at its end point (expected law: '13.96')")
+        if self.kind == "waypoints":
+            from .paths import chain_from_waypoints
+
+            from .paths import waypoint_turns
+
+            wp = self.waypoints
+            start = self.initial.position
+            try:  # with the lead-in leg from the start to waypoint 0
+                segs, _ = chain_from_waypoints(wp.points, wp.radius, wp.corners, start=start)
+            except ValueError as exc:
+                raise ValueError(f"waypoints: {exc} (with the lead-in leg from initial.position)") from None
+            r_min = CORNER_RADIUS_PER_DELTA * self.gains.delta_e
+            for i, a in waypoint_turns(wp.points, start):
+                if a > SHARP_TURN_MAX and wp.radius < r_min:
+                    raise ValueError(
+                        f"waypoints: waypoint {i}: a turn of {math.degrees(a):.1f} degrees cannot be taken at "
+                        f"radius {wp.radius:g} m (expected waypoints.radius >= {r_min:.3g} m = "
+                        f"{CORNER_RADIUS_PER_DELTA:g} delta_e, or turns of at most "
+                        f"{math.degrees(SHARP_TURN_MAX):.0f} degrees; docs/controller.md section 6.3)"
+                    )
+            if self.initial.s != "auto" and not 0.0 <= self.initial.s <= segs[-1].s1:
+                raise ValueError(
+                    f"initial.s: {self.initial.s:g} m is outside the waypoint chain (expected 0 <= s <= "
+                    f"{segs[-1].s1:.6g} m, its length from the start, or 'auto')"
+                )
+        elif self.initial.s != "auto" and self.kind == "parking" and self.initial.s > 0.0:
+            raise ValueError(
+                f"initial.s: {self.initial.s:g} m is past the parking point, where the virtual vessel would "
+                "move away for ever (expected s <= 0 m, s = 0 being the parking point, or 'auto')"
+            )
+        elif self.initial.s != "auto" and self.kind == "path_following" and abs(self.initial.s) > S_MAX:
+            unit = "rad" if self.path.type == "helix" else "m"
+            raise ValueError(
+                f"initial.s: {self.initial.s:g} {unit} is far outside the path's meaningful range (expected "
+                f"|s| <= {S_MAX:g} {unit}, or 'auto'; docs/controller.md section 6.1)"
+            )
         return self
 
     @property

@@ -32,6 +32,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import controller as C
+from .config import DEFAULT_CORNER_RADIUS
 from .paths import CHAIN, LINE, chain_from_waypoints, pack_chain, pack_path, path_eval
 
 __all__ = [
@@ -79,7 +80,7 @@ def mission_path(mission) -> MissionPath:
         pp = tuple(float(v) for v in pk.position)
         return MissionPath(LINE, prm, C.U0_PARK, pp, 0.0, (*pp, pk.calm_radius), s0, None)
     wp = mission.waypoints
-    segs, s_wp = chain_from_waypoints(wp.points, wp.radius)
+    segs, s_wp = chain_from_waypoints(wp.points, wp.radius, wp.corners, start=mission.initial.position)
     last = tuple(float(v) for v in wp.points[-1])
     return MissionPath(CHAIN, pack_chain(segs), C.U0_ARRIVE, last, float(s_wp[-1]), (*last, wp.calm_radius), s0, s_wp)
 
@@ -254,13 +255,13 @@ def parking_mission_mapping(start, attitude, target, heading, pitch=0.0, vehicle
     return m
 
 
-def waypoints_mission_mapping(start, attitude, points, radius=4.0, vehicle=None, gains=None,
-                              duration=None, name="waypoints") -> dict:  # fmt: skip
+def waypoints_mission_mapping(start, attitude, points, radius=DEFAULT_CORNER_RADIUS, vehicle=None, gains=None,
+                              duration=None, name="waypoints", corners="through") -> dict:  # fmt: skip
     """A waypoints mission (section 13.6.2) as a mapping, with defaults from configs/.
     The default duration allows the route at 1.5 m/s plus 120 s."""
     if duration is None:
         pts = np.asarray([start, *points], dtype=float)
         duration = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / 1.5 + 120.0)
     m = _common(name, "waypoints", start, attitude, vehicle, gains, round(duration, 1))
-    m["waypoints"] = {"points": [list(map(float, p)) for p in points], "radius": radius}
+    m["waypoints"] = {"points": [list(map(float, p)) for p in points], "radius": radius, "corners": corners}
     return m

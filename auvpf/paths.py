@@ -33,7 +33,8 @@ from numba import njit
 
 __all__ = [
     "HELIX", "LINE", "CHAIN", "SEG_STRIDE", "pack_path", "path_eval", "path_segment",
-    "regularity", "chain_from_waypoints", "pack_chain", "Segment",
+    "regularity", "path_distance", "chain_from_waypoints", "pack_chain", "Segment",
+    "CORNER_MODES", "START_AT_FIRST", "corner_turn", "corner_reach", "waypoint_turns",
 ]  # fmt: skip
 
 HELIX = 0
@@ -110,6 +111,96 @@ def path_eval(kind, prm, s):
     )  # fmt: skip
 
 
+@njit(cache=True, error_model="numpy")
+def _helix_distance(prm, x, y, z, s):
+    """Distance from (x, y, z) to the nearest point of the whole helix, m: Newton's method
+    on g(s) = (p_d(s) - p) . p_d'(s) = 0 from the parameters of the vehicle's bearing
+    about the axis (and the opposite bearing) on the turn nearest its depth (dz != 0;
+    else nearest s) and the turns either side, the smallest of the minima."""
+    cx, cy, cz, R, dz, a0, sg = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6]
+    two_pi = 2.0 * math.pi
+    ref = (z - cz) / dz if dz != 0.0 else s
+    best = math.inf
+    rho = math.hypot(x - cx, y - cy)
+    # the opposite bearing is at least R + rho away horizontally, the own bearing at most
+    # sqrt((R - rho)^2 + (pi dz)^2) on its nearest turn: look there only when that can win
+    sides = 1 if 4.0 * R * rho > (math.pi * dz) ** 2 else 2
+    for side in range(sides):
+        bearing = math.atan2(y - cy, x - cx) + side * math.pi
+        s_b = sg * (bearing - a0)  # a parameter whose point lies on that bearing
+        k0 = math.floor((ref - s_b) / two_pi + 0.5)
+        for dk in range(-1, 2):
+            u = s_b + (k0 + dk) * two_pi
+            for _ in range(12):
+                a = a0 + sg * u
+                ca, sa = math.cos(a), math.sin(a)
+                ex, ey, ez = cx + R * ca - x, cy + R * sa - y, cz + dz * u - z
+                g = ex * (-R * sg * sa) + ey * (R * sg * ca) + ez * dz
+                h = R * R + dz * dz - R * (ex * ca + ey * sa)
+                if h <= 0.0:  # not locally convex: a bounded gradient step instead
+                    step = -0.5 * math.copysign(1.0, g) * min(abs(g), 1.0)
+                else:
+                    step = -g / h
+                    step = max(-1.0, min(1.0, step))
+                u += step
+                if abs(step) < 1e-13 * (1.0 + abs(u)):
+                    break
+            a = a0 + sg * u
+            ex, ey, ez = cx + R * math.cos(a) - x, cy + R * math.sin(a) - y, cz + dz * u - z
+            best = min(best, math.sqrt(ex * ex + ey * ey + ez * ez))
+    return best
+
+
+@njit(cache=True, error_model="numpy")
+def _segment_distance(prm, o, x, y, z):
+    """Distance from (x, y, z) to segment ``o`` (offset in prm) of a CHAIN, bounded by
+    its ends, m."""
+    length = prm[o + 2] - prm[o + 1]
+    if prm[o] == SEG_ARC:
+        R = prm[o + 6]
+        qx, qy, qz = x - prm[o + 3], y - prm[o + 4], z - prm[o + 5]
+        qa = qx * prm[o + 7] + qy * prm[o + 8] + qz * prm[o + 9]
+        qb = qx * prm[o + 10] + qy * prm[o + 11] + qz * prm[o + 12]
+        q2 = qx * qx + qy * qy + qz * qz
+        g = math.atan2(qb, qa)
+        if 0.0 <= g <= length / R:
+            rho = math.sqrt(qa * qa + qb * qb)
+            return math.sqrt(max(0.0, (rho - R) ** 2 + q2 - rho * rho))
+        best = math.inf
+        for gg in (0.0, length / R):  # the nearer end
+            ex = prm[o + 3] + R * (math.cos(gg) * prm[o + 7] + math.sin(gg) * prm[o + 10]) - x
+            ey = prm[o + 4] + R * (math.cos(gg) * prm[o + 8] + math.sin(gg) * prm[o + 11]) - y
+            ez = prm[o + 5] + R * (math.cos(gg) * prm[o + 9] + math.sin(gg) * prm[o + 12]) - z
+            best = min(best, math.sqrt(ex * ex + ey * ey + ez * ez))
+        return best
+    qx, qy, qz = x - prm[o + 3], y - prm[o + 4], z - prm[o + 5]
+    u = max(0.0, min(length, qx * prm[o + 6] + qy * prm[o + 7] + qz * prm[o + 8]))
+    ex, ey, ez = qx - u * prm[o + 6], qy - u * prm[o + 7], qz - u * prm[o + 8]
+    return math.sqrt(ex * ex + ey * ey + ez * ez)
+
+
+@njit(cache=True, error_model="numpy")
+def path_distance(kind, prm, pos, s, out):
+    """out[i] = distance from pos[i] (x, y, z, m) to the nearest point of the path, m:
+    the whole helix, the whole line, or a CHAIN from its first segment's start to its
+    last segment's end. s[i] (the path parameter of the virtual vessel) only seeds the
+    search on a helix without climb. Compiled, one pass, no allocation."""
+    for i in range(pos.shape[0]):
+        x, y, z = pos[i, 0], pos[i, 1], pos[i, 2]
+        if kind == HELIX:
+            out[i] = _helix_distance(prm, x, y, z, s[i])
+        elif kind == LINE:
+            qx, qy, qz = x - prm[0], y - prm[1], z - prm[2]
+            u = qx * prm[3] + qy * prm[4] + qz * prm[5]
+            ex, ey, ez = qx - u * prm[3], qy - u * prm[4], qz - u * prm[5]
+            out[i] = math.sqrt(ex * ex + ey * ey + ez * ez)
+        else:
+            best = math.inf
+            for k in range(int(prm[0])):
+                best = min(best, _segment_distance(prm, 1 + SEG_STRIDE * k, x, y, z))
+            out[i] = best
+
+
 def regularity(kind: int, prm: np.ndarray) -> dict:
     """The constants of Assumption 13.1 (13.14): a3 = |p_d'| and a2 = |(x_d', y_d')|,
     their minimum and maximum over s (constant for a helix and a line; for a chain, over
@@ -149,71 +240,179 @@ def pack_chain(segments: list[Segment]) -> np.ndarray:
     return prm
 
 
-def chain_from_waypoints(points, radius: float = 0.0, min_horizontal: float = 1e-3):
-    """Straight legs through ``points`` (N x 3, NED, m), with circular arcs of ``radius``
-    (m) tangent to both legs at every corner when radius > 0 (each arc's radius is
-    reduced where the legs are too short to hold it: the tangent length R tan(a/2) is at
-    most half of either leg).
+CORNER_MODES = ("through", "cut")
+"""``through``: the corner curve passes through the waypoint; ``cut``: one arc tangent to
+both legs, which cuts inside the waypoint by R (1/cos(a/2) - 1)."""
 
-    Returns (segments, s_at_waypoint). Raises ValueError naming the waypoint index of a
-    leg that is vertical, of zero length, or of an arc that breaks Assumption 13.1."""
+START_AT_FIRST = 0.5
+"""m: a start closer than this to waypoint 0 is at it (no lead-in leg)."""
+
+
+def corner_turn(d_in, d_out) -> float:
+    """Turn angle a at a corner from the unit direction ``d_in`` to ``d_out``, rad."""
+    return math.acos(float(np.clip(np.dot(d_in, d_out), -1.0, 1.0)))
+
+
+def through_phi(a: float) -> float:
+    """phi of the corner curve through the waypoint (see :func:`chain_from_waypoints`):
+    cos(phi) = (1 + cos(a/2))/2, rad."""
+    return math.acos(0.5 * (1.0 + math.cos(0.5 * a)))
+
+
+def corner_reach(a: float, corners: str) -> float:
+    """Length of each leg that the corner curve of radius 1 m and turn a takes, m per m of
+    radius: cut, tan(a/2); through, 2 sin(phi) + sin(a/2)."""
+    if corners == "cut":
+        return math.tan(0.5 * a)
+    return 2.0 * math.sin(through_phi(a)) + math.sin(0.5 * a)
+
+
+def _arc(s: float, x: np.ndarray, t: np.ndarray, m: np.ndarray, R: float, ang: float):
+    """The arc of radius R from x, tangent t, turning by ang towards the unit normal m:
+    (segment, end point, end tangent). In the form of CHAIN: centre c = x + R m,
+    a = -m, b = t."""
+    c = x + R * m
+    seg = Segment(SEG_ARC, s, s + R * ang, (*c, R, *(-m), *t))
+    cg, sg = math.cos(ang), math.sin(ang)
+    return seg, c + R * (-cg * m + sg * t), sg * m + cg * t
+
+
+def _route(points, start, min_horizontal: float = 1e-3):
+    """The corner points of a waypoints route: (P, off, d, lengths, name), P the points
+    (the start first when it is farther than START_AT_FIRST from waypoint 0: off = 1,
+    else off = 0), d the unit direction and lengths the length of each leg, m, and
+    name(j) the name of P[j] in messages. Raises ValueError for a repeated point or a
+    vertical leg (Assumption 13.1, 13.14)."""
     P = np.asarray(points, dtype=float)
     if P.ndim != 2 or P.shape[1] != 3 or len(P) < 2:
         raise ValueError("need at least two waypoints of three coordinates each")
+    off = 1 if start is not None and float(np.linalg.norm(np.asarray(start, float) - P[0])) > START_AT_FIRST else 0
+    if off:
+        P = np.vstack([np.asarray(start, dtype=float), P])
+
+    def name(j: int) -> str:
+        return "the start" if j < off else f"waypoint {j - off}"
+
     legs = np.diff(P, axis=0)
     lengths = np.linalg.norm(legs, axis=1)
     for i, (leg, length) in enumerate(zip(legs, lengths)):
         if length == 0.0:
-            raise ValueError(f"waypoint {i + 1} repeats waypoint {i} (expected distinct consecutive points)")
+            raise ValueError(f"{name(i + 1)} repeats {name(i)} (expected distinct consecutive points)")
         if math.hypot(leg[0], leg[1]) / length < min_horizontal:
             raise ValueError(
-                f"the leg from waypoint {i} to waypoint {i + 1} is vertical, which breaks "
+                f"the leg from {name(i)} to {name(i + 1)} is vertical, which breaks "
                 "Assumption 13.1 (13.14) (expected a horizontal component)"
             )
-    d = legs / lengths[:, None]
-    # tangent length at each interior corner
-    tang = np.zeros(len(P))
-    radii = np.zeros(len(P))
-    for i in range(1, len(P) - 1):
-        cosang = float(np.clip(d[i - 1] @ d[i], -1.0, 1.0))
-        ang = math.acos(cosang)
-        if radius > 0.0 and ang > 1e-9:
-            if ang > math.pi - 1e-6:
-                raise ValueError(f"waypoint {i}: the path reverses there (expected a turn of less than 180 degrees)")
-            t = radius * math.tan(ang / 2.0)
-            t = min(t, 0.5 * lengths[i - 1], 0.5 * lengths[i])
-            tang[i] = t
-            radii[i] = t / math.tan(ang / 2.0)
+    return P, off, legs / lengths[:, None], lengths, name
+
+
+def waypoint_turns(points, start=None) -> list[tuple[int, float]]:
+    """(waypoint index, turn angle in rad) of every corner of the route of
+    :func:`chain_from_waypoints` (waypoint 0 too when the route has a lead-in leg)."""
+    P, off, d, _, _ = _route(points, start)
+    return [(j - off, corner_turn(d[j - 1], d[j])) for j in range(1, len(P) - 1)]
+
+
+def chain_from_waypoints(points, radius: float, corners: str = "through",
+                         start=None, min_horizontal: float = 1e-3):  # fmt: skip
+    """The path of a waypoints mission (section 13.6.2): straight legs through ``points``
+    (N x 3, NED, m) in order, with a regular corner curve of radius ``radius`` (m) at
+    every interior waypoint (none when radius is 0: a sharp corner), s the arc length.
+
+    ``start`` (the vehicle's initial position, m), when given and farther than
+    :data:`START_AT_FIRST` from waypoint 0, adds a lead-in leg from it to waypoint 0,
+    which then is a corner too; s = 0 is then the start.
+
+    Corner curves (``corners``), in the plane of the two legs, turn a = the angle between
+    the legs:
+
+    * ``through`` (default): four arcs of radius R, so that the path passes through the
+      waypoint: from the point A = P - T d_in of the incoming leg, an arc turning outwards
+      by phi, then one turning inwards by phi + a/2, which reaches the waypoint P with the
+      tangent along the bisector of the legs; then the mirror image, to B = P + T d_out,
+      with cos(phi) = (1 + cos(a/2))/2 (no net sideways shift over each half) and
+      T = R (2 sin(phi) + sin(a/2)). The path is regular (|p_d'| = 1, Assumption 13.1,
+      13.14), with p_d' continuous and p_d'' piecewise constant in magnitude 1/R.
+    * ``cut``: one arc tangent to both legs, T = R tan(a/2), whose middle lies
+      R (1/cos(a/2) - 1) inside the waypoint.
+
+    Each corner may take at most half of a leg between two corners, or the whole of a
+    leg to the start or to the last waypoint. Returns (segments, s_at_waypoint).
+    Raises ValueError naming the waypoint: a vertical leg or a repeated point, a path
+    that reverses (a turn of 180 degrees, at any radius), a radius too big for its legs
+    (with the largest that fits), a curve that turns through the vertical (Assumption
+    13.1)."""
+    if corners not in CORNER_MODES:
+        raise ValueError(f"unknown corner mode {corners!r} (expected one of {', '.join(CORNER_MODES)})")
+    P, off, d, lengths, name = _route(points, start, min_horizontal)
+    n = len(P)
+    turn = np.zeros(n)
+    reach = np.zeros(n)  # tangent length T of the corner at P[j], m
+    for j in range(1, n - 1):
+        a = corner_turn(d[j - 1], d[j])
+        turn[j] = a
+        if a > math.pi - 1e-3:
+            raise ValueError(
+                f"{name(j)}: the path reverses there (a turn of {math.degrees(a):.2f} degrees; "
+                "expected a turn of less than 180 degrees: add a waypoint to the side)"
+            )
+        if radius > 0.0 and a > 1e-9:
+            reach[j] = radius * corner_reach(a, corners)
+    for j in range(1, n - 1):
+        if reach[j] == 0.0:
+            continue
+        room_in = lengths[j - 1] if j == 1 else 0.5 * lengths[j - 1]
+        room_out = lengths[j] if j == n - 2 else 0.5 * lengths[j]
+        room = min(room_in, room_out)
+        if reach[j] > room * (1.0 + 1e-12):
+            fit = room / corner_reach(turn[j], corners)
+            raise ValueError(
+                f"{name(j)}: a corner radius of {radius:g} m does not fit its legs: the {corners} corner "
+                f"turn of {math.degrees(turn[j]):.1f} degrees takes {reach[j]:.4g} m of each leg, and the "
+                f"legs allow {room:.4g} m (expected a radius of at most {fit:.4g} m, or longer legs)"
+            )
     segs: list[Segment] = []
     s = 0.0
-    s_wp = [0.0]
-    for i in range(len(P) - 1):
-        start = P[i] + tang[i] * d[i]
-        end_len = lengths[i] - tang[i] - tang[i + 1]
-        segs.append(Segment(SEG_LINE, s, s + end_len, (*start, *d[i], 0.0, 0.0, 0.0, 0.0)))
-        s += end_len
-        if i + 1 < len(P) - 1 and radii[i + 1] > 0.0:
-            R = radii[i + 1]
-            ang = math.acos(float(np.clip(d[i] @ d[i + 1], -1.0, 1.0)))
-            A = P[i + 1] - tang[i + 1] * d[i]
-            n_in = d[i + 1] - (d[i + 1] @ d[i]) * d[i]
-            n_in /= np.linalg.norm(n_in)
-            c = A + R * n_in
-            segs.append(Segment(SEG_ARC, s, s + R * ang, (*c, R, *(-n_in), *d[i])))
-            s_wp.append(s + 0.5 * R * ang)
-            s += R * ang
-        else:
-            s_wp.append(s)
+    s_pt = [0.0]  # s of P[j]
+    for i in range(n - 1):
+        p0 = P[i] + reach[i] * d[i]
+        seg_len = lengths[i] - reach[i] - reach[i + 1]
+        segs.append(Segment(SEG_LINE, s, s + seg_len, (*p0, *d[i], 0.0, 0.0, 0.0, 0.0)))
+        s += seg_len
+        j = i + 1
+        if j == n - 1 or reach[j] == 0.0:
+            s_pt.append(s)
+            continue
+        a = turn[j]
+        R = reach[j] / corner_reach(a, corners)
+        n_in = d[j] - (d[j] @ d[j - 1]) * d[j - 1]
+        n_in /= np.linalg.norm(n_in)
+        x = P[j] - reach[j] * d[j - 1]
+        if corners == "cut":
+            seg, _, _ = _arc(s, x, d[j - 1], n_in, R, a)
+            segs.append(seg)
+            s_pt.append(s + 0.5 * R * a)
+            s = seg.s1
+            continue
+        phi = through_phi(a)
+        t = d[j - 1]
+        m = n_in  # inward normal, perpendicular to t in the plane of the corner
+        for k, (sense, ang) in enumerate(((-1.0, phi), (1.0, phi + 0.5 * a), (1.0, phi + 0.5 * a), (-1.0, phi))):
+            seg, x, t_new = _arc(s, x, t, sense * m, R, ang)
+            m = sense * (math.cos(ang) * (sense * m) - math.sin(ang) * t)  # still inward
+            t = t_new
+            segs.append(seg)
+            s = seg.s1
+            if k == 1:
+                s_pt.append(s)
     prm = pack_chain(segs)
     reg = regularity(CHAIN, prm)
     if reg["a2_min"] < min_horizontal:
         for k, sg in enumerate(segs):
-            if sg.type == SEG_ARC:
-                sub = pack_chain([sg])
-                if regularity(CHAIN, sub)["a2_min"] < min_horizontal:
-                    corner = 1 + sum(1 for x in segs[:k] if x.type == SEG_ARC)
-                    raise ValueError(
-                        f"waypoint {corner}: the corner arc turns through the vertical, which breaks "
-                        "Assumption 13.1 (13.14) (expected a smaller radius or a gentler climb)"
-                    )
-    return segs, np.array(s_wp)
+            if sg.type == SEG_ARC and regularity(CHAIN, pack_chain([sg]))["a2_min"] < min_horizontal:
+                j = int(np.searchsorted(np.asarray(s_pt), 0.5 * (sg.s0 + sg.s1)))
+                raise ValueError(
+                    f"{name(min(max(j, 1), n - 2))}: the corner curve turns through the vertical, which breaks "
+                    "Assumption 13.1 (13.14) (expected a smaller radius or a gentler climb)"
+                )
+    return segs, np.array(s_pt[off:])

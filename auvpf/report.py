@@ -60,6 +60,7 @@ __all__ = [
     "OUTPUT_FILES",
     "PLOT_FILES",
     "STEADY_FRACTION",
+    "CONVERGED_MARGIN",
     "existing_outputs",
     "summarise",
     "write_outputs",
@@ -80,6 +81,12 @@ PHASE_NAMES = ("turn", "follow")
 
 STEADY_FRACTION = 0.4
 """The steady-state window is the last 40 % of the requested duration."""
+
+CONVERGED_MARGIN = 0.3
+"""m: a run has converged when, over the steady window, the vehicle stays within
+delta_e + CONVERGED_MARGIN of the path and d_e within delta_e + CONVERGED_MARGIN (d_e
+settles near delta_e by design, 13.42): 0.5 m with delta_e = 0.2 m, the tolerance
+within which a waypoint counts as visited."""
 
 _DPI = 110  # dots per inch of every PNG
 
@@ -144,9 +151,16 @@ def summarise(result: Any) -> dict:
       - ``d_e_max``, m: max d_e, the distance to the virtual vessel (13.11);
       - ``d_e_mean``, m: arithmetic mean of d_e over the window's samples (they are
         equally spaced, so this is the time average at the output step);
+      - ``dist_path_max``, ``dist_path_mean``, m: max and mean of the distance from the
+        vehicle to the nearest point of the path (trajectory column ``dist_path``),
+        over the saved samples;
       - ``gamma1_abs_max``, ``gamma2_abs_max``, rad: max |gamma1|, max |gamma2|, the
         orientation errors (13.32);
       - ``phi_abs_max``, rad: max |phi|, the roll angle.
+    * ``converged``: true when the run ended ``ok`` and over the steady window
+      ``dist_path_max`` and ``d_e_max`` are both at most ``converged_within_m`` =
+      delta_e + :data:`CONVERGED_MARGIN` (m); false otherwise (also when the run stopped
+      before the window).
     * ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
       N m, over every saved sample of the run (null if there is none).
     * ``tau_u_peak``: ``value`` (N), the signed tau_u at the sample of max |tau_u| (the
@@ -176,10 +190,13 @@ def summarise(result: Any) -> dict:
     from_t = t0 + (1.0 - STEADY_FRACTION) * sim.duration
     window = t >= from_t - 1e-9 * max(1.0, abs(from_t))
     d_e = _column(result, "d_e")[window]
+    dist = _column(result, "dist_path")[window]
     steady = {
         "from_t": from_t,
         "d_e_max": _num(np.max(d_e)) if d_e.size else None,
         "d_e_mean": _num(np.mean(d_e)) if d_e.size else None,
+        "dist_path_max": _num(np.max(dist)) if dist.size else None,
+        "dist_path_mean": _num(np.mean(dist)) if dist.size else None,
         "gamma1_abs_max": _abs_max(_column(result, "gamma1")[window]),
         "gamma2_abs_max": _abs_max(_column(result, "gamma2")[window]),
         "phi_abs_max": _abs_max(_column(result, "phi")[window]),
@@ -199,6 +216,8 @@ def summarise(result: Any) -> dict:
         "steps": int(result.steps),
         "wall_time_s": _num(result.wall_time_s),
         "integration": _jsonable(dict(result.integration)),
+        "converged": _converged(result.status, steady, result.mission.gains.delta_e),
+        "converged_within_m": _num(result.mission.gains.delta_e + CONVERGED_MARGIN),
         "steady": steady,
         "max_abs_tau": max_abs_tau,
         "tau_u_peak": peak,
@@ -207,6 +226,14 @@ def summarise(result: Any) -> dict:
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
     }
+
+
+def _converged(status: str, steady: dict, delta_e: float) -> bool:
+    """The run converged: it ended ``ok`` and over the steady window both the distance to
+    the path (dist_path) and d_e stayed within delta_e + :data:`CONVERGED_MARGIN`."""
+    limit = delta_e + CONVERGED_MARGIN
+    values = (steady["dist_path_max"], steady["d_e_max"])
+    return status == "ok" and all(v is not None and v <= limit for v in values)
 
 
 def _kind_metrics(result: Any) -> dict:

@@ -36,7 +36,7 @@ from .errors import PD as E_PD
 from .errors import RJ as E_RJ
 from .errors import SF as E_SF
 from .errors import ST as E_ST
-from .paths import path_segment
+from .paths import path_distance, path_segment
 from .vehicle import disturbance, pack_vehicle, plant_rhs_trig
 
 __all__ = [
@@ -145,12 +145,15 @@ TRAJECTORY_COLUMNS = (
     "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "s",
     "x_d", "y_d", "z_d", "d_e", "gamma1", "gamma2", "u_d", "p_d", "q_d", "r_d",
     "tau_u", "tau_p", "tau_q", "tau_r",
-    "tau_Eu", "tau_Ev", "tau_Ew", "tau_Ep", "tau_Eq", "tau_Er", "phase", "segment",
+    "tau_Eu", "tau_Ev", "tau_Ew", "tau_Ep", "tau_Eq", "tau_Er", "phase", "segment", "dist_path",
 )  # fmt: skip
 """Columns of trajectory.csv: SI units and rad; u_d, p_d, q_d, r_d are the virtual
 controls (13.42), (13.55) (u_d is 0 in the TURN phase, where it is not defined);
 tau_E* are the disturbances actually applied (13.8); phase is 0 (turn, section 13.5)
-or 1 (follow); segment is the index of the path segment that holds s (waypoints)."""
+or 1 (follow); segment is the index of the path segment that holds s (waypoints);
+dist_path is the distance from the vehicle to the nearest point of the path, m
+(:func:`auvpf.paths.path_distance`, filled in by :func:`run` after the integration: the
+compiled loops leave that last column zero)."""
 NCOL = len(TRAJECTORY_COLUMNS)
 
 GUARD_REASONS = {
@@ -765,6 +768,7 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
     prob, conditions = prepare(build_problem(mission), mission)
     res = simulate_problem(prob, progress=progress)
     traj = res.traj
+    path_distance(prob.pkind, prob.pprm, traj[:, 1:4], traj[:, 13], traj[:, NCOL - 1])  # in place
     t_end = float(traj[-1, 0]) if len(traj) else prob.t0
     guard: dict = {}
     if res.code == 0:

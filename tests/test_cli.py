@@ -31,9 +31,12 @@ COLUMNS = tuple(
     "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,s,x_d,y_d,z_d,d_e,gamma1,gamma2,u_d,p_d,q_d,r_d,"
     "tau_u,tau_p,tau_q,tau_r,tau_Eu,tau_Ev,tau_Ew,tau_Ep,tau_Eq,tau_Er".split(",")
 )
+FAKE_COLUMNS = COLUMNS + ("dist_path",)
 SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "integration", "steady",
-                "max_abs_tau", "tau_u_peak", "switch_time_s", "feasibility", "guard"}  # fmt: skip
-STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "gamma1_abs_max", "gamma2_abs_max", "phi_abs_max"}
+                "converged", "converged_within_m", "max_abs_tau", "tau_u_peak", "switch_time_s", "feasibility",
+                "guard"}  # fmt: skip
+STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "dist_path_max", "dist_path_mean", "gamma1_abs_max",
+               "gamma2_abs_max", "phi_abs_max"}  # fmt: skip
 
 
 def runner() -> CliRunner:
@@ -50,19 +53,21 @@ ESTIMATE_NAMES = ("theta1_a", "theta1_b", "theta2_c", "theta3_d", "theta4_e", "t
 def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimResult:
     """A helix-like run with known signals, sampled at the mission's output step up to
     its duration (or ``t_stop``): d_e = 60 e^(-t/20) + 0.2 + 0.01 sin t, m;
-    tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad."""
+    tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad;
+    dist_path = 0.02 + 30 e^(-t/20) + 0.001 cos t, m."""
     sim = mission.simulation
     t_last = sim.duration if t_stop is None else t_stop
     n = int(round(t_last / sim.output_step)) + 1
     t = np.linspace(0.0, t_last, n)
-    col = {c: i for i, c in enumerate(COLUMNS)}
-    tr = np.zeros((n, len(COLUMNS)))
+    col = {c: i for i, c in enumerate(FAKE_COLUMNS)}
+    tr = np.zeros((n, len(FAKE_COLUMNS)))
     s = 5.0 * t / 90.0
     tr[:, col["t"]] = t
     tr[:, col["s"]] = s
     tr[:, col["x_d"]], tr[:, col["y_d"]], tr[:, col["z_d"]] = -90 * np.cos(s), 90 * np.sin(s), 3 * s
     d_e = 60.0 * np.exp(-t / 20.0) + 0.2 + 0.01 * np.sin(t)
     tr[:, col["d_e"]] = d_e
+    tr[:, col["dist_path"]] = 0.02 + 30.0 * np.exp(-t / 20.0) + 0.001 * np.cos(t)
     tr[:, col["x"]] = tr[:, col["x_d"]] - d_e
     tr[:, col["y"]], tr[:, col["z"]] = tr[:, col["y_d"]], tr[:, col["z_d"]]
     tr[:, col["gamma1"]] = 0.3 * np.exp(-t / 10.0) * np.cos(t)
@@ -76,7 +81,7 @@ def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimRe
     steps = fake_steps(sim, t[-1])
     step = getattr(sim, "step", None)  # rk4: the step; adaptive: none given
     integration = {"method": sim.method, "steps": steps, "rejected_steps": 0, "step_min_s": step, "step_max_s": step}
-    return simulate.SimResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
+    return simulate.SimResult(mission, FAKE_COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
                               t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration)  # fmt: skip
 
 
@@ -115,7 +120,7 @@ def header(path: Path) -> list[str]:
 def test_csv_files_have_the_exact_header_and_ten_digit_values(tmp_path, short_mission):
     result = fake_result(load_mission(short_mission))
     report.write_outputs(result, tmp_path / "out", plots=False)
-    assert header(tmp_path / "out" / "trajectory.csv") == list(COLUMNS)
+    assert header(tmp_path / "out" / "trajectory.csv") == list(FAKE_COLUMNS)
     assert header(tmp_path / "out" / "estimates.csv") == ["t", *ESTIMATE_NAMES]
     traj = np.loadtxt(tmp_path / "out" / "trajectory.csv", delimiter=",", skiprows=1)
     est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
@@ -137,7 +142,7 @@ def test_summary_metrics_on_known_signals(tmp_path):
     t = result.trajectory[:, 0]
     window = t >= 240.0
     assert window.sum() == 1601, "samples 240.0, 240.1, ..., 400.0"
-    c = {name: result.trajectory[window, i] for i, name in enumerate(COLUMNS)}
+    c = {name: result.trajectory[window, i] for i, name in enumerate(FAKE_COLUMNS)}
     st = summary["steady"]
     assert st["from_t"] == 240.0
     assert st["d_e_max"] == np.max(c["d_e"]) and st["d_e_mean"] == pytest.approx(np.mean(c["d_e"]), rel=1e-15)
@@ -145,6 +150,11 @@ def test_summary_metrics_on_known_signals(tmp_path):
     assert st["gamma1_abs_max"] == np.max(np.abs(c["gamma1"]))
     assert st["gamma2_abs_max"] == pytest.approx(0.2 * np.exp(-24.0), rel=1e-12)
     assert st["phi_abs_max"] == np.max(np.abs(c["phi"]))
+    assert st["dist_path_max"] == np.max(c["dist_path"]) and st["dist_path_mean"] == pytest.approx(
+        np.mean(c["dist_path"]), rel=1e-15)
+    assert 0.019 < st["dist_path_mean"] < st["dist_path_max"] < 0.022
+    # both within delta_e + 0.3 m = 0.5 m over the window: converged
+    assert summary["converged"] is True and summary["converged_within_m"] == pytest.approx(0.5)
     tau_r = result.trajectory[:, COLUMNS.index("tau_r")]
     assert summary["max_abs_tau"] == {"tau_u": 250.0, "tau_p": 1.5, "tau_q": 2.5, "tau_r": np.max(np.abs(tau_r))}
     assert summary["tau_u_peak"] == {"value": -250.0, "t": 0.0}, "signed value at max |tau_u|"
@@ -163,8 +173,10 @@ def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):
                      reason="d_e fell below d_e* = 0.01 m (13.40) at t = 10 s")  # fmt: skip
     summary = report.write_outputs(result, tmp_path, plots=True)
     assert summary["status"] == "failed" and summary["reason"].startswith("d_e fell below")
-    assert summary["steady"] == {"from_t": 240.0, "d_e_max": None, "d_e_mean": None,
-                                 "gamma1_abs_max": None, "gamma2_abs_max": None, "phi_abs_max": None}  # fmt: skip
+    assert summary["steady"] == {"from_t": 240.0, "d_e_max": None, "d_e_mean": None, "dist_path_max": None,
+                                 "dist_path_mean": None, "gamma1_abs_max": None, "gamma2_abs_max": None,
+                                 "phi_abs_max": None}  # fmt: skip
+    assert summary["converged"] is False
     assert summary["max_abs_tau"]["tau_u"] == 250.0
     assert json.loads((tmp_path / "summary.json").read_text())["steady"]["d_e_max"] is None
 
@@ -654,9 +666,9 @@ def test_waypoints_from_csv(tmp_path, monkeypatch):
     assert res.exit_code == 0, res.output
     summary = json.loads((tmp_path / "w" / "summary.json").read_text())
     assert summary["waypoints"]["in_order"]
-    assert all(w["closest_approach"] < 2.0 for w in summary["waypoints"]["waypoints"])
+    assert all(w["closest_approach"] < 0.5 for w in summary["waypoints"]["waypoints"])  # delta_e + 0.3 m
     header = (tmp_path / "w" / "trajectory.csv").read_text().splitlines()[0].split(",")
-    assert header[-2:] == ["phase", "segment"]
+    assert header[-3:] == ["phase", "segment", "dist_path"]
 
 
 @pytest.mark.parametrize(
@@ -698,7 +710,7 @@ def test_forced_guard_trip_exits_1_with_a_complete_partial_trajectory(tmp_path):
     width = len(lines[0].split(","))
     rows = [ln.split(",") for ln in lines[1:]]
     assert len(rows) >= 2 and all(len(r) == width for r in rows)
-    numbers = np.array([[float(v) for v in r[:-2]] for r in rows])
+    numbers = np.array([[float(v) for v in r[:-3] + r[-1:]] for r in rows])  # all but phase and segment
     assert np.all(np.isfinite(numbers))
     assert float(rows[-1][0]) == pytest.approx(summary["t_end"])
     est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)

@@ -1,5 +1,8 @@
 """Mission kinds: turn first (section 13.5), parking (13.6.1) and waypoints (13.6.2)."""
 
+import math
+import re
+
 import numpy as np
 import pytest
 from helpers import ROOT
@@ -7,7 +10,7 @@ from helpers import ROOT
 from auvpf import controller as C
 from auvpf import missions as M
 from auvpf import simulate as S
-from auvpf.config import ConfigError, load_mission, mission_from_mapping, resolved_mission_dict
+from auvpf.config import DEFAULT_CORNER_RADIUS, ConfigError, load_mission, mission_from_mapping, resolved_mission_dict
 
 MISSIONS = ROOT / "missions"
 
@@ -104,8 +107,8 @@ def test_waypoints_are_passed_in_order_and_the_run_ends_at_the_last(waypoints):
     assert r.status == "ok", r.reason
     out = M.waypoint_metrics(r)
     assert out["in_order"]
-    for w in out["waypoints"]:
-        assert w["closest_approach"] is not None and w["closest_approach"] < 2.0, w
+    for w in out["waypoints"]:  # through every waypoint, the first one too (the lead-in leg)
+        assert w["closest_approach"] is not None and w["closest_approach"] < 0.2 + 0.3, w
     assert out["final_distance_to_last"] < 2.0
 
 
@@ -120,7 +123,9 @@ def test_switching_rule_segments_advance_and_states_carry_over(waypoints):
     s = _col(r, "s")
     for j in jumps:  # s, the state and the estimates are continuous across a switch
         assert abs(s[j + 1] - s[j]) < 1.0
-        assert np.max(np.abs(est[j + 1] - est[j]) / (1 + np.abs(est[j]))) < 0.05
+        # a reset would move them to 0.7 x nominal (30 %); at the short arcs of a corner the
+        # fast adaptation moves one by up to 6 % in the 0.1 s between two samples
+        assert np.max(np.abs(est[j + 1] - est[j]) / (1 + np.abs(est[j]))) < 0.1
         assert abs(_col(r, "x")[j + 1] - _col(r, "x")[j]) < 1.0
 
 
@@ -141,3 +146,59 @@ def test_vertical_leg_is_refused_naming_its_waypoint(tmp_path):
     with pytest.raises(ConfigError) as exc:
         mission_from_mapping(data, tmp_path / "w.yaml")
     assert any("the leg from waypoint 2 to waypoint 3 is vertical" in m for m in exc.value.messages)
+
+
+# ---------------------------------------------------------------- corners (issue 9, item 4)
+VEHICLE, GAINS = ROOT / "configs/vehicles/stand-in.yaml", ROOT / "configs/gains/stand-in.yaml"
+
+
+@pytest.mark.parametrize("radius", [0.0, DEFAULT_CORNER_RADIUS])
+def test_corner_sweep_is_refused_before_the_run_or_taken(tmp_path, radius):
+    """Corners of 30 to 180 degrees on the shipped vehicle and gains: each list is either
+    refused before the run, naming the waypoint, its turn and the smallest radius that
+    works (or the reversal), or run to the end, finite, through every waypoint within
+    delta_e + 0.3 m."""
+    taken, refused = [], []
+    for deg in range(30, 181, 15):
+        a = math.radians(deg)
+        pts = [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0], [40.0 + 40.0 * math.cos(a), 40.0 * math.sin(a), 0.0]]
+        m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], pts, radius, VEHICLE, GAINS)
+        try:
+            mission = mission_from_mapping(m, tmp_path / f"corner-{deg}.yaml")
+        except ConfigError as exc:
+            text = " ".join(exc.messages)
+            if deg == 180:
+                assert "waypoint 1: the path reverses there" in text
+            else:
+                assert re.search(rf"waypoint 1: a turn of {deg}\.0 degrees cannot be taken at radius 0 m "
+                                 r"\(expected waypoints\.radius >= 0\.5 m", text), text  # fmt: skip
+            refused.append(deg)
+            continue
+        r = S.run(mission)
+        assert r.status == "ok", (deg, r.reason)
+        assert np.isfinite(r.trajectory).all() and r.t_end == mission.simulation.duration
+        for w in M.waypoint_metrics(r)["waypoints"]:
+            assert w["closest_approach"] < 0.2 + 0.3, (deg, w)
+        taken.append(deg)
+    if radius == 0.0:  # sharp corners take turns up to 45 degrees
+        assert taken == [30, 45] and refused == list(range(60, 181, 15))
+    else:
+        assert taken == list(range(30, 166, 15)) and refused == [180]
+
+
+def test_a_start_far_outside_the_path_range_is_refused(tmp_path):
+    """initial.s beyond the waypoint chain, past the parking point, or far out on a helix
+    is refused before the run (issue 11, item 7)."""
+    cases = {
+        "waypoints.yaml": (2000.0, "initial.s: 2000 m is outside the waypoint chain (expected 0 <= s <= "),
+        "parking.yaml": (5.0, "initial.s: 5 m is past the parking point"),
+        "helix.yaml": (1e15, "initial.s: 1e+15 rad is far outside the path's meaningful range (expected |s| <= 1e+06"),
+    }
+    for name, (s0, message) in cases.items():
+        data = resolved_mission_dict(load_mission(MISSIONS / name))
+        data["initial"]["s"] = s0
+        with pytest.raises(ConfigError) as exc:
+            mission_from_mapping(data, tmp_path / name)
+        assert any(message in m for m in exc.value.messages), exc.value.messages
+        data["initial"]["s"] = 0.0 if name != "waypoints.yaml" else 10.0
+        mission_from_mapping(data, tmp_path / name)  # inside the range: accepted

@@ -2,12 +2,15 @@
 tangents, regularity and the segment switching rule."""
 
 import math
+import re
 
 import numpy as np
 import pytest
 
 from auvpf.paths import (
     CHAIN,
+    START_AT_FIRST,
+    corner_reach,
     SEG_ARC,
     SEG_LINE,
     chain_from_waypoints,
@@ -20,26 +23,35 @@ from auvpf.paths import (
 POINTS = [[0, 0, 0], [120, 0, 10], [120, 100, 10], [0, 100, 30], [-40, 20, 20]]
 
 
-@pytest.mark.parametrize("radius", [0.0, 15.0])
-def test_chain_is_continuous_and_passes_every_waypoint(radius):
-    segs, s_wp = chain_from_waypoints(POINTS, radius)
+CHAINS = [(0.0, "through"), (15.0, "through"), (15.0, "cut")]
+
+
+def _turn(points, i):
+    d0 = np.subtract(points[i], points[i - 1])
+    d1 = np.subtract(points[i + 1], points[i])
+    return math.acos(d0 @ d1 / np.linalg.norm(d0) / np.linalg.norm(d1))
+
+
+@pytest.mark.parametrize("radius,corners", CHAINS)
+def test_chain_is_continuous_and_passes_every_waypoint(radius, corners):
+    segs, s_wp = chain_from_waypoints(POINTS, radius, corners)
     prm = pack_chain(segs)
     for a, b in zip(segs, segs[1:]):
         assert a.s1 == b.s0
         left = np.array(path_eval(CHAIN, prm, a.s1 - 1e-9)[:3])
         right = np.array(path_eval(CHAIN, prm, a.s1 + 1e-9)[:3])
         np.testing.assert_allclose(left, right, atol=1e-7, err_msg="p_d jumps at a segment end")
-    if radius == 0.0:
-        for p, s in zip(POINTS, s_wp):
-            np.testing.assert_allclose(path_eval(CHAIN, prm, s)[:3], p, atol=1e-9)
-    else:  # the arcs cut the corners: the path passes within R (1/cos(a/2) - 1) of each
-        for i, (p, s) in enumerate(zip(POINTS, s_wp)):
-            d = np.linalg.norm(np.array(path_eval(CHAIN, prm, s)[:3]) - p)
-            assert d <= (radius if 0 < i < len(POINTS) - 1 else 1e-9)
+    for i, (p, s) in enumerate(zip(POINTS, s_wp)):
+        d = np.linalg.norm(np.array(path_eval(CHAIN, prm, s)[:3]) - p)
+        if corners == "through" or i in (0, len(POINTS) - 1):
+            assert d < 1e-9, f"waypoint {i} missed by {d} m"
+        else:  # one arc tangent to both legs: its middle lies R (1/cos(a/2) - 1) inside the corner
+            assert d == pytest.approx(radius * (1 / math.cos(_turn(POINTS, i) / 2) - 1), rel=1e-9)
 
 
-def test_tangents_are_unit_and_match_finite_differences():
-    segs, _ = chain_from_waypoints(POINTS, 15.0)
+@pytest.mark.parametrize("radius,corners", CHAINS[1:])
+def test_tangents_are_unit_and_match_finite_differences(radius, corners):
+    segs, _ = chain_from_waypoints(POINTS, radius, corners)
     prm = pack_chain(segs)
     h = 1e-5
     for sg in segs:
@@ -50,16 +62,59 @@ def test_tangents_are_unit_and_match_finite_differences():
             np.testing.assert_allclose(P[3:6], fd1, atol=1e-7, err_msg="p_d'")
             np.testing.assert_allclose(P[6:9], fd2, atol=1e-6, err_msg="p_d''")
             assert np.linalg.norm(P[3:6]) == pytest.approx(1.0)  # s is arc length
+            curvature = np.linalg.norm(P[6:9])
+            assert curvature == pytest.approx(1 / radius if sg.type == SEG_ARC else 0.0)
 
 
-def test_arc_blend_is_tangent_to_both_legs():
-    segs, _ = chain_from_waypoints(POINTS, 15.0)
+@pytest.mark.parametrize("radius,corners,types", [
+    (15.0, "through", [SEG_LINE] + [SEG_ARC] * 4),
+    (15.0, "cut", [SEG_LINE, SEG_ARC]),
+])  # fmt: skip
+def test_corner_curves_are_tangent_to_both_legs(radius, corners, types):
+    segs, s_wp = chain_from_waypoints(POINTS, radius, corners)
     prm = pack_chain(segs)
     for a, b in zip(segs, segs[1:]):
         ta = np.array(path_eval(CHAIN, prm, a.s1 - 1e-9)[3:6])
         tb = np.array(path_eval(CHAIN, prm, b.s0 + 1e-9)[3:6])
-        np.testing.assert_allclose(ta, tb, atol=1e-6, err_msg="tangent jumps where an arc meets a leg")
-    assert [sg.type for sg in segs] == [SEG_LINE, SEG_ARC] * 3 + [SEG_LINE]
+        np.testing.assert_allclose(ta, tb, atol=1e-6, err_msg="tangent jumps where two segments meet")
+    assert [sg.type for sg in segs] == types * 3 + [SEG_LINE]
+    if corners == "through":  # at the waypoint the tangent bisects the two legs
+        for i in range(1, len(POINTS) - 1):
+            d0 = np.subtract(POINTS[i], POINTS[i - 1])
+            d1 = np.subtract(POINTS[i + 1], POINTS[i])
+            bis = d0 / np.linalg.norm(d0) + d1 / np.linalg.norm(d1)
+            np.testing.assert_allclose(path_eval(CHAIN, prm, s_wp[i])[3:6], bis / np.linalg.norm(bis), atol=1e-12)
+
+
+def test_lead_in_leg_from_the_start():
+    """A start off waypoint 0 leads to it along a leg (s = 0 at the start); a start
+    within START_AT_FIRST of it counts as at it."""
+    start = [-30.0, -40.0, 5.0]
+    segs, s_wp = chain_from_waypoints(POINTS, 4.0, "through", start=start)
+    prm = pack_chain(segs)
+    np.testing.assert_allclose(path_eval(CHAIN, prm, 0.0)[:3], start, atol=1e-12)
+    for p, s in zip(POINTS, s_wp):
+        np.testing.assert_allclose(path_eval(CHAIN, prm, s)[:3], p, atol=1e-9)
+    assert len(s_wp) == len(POINTS) and s_wp[0] > 45.0
+    near = np.add(POINTS[0], [0.0, START_AT_FIRST * 0.99, 0.0])
+    _, s_near = chain_from_waypoints(POINTS, 4.0, "through", start=near)
+    np.testing.assert_array_equal(s_near, chain_from_waypoints(POINTS, 4.0, "through")[1])
+
+
+@pytest.mark.parametrize("radius,corners", [(0.0, "through"), (4.0, "through"), (4.0, "cut"), (1e3, "through")])
+def test_a_reversal_is_refused_at_any_radius(radius, corners):
+    with pytest.raises(ValueError, match="waypoint 1: the path reverses there"):
+        chain_from_waypoints([[0, 0, 0], [50, 0, 0], [0, 0, 0]], radius, corners)
+
+
+@pytest.mark.parametrize("corners", ["through", "cut"])
+def test_a_radius_too_big_for_its_legs_is_refused_with_the_largest_that_fits(corners):
+    pts = [[0, 0, 0], [50, 0, 0], [50, 50, 0], [100, 50, 0]]
+    with pytest.raises(ValueError, match=r"waypoint 1: a corner radius of 1e\+06 m does not fit its legs") as exc:
+        chain_from_waypoints(pts, 1e6, corners)
+    fit = float(re.search(r"a radius of at most ([0-9.e+-]+) m", str(exc.value)).group(1))
+    assert fit == pytest.approx(25.0 / corner_reach(math.pi / 2, corners), rel=1e-3)  # half the middle leg
+    chain_from_waypoints(pts, fit * (1 - 1e-3), corners)  # just under it fits
 
 
 def test_sharp_corners_have_tangent_jumps():
@@ -83,7 +138,7 @@ def test_switching_rule_segment_changes_at_the_end():
 
 
 def test_regularity_of_chain():
-    segs, _ = chain_from_waypoints(POINTS, 15.0)
+    segs, _ = chain_from_waypoints(POINTS, 15.0, "through")
     reg = regularity(CHAIN, pack_chain(segs))
     assert reg["a3_min"] == reg["a3_max"] == 1.0
     assert reg["a2_min"] > 0.9  # legs climb gently: horizontal part of the unit tangent
