@@ -154,6 +154,10 @@ def _fmt(value: float | None, unit: str, digits: int = 4) -> str:
     return "n/a" if value is None else f"{value:#.{digits}g} {unit}"
 
 
+def _plain(value: float | None, unit: str) -> str:
+    return "n/a" if value is None else f"{value:.4g} {unit}"
+
+
 def _pair(a: float | None, b: float | None, unit: str) -> tuple[str, str]:
     """Two values with enough significant digits (4 to 10) that they read differently
     when they differ, e.g. '0.2000' against '0.2001' rather than '0.2' and '0.2'."""
@@ -190,12 +194,13 @@ def summary_line(summary: dict, outdir: Path) -> str:
     p_max, p_mean = _pair(st["dist_path_max"], st["dist_path_mean"], "m")
     verdict = "converged" if summary["converged"] else "NOT converged"
     return (
-        f"{summary['mission']}: {summary['status']}, {verdict} (within {_fmt(summary['converged_within_m'], 'm')}), "
-        f"t_end {_fmt(summary['t_end'], 's')}, {summary['steps']} steps in {_fmt(summary['wall_time_s'], 's')}; "
+        f"{summary['mission']}: {summary['status']}, t_end {_plain(summary['t_end'], 's')}, "
+        f"{summary['steps']} steps in {_plain(summary['wall_time_s'], 's')}; "
+        f"{verdict} (distance to the path and d_e within {_plain(summary['converged_within_m'], 'm')}); "
         f"steady (t >= {st['from_t']:g} s): distance to the path max {p_max}, mean {p_mean}; "
         f"d_e max {d_max}, mean {d_mean}; |gamma1| max {_fmt(st['gamma1_abs_max'], 'rad')}, "
         f"|gamma2| max {_fmt(st['gamma2_abs_max'], 'rad')}{_kind_part(summary)}; "
-        f"max |tau_u| {_fmt(summary['max_abs_tau']['tau_u'], 'N')} -> {outdir}"
+        f"max |tau_u| {_plain(summary['max_abs_tau']['tau_u'], 'N')} -> {outdir}"
     )
 
 

@@ -696,13 +696,15 @@ class Mission(_Strict):
             except ValueError as exc:
                 raise ValueError(f"waypoints: {exc} (with the lead-in leg from initial.position)") from None
             r_min = CORNER_RADIUS_PER_DELTA * self.gains.delta_e
-            for i, a in waypoint_turns(wp.points, start):
-                if a > SHARP_TURN_MAX and wp.radius < r_min:
+            for i, a, radius in waypoint_turns(wp.points, wp.radius, wp.corners, start):
+                if a > SHARP_TURN_MAX and radius < r_min:
+                    lead = (f" (the lead-in from initial.position, {radius:.3g} m at its end, is too short: "
+                            "start farther from waypoint 0, or within 0.5 m of it)") if radius < wp.radius else ""
                     raise ValueError(
                         f"waypoints: waypoint {i}: a turn of {math.degrees(a):.1f} degrees cannot be taken at "
-                        f"radius {wp.radius:g} m (expected waypoints.radius >= {r_min:.3g} m = "
+                        f"radius {radius:g} m (expected waypoints.radius >= {r_min:.3g} m = "
                         f"{CORNER_RADIUS_PER_DELTA:g} delta_e, or turns of at most "
-                        f"{math.degrees(SHARP_TURN_MAX):.0f} degrees; docs/controller.md section 6.3)"
+                        f"{math.degrees(SHARP_TURN_MAX):.0f} degrees; docs/controller.md section 6.3){lead}"
                     )
             if self.initial.s != "auto" and not 0.0 <= self.initial.s <= segs[-1].s1:
                 raise ValueError(

@@ -306,11 +306,54 @@ def _route(points, start, min_horizontal: float = 1e-3):
     return P, off, legs / lengths[:, None], lengths, name
 
 
-def waypoint_turns(points, start=None) -> list[tuple[int, float]]:
-    """(waypoint index, turn angle in rad) of every corner of the route of
-    :func:`chain_from_waypoints` (waypoint 0 too when the route has a lead-in leg)."""
-    P, off, d, _, _ = _route(points, start)
-    return [(j - off, corner_turn(d[j - 1], d[j])) for j in range(1, len(P) - 1)]
+def _corners(points, radius: float, corners: str, start, min_horizontal: float = 1e-3):
+    """The route of :func:`_route` with, at every corner P[j], its turn angle turn[j]
+    (rad) and the length reach[j] (m) that its curve takes of each leg (0: a sharp
+    corner). The corner at waypoint 0 after a lead-in leg from the start takes at most
+    the lead-in: its radius is the smaller of ``radius`` and what fits (the user drew
+    no lead-in to fit it to). Raises ValueError for a reversal or a radius too big for
+    the legs the user gave."""
+    if corners not in CORNER_MODES:
+        raise ValueError(f"unknown corner mode {corners!r} (expected one of {', '.join(CORNER_MODES)})")
+    P, off, d, lengths, name = _route(points, start, min_horizontal)
+    n = len(P)
+    turn = np.zeros(n)
+    reach = np.zeros(n)  # tangent length T of the corner at P[j], m
+    for j in range(1, n - 1):
+        a = corner_turn(d[j - 1], d[j])
+        turn[j] = a
+        if a > math.pi - 1e-3:
+            raise ValueError(
+                f"{name(j)}: the path reverses there (a turn of {math.degrees(a):.2f} degrees; "
+                "expected a turn of less than 180 degrees: add a waypoint to the side)"
+            )
+        if radius <= 0.0 or a <= 1e-9:
+            continue
+        reach[j] = radius * corner_reach(a, corners)
+        room_in = lengths[j - 1] if j == 1 else 0.5 * lengths[j - 1]
+        room_out = lengths[j] if j == n - 2 else 0.5 * lengths[j]
+        room = min(room_in, room_out)
+        if j == off == 1:
+            reach[j] = min(reach[j], room)
+        elif reach[j] > room * (1.0 + 1e-12):
+            fit = room / corner_reach(a, corners)
+            raise ValueError(
+                f"{name(j)}: a corner radius of {radius:g} m does not fit its legs: the {corners} corner "
+                f"turn of {math.degrees(a):.1f} degrees takes {reach[j]:.4g} m of each leg, and the "
+                f"legs allow {room:.4g} m (expected a radius of at most {fit:.4g} m, or longer legs)"
+            )
+    return P, off, d, lengths, name, turn, reach
+
+
+def waypoint_turns(points, radius: float, corners: str = "through", start=None) -> list[tuple[int, float, float]]:
+    """(waypoint index, turn angle in rad, corner radius in m) of every corner of the
+    route of :func:`chain_from_waypoints` (waypoint 0 too when the route has a lead-in
+    leg; its radius may be smaller than ``radius``, see :func:`_corners`)."""
+    P, off, _, _, _, turn, reach = _corners(points, radius, corners, start)
+    return [
+        (j - off, float(turn[j]), float(reach[j] / corner_reach(turn[j], corners)) if reach[j] > 0.0 else 0.0)
+        for j in range(1, len(P) - 1)
+    ]
 
 
 def chain_from_waypoints(points, radius: float, corners: str = "through",
@@ -337,40 +380,14 @@ def chain_from_waypoints(points, radius: float, corners: str = "through",
       R (1/cos(a/2) - 1) inside the waypoint.
 
     Each corner may take at most half of a leg between two corners, or the whole of a
-    leg to the start or to the last waypoint. Returns (segments, s_at_waypoint).
+    leg to the start or to the last waypoint; the corner after the lead-in takes at most
+    the lead-in (its radius shrinks to fit: :func:`_corners`). Returns (segments, s_at_waypoint).
     Raises ValueError naming the waypoint: a vertical leg or a repeated point, a path
     that reverses (a turn of 180 degrees, at any radius), a radius too big for its legs
     (with the largest that fits), a curve that turns through the vertical (Assumption
     13.1)."""
-    if corners not in CORNER_MODES:
-        raise ValueError(f"unknown corner mode {corners!r} (expected one of {', '.join(CORNER_MODES)})")
-    P, off, d, lengths, name = _route(points, start, min_horizontal)
+    P, off, d, lengths, name, turn, reach = _corners(points, radius, corners, start, min_horizontal)
     n = len(P)
-    turn = np.zeros(n)
-    reach = np.zeros(n)  # tangent length T of the corner at P[j], m
-    for j in range(1, n - 1):
-        a = corner_turn(d[j - 1], d[j])
-        turn[j] = a
-        if a > math.pi - 1e-3:
-            raise ValueError(
-                f"{name(j)}: the path reverses there (a turn of {math.degrees(a):.2f} degrees; "
-                "expected a turn of less than 180 degrees: add a waypoint to the side)"
-            )
-        if radius > 0.0 and a > 1e-9:
-            reach[j] = radius * corner_reach(a, corners)
-    for j in range(1, n - 1):
-        if reach[j] == 0.0:
-            continue
-        room_in = lengths[j - 1] if j == 1 else 0.5 * lengths[j - 1]
-        room_out = lengths[j] if j == n - 2 else 0.5 * lengths[j]
-        room = min(room_in, room_out)
-        if reach[j] > room * (1.0 + 1e-12):
-            fit = room / corner_reach(turn[j], corners)
-            raise ValueError(
-                f"{name(j)}: a corner radius of {radius:g} m does not fit its legs: the {corners} corner "
-                f"turn of {math.degrees(turn[j]):.1f} degrees takes {reach[j]:.4g} m of each leg, and the "
-                f"legs allow {room:.4g} m (expected a radius of at most {fit:.4g} m, or longer legs)"
-            )
     segs: list[Segment] = []
     s = 0.0
     s_pt = [0.0]  # s of P[j]

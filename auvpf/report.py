@@ -70,7 +70,7 @@ __all__ = [
 DATA_FILES = ("trajectory.csv", "estimates.csv", "summary.json", "resolved.yaml")
 """Files that :func:`write_outputs` always writes."""
 
-PLOT_FILES = ("path_3d.png", "horizontal_and_error.png", "controls.png", "errors.png")
+PLOT_FILES = ("path_3d.png", "horizontal_and_error.png", "depth_and_speed.png", "controls.png", "errors.png")
 """Figures that :func:`write_outputs` writes unless ``plots`` is False."""
 
 OUTPUT_FILES = DATA_FILES + PLOT_FILES
@@ -216,9 +216,9 @@ def summarise(result: Any) -> dict:
         "steps": int(result.steps),
         "wall_time_s": _num(result.wall_time_s),
         "integration": _jsonable(dict(result.integration)),
+        "steady": steady,
         "converged": _converged(result.status, steady, result.mission.gains.delta_e),
         "converged_within_m": _num(result.mission.gains.delta_e + CONVERGED_MARGIN),
-        "steady": steady,
         "max_abs_tau": max_abs_tau,
         "tau_u_peak": peak,
         "switch_time_s": _num(switch) if (switch := getattr(result, "switch_time", None)) is not None else None,
@@ -545,79 +545,192 @@ def _marks(result: Any):
     return None
 
 
+_TITLES = {
+    "path_following": ("Path following in 3-D (figure 13.3)", "Path following (figure 13.4)"),
+    "parking": ("Parking at a pose in 3-D (section 13.6.1)", "Parking (section 13.6.1)"),
+    "waypoints": ("Through waypoints in 3-D (section 13.6.2)", "Through waypoints (section 13.6.2)"),
+}
+"""Titles of path_3d.png and horizontal_and_error.png by mission kind."""
+
+
+def _steady_from(result: Any) -> float:
+    """``from_t`` of :func:`summarise`: the start of the steady window, s."""
+    t = _column(result, "t")
+    return (float(t[0]) if t.size else 0.0) + (1.0 - STEADY_FRACTION) * result.mission.simulation.duration
+
+
+def _title_and_legend(axis: Any, title: str, ncol: int = 3, handles: Any = None) -> None:
+    """The title at the left above ``axis`` and its legend at the right on the same line,
+    outside the axes, so that it never covers the data."""
+    axis.set_title(title, loc="left", y=1.0, fontsize="medium")
+    kwargs = {} if handles is None else {"handles": handles}
+    axis.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=ncol, frameon=False, fontsize="small",
+                borderaxespad=0.1, handlelength=1.5, columnspacing=1.0, **kwargs)  # fmt: skip
+
+
+def _number_points(axis: Any, xs: Sequence[float], ys: Sequence[float], zs: Sequence[float] | None = None) -> None:
+    """Write the index of each point beside it (waypoints are numbered from 0)."""
+    for i, (x, y) in enumerate(zip(xs, ys)):
+        if zs is None:
+            axis.annotate(str(i), (x, y), textcoords="offset points", xytext=(5, 5), color="r", fontsize="small")
+        else:
+            axis.text(x, y, zs[i], f" {i}", color="r", fontsize="small")
+
+
+def _virtual_speed(result: Any, c: dict) -> np.ndarray:
+    """u0, the speed of the virtual vessel along the path (m/s), at every sample: (13.44)
+    u0* (1 - chi1 e^(-chi2 (t - t0))) e^(-chi3 d_e), t0 the start of path following;
+    or (13.96) u0* (1 - e^(-chi1 d_ep)) e^(-chi2 d_e), d_ep = |p_d - p_p| (parking) or
+    the path left, s_end - s (waypoints). NaN in the turn of section 13.5, where the
+    virtual vessel waits."""
+    m = result.mission
+    sp = m.speed
+    t, d_e = c["t"], c["d_e"]
+    if sp.law == "13.44":
+        t0 = getattr(result, "switch_time", None) or (float(t[0]) if t.size else 0.0)
+        u0 = sp.u0_star * (1.0 - sp.chi1 * np.exp(-sp.chi2 * (t - t0))) * np.exp(-sp.chi3 * d_e)
+    else:
+        if m.kind == "parking":
+            d_ep = np.sqrt(sum((c[k] - p) ** 2 for k, p in zip(("x_d", "y_d", "z_d"), m.parking.position)))
+        else:
+            from auvpf.missions import mission_path
+
+            d_ep = np.maximum(mission_path(m).s_end - c["s"], 0.0)
+        u0 = sp.u0_star * (1.0 - np.exp(-sp.chi1 * d_ep)) * np.exp(-sp.chi2 * d_e)
+    return np.where(_following(c), u0, np.nan)
+
+
+def _following(c: dict) -> np.ndarray:
+    """Whether each sample is in the FOLLOW phase (all of them without a phase column)."""
+    return c["phase"] == 1 if "phase" in c else np.ones(c["t"].shape, dtype=bool)
+
+
+def _positive(x: np.ndarray) -> np.ndarray:
+    """``x`` with the values <= 0 as NaN (not drawn on a log scale)."""
+    return np.where(x > 0.0, x, np.nan)
+
+
 def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     """Draw the figures of :func:`write_plots`; ``opener(name)`` is a context manager
     giving the binary file to write each one into."""
     c = dict(zip(result.columns, result.trajectory.T, strict=True))
     t = c["t"]
-
-    # Figure 13.3: 3-D, reference dotted; z is down, so the z axis is inverted.
-    fig = _figure((6.4, 5.6), left=0.0, right=0.95, bottom=0.03, top=0.95)
-    ax = fig.add_subplot(projection="3d")
-    ax.plot(c["x"], c["y"], c["z"], "-", lw=1.2, label="vehicle (x, y, z)")
-    ax.plot(c["x_d"], c["y_d"], c["z_d"], ":", lw=1.2, color="k", label="path (x_d, y_d, z_d)")
+    kind = getattr(result.mission, "kind", "path_following")
+    title_3d, title_plane = _TITLES[kind]
     marks = _marks(result)
+    delta_e = result.mission.gains.delta_e
+
+    # Figure 13.3: 3-D, seen from above-south-west: east, north, and z down (inverted).
+    fig = _figure((6.4, 6.0), left=0.0, right=0.95, bottom=0.1, top=0.95)
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(c["y"], c["x"], c["z"], "-", lw=1.2, label="vehicle")
+    ax.plot(c["y_d"], c["x_d"], c["z_d"], ":", lw=1.2, color="k", label=r"virtual vessel $p_d(s)$")
+    ax.plot(c["y"][:1], c["x"][:1], c["z"][:1], "o", color="C0", ms=5, label="start")
     if marks is not None:
         pts, label = marks
-        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], marker="x", color="r", s=40, label=label)
+        ax.scatter(pts[:, 1], pts[:, 0], pts[:, 2], marker="x", color="r", s=40, label=label)
+        if kind == "waypoints":
+            _number_points(ax, pts[:, 1], pts[:, 0], pts[:, 2])
     ax.invert_zaxis()
-    ax.set_xlabel("x, north [m]")
-    ax.set_ylabel("y, east [m]")
+    ax.set_xlabel("y, east [m]")
+    ax.set_ylabel("x, north [m]")
     ax.set_zlabel("z, down [m]")
-    ax.set_title("Path following in 3-D (figure 13.3)")
-    ax.legend(loc="upper left")
+    ax.set_title(title_3d)
+    fig.legend(loc="lower center", ncol=4, frameon=False, fontsize="small")
     _save(fig, opener, "path_3d.png")
 
-    # Figure 13.4: a) horizontal plane, b) d_e(t).
-    fig = _figure((10.0, 4.2), bottom=0.12, top=0.9, wspace=0.25)
+    # Figure 13.4: a) horizontal plane from above (east right, north up), b) d_e and the
+    # distance to the path, on a log scale.
+    fig = _figure((11.0, 4.8), left=0.07, bottom=0.12, top=0.84, wspace=0.22)
     a, b = fig.subplots(1, 2)
-    a.plot(c["x"], c["y"], "-", lw=1.2, label="vehicle")
-    a.plot(c["x_d"], c["y_d"], ":", lw=1.2, color="k", label="path")
-    a.set_xlabel("x, north [m]")
-    a.set_ylabel("y, east [m]")
+    a.plot(c["y"], c["x"], "-", lw=1.2, label="vehicle")
+    a.plot(c["y_d"], c["x_d"], ":", lw=1.2, color="k", label="virtual vessel")
+    a.plot(c["y"][:1], c["x"][:1], "o", color="C0", ms=5, label="start")
     if marks is not None:
-        a.plot(marks[0][:, 0], marks[0][:, 1], "x", color="r", ms=7, label=marks[1])
+        a.plot(marks[0][:, 1], marks[0][:, 0], "x", color="r", ms=7, label=marks[1])
+        if kind == "waypoints":
+            _number_points(a, marks[0][:, 1], marks[0][:, 0])
+    a.set_xlabel("y, east [m]")
+    a.set_ylabel("x, north [m]")
     a.set_aspect("equal", adjustable="datalim")
-    _short_title(a, "a) horizontal plane")
-    a.legend()
-    b.plot(t, c["d_e"], lw=1.0)
+    _title_and_legend(a, "a) from above", ncol=2)
+    b.plot(t, _positive(c["d_e"]), lw=1.0, label=r"$d_e$, to $p_d(s)$ (13.11)")
+    if "dist_path" in c:
+        b.plot(t, _positive(c["dist_path"]), lw=1.0, color="C2", label="distance to the path")
+    b.axhline(delta_e, color="0.4", ls=":", lw=0.9, label=rf"$\delta_e$ = {delta_e:g} m")
+    b.set_yscale("log")
     b.set_xlabel("t [s]")
-    b.set_ylabel("d_e [m]")
-    _short_title(b, "b) path-following error d_e")
+    b.set_ylabel("distance [m]")
+    _title_and_legend(b, "b) errors", ncol=1)
     for axis in (a, b):
-        axis.grid(True, alpha=0.3)
+        axis.grid(True, alpha=0.3, which="both")
+    fig.suptitle(title_plane, x=0.07, ha="left")
     _save(fig, opener, "horizontal_and_error.png")
 
-    # Figure 13.5: control inputs, in the chapter's panel order, with the right names.
-    fig = _figure((10.0, 6.4), left=0.1, hspace=0.45, wspace=0.3)
-    ax = fig.subplots(2, 2)
-    panels = (
-        ("tau_u", "a) surge force", "N"),
-        ("tau_r", "b) yaw moment", "N m"),
-        ("tau_q", "c) pitch moment", "N m"),
-        ("tau_p", "d) roll moment", "N m"),
-    )
-    for axis, (name, title, unit) in zip(ax.flat, panels):
-        axis.plot(t, c[name], lw=1.0)
-        _short_title(axis, f"{title} {name} [{unit}]")
-        axis.set_xlabel("t [s]")
-        axis.set_ylabel(f"{name} [{unit}]")
+    # Depth and speed.
+    fig = _figure((11.0, 4.2), left=0.07, bottom=0.13, top=0.84, wspace=0.22)
+    a, b = fig.subplots(1, 2)
+    a.plot(t, c["z"], lw=1.0, label="$z$, vehicle")
+    a.plot(t, c["z_d"], ":", lw=1.2, color="k", label=r"$z_d$, virtual vessel")
+    a.invert_yaxis()
+    a.set_xlabel("t [s]")
+    a.set_ylabel("z, down [m]")
+    _title_and_legend(a, "a) depth", ncol=2)
+    follow = _following(c)
+    b.plot(t, c["u"], lw=1.0, label="$u$, surge")
+    b.plot(t, np.where(follow, c["u_d"], np.nan), lw=1.0, label="$u_d$ (13.42)")
+    u0 = _virtual_speed(result, c)
+    b.plot(t, u0, "--", lw=1.0, color="k", label="$u_0$, virtual vessel")
+    b.set_xlabel("t [s]")
+    b.set_ylabel("speed [m/s]")
+    _title_and_legend(b, "b) speeds", ncol=3)
+    for axis in (a, b):
         axis.grid(True, alpha=0.3)
+    fig.suptitle("Depth and speed", x=0.07, ha="left")
+    _save(fig, opener, "depth_and_speed.png")
+
+    # Figure 13.5: control inputs, in the chapter's panel order, with the right names;
+    # the right column is the steady window (the start-up peak hides it on the left).
+    from_t = _steady_from(result)
+    steady = t >= from_t - 1e-9 * max(1.0, abs(from_t))
+    fig = _figure((11.0, 10.0), left=0.08, right=0.98, bottom=0.05, top=0.93, hspace=0.5, wspace=0.22)
+    ax = fig.subplots(4, 2)
+    panels = (
+        ("tau_u", "surge force", r"\tau_u", "N"),
+        ("tau_r", "yaw moment", r"\tau_r", "N m"),
+        ("tau_q", "pitch moment", r"\tau_q", "N m"),
+        ("tau_p", "roll moment", r"\tau_p", "N m"),
+    )
+    for k, (name, what, sym, unit) in enumerate(panels):
+        left, right = ax[k]
+        left.plot(t, c[name], lw=1.0)
+        _short_title(left, f"{'abcd'[k]}) {what} ${sym}$, whole run")
+        if steady.any():
+            right.plot(t[steady], c[name][steady], lw=1.0)
+        else:
+            right.text(0.5, 0.5, f"the run ended before t = {from_t:g} s", ha="center", va="center",
+                       transform=right.transAxes)  # fmt: skip
+        _short_title(right, f"${sym}$ in the steady window, t $\\geq$ {from_t:g} s")
+        for axis in (left, right):
+            axis.set_ylabel(f"${sym}$ [{unit}]")
+            axis.grid(True, alpha=0.3)
+            if k == 3:
+                axis.set_xlabel("t [s]")
+    fig.suptitle("Control inputs (figure 13.5; $\\tau_p$ is roll, $\\tau_q$ pitch)", x=0.08, ha="left")
     _save(fig, opener, "controls.png")
 
     # Errors and the convergence of the adaptive estimates.
-    fig = _figure((10.0, 9.0), top=0.95, bottom=0.06, hspace=0.45, wspace=0.25)
+    fig = _figure((11.0, 10.0), left=0.08, right=0.98, top=0.93, bottom=0.1, hspace=0.5, wspace=0.22)
     ax = fig.subplots(3, 2)
     axes = list(ax.flat)
-    axes[0].plot(t, c["gamma1"], lw=1.0, label="gamma1")
-    axes[0].plot(t, c["gamma2"], lw=1.0, label="gamma2")
-    axes[0].plot(t, c["phi"], lw=1.0, label="phi")
+    axes[0].plot(t, c["gamma1"], lw=1.0, label=r"$\gamma_1$")
+    axes[0].plot(t, c["gamma2"], lw=1.0, label=r"$\gamma_2$")
+    axes[0].plot(t, c["phi"], lw=1.0, label=r"$\phi$")
     axes[0].set_ylabel("angle [rad]")
-    axes[0].set_title("orientation errors gamma1, gamma2 (13.32) and roll phi")
-    axes[0].legend()
-    axes[1].plot(t, c["u"] - c["u_d"], lw=1.0)
-    axes[1].set_ylabel("u - u_d [m/s]")
-    axes[1].set_title("surge error u~ = u - u_d (13.41)")
+    _title_and_legend(axes[0], "a) orientation errors (13.32), roll")
+    axes[1].plot(t, np.where(follow, c["u"] - c["u_d"], np.nan), lw=1.0)
+    axes[1].set_ylabel(r"$\tilde u = u - u_d$ [m/s]")
+    _short_title(axes[1], r"b) surge error $\tilde u = u - u_d$ (13.41)")
     t_est = np.asarray(result.estimates)[:, 0]
     rel = _relative_estimates(result)
     gains = result.mission.gains
@@ -625,21 +738,26 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     limit = omega * (1.0 + gains.mu)  # (omega_M + mu_i) / |nominal|: the projection's limit
     groups = list(_estimate_groups(result.estimate_names).items())[:4]
     colors = _cycle_colors()
-    for axis, (group, idx) in zip(axes[2:], groups):
+    handles = []
+    for k, (axis, (group, idx)) in enumerate(zip(axes[2:], groups)):
         _lines(axis, t_est, rel[:, idx], colors, lw=0.9)
-        marks = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
+        handles = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
         for sign in (1.0, -1.0):
             a = axis.axhline(sign * omega, color="0.45", ls="--", lw=0.8,
-                             label=f"+-(1 + spread) = +-{omega:.4g}: omega_M")  # fmt: skip
+                             label=rf"$\pm(1 + $spread$) = \pm${omega:.4g}: $\omega_M$")  # fmt: skip
             b = axis.axhline(sign * limit, color="0.45", ls="-.", lw=0.8,
-                             label=f"+-(1 + spread)(1 + mu) = +-{limit:.4g}: projection limit (13.52)")  # fmt: skip
-        marks += [a, b]
-        axis.legend(handles=marks, loc="lower right", fontsize="x-small")
+                             label=rf"$\pm(1 + $spread$)(1 + \mu) = \pm${limit:.4g}: projection limit (13.52)")  # fmt: skip
+        handles += [a, b]
         axis.set_ylabel("estimate / nominal [-]")
-        _short_title(axis, f"{group} estimates ({len(idx)})")
+        number = group[len("theta"):] if group.startswith("theta") else ""
+        symbol = rf"$\hat\theta_{number}$" if number else group
+        _short_title(axis, f"{'cdef'[k]}) {symbol} estimates ({len(idx)})")
+    if handles:
+        fig.legend(handles=handles, loc="lower center", ncol=3, frameon=False, fontsize="small")
     for axis in axes[2 + len(groups) :]:
         axis.set_axis_off()
     for axis in axes[: 2 + len(groups)]:
         axis.set_xlabel("t [s]")
         axis.grid(True, alpha=0.3)
+    fig.suptitle("Errors and adaptive estimates", x=0.08, ha="left")
     _save(fig, opener, "errors.png")

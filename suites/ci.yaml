@@ -18,6 +18,7 @@ scenarios:
     mission: ../missions/helix.yaml
     expectations:
       - status == ok
+      - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - steady.d_e_max <= 0.25           # m; 0.2000 (d_e settles near delta_e = 0.2 m)
       - steady.d_e_mean <= 0.21          # m; 0.2000
       - steady.gamma1_abs_max <= 0.1     # rad; 0.0031
@@ -38,6 +39,7 @@ scenarios:
       disturbance_phase: true
     expectations:
       - status == ok
+      - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - steady.d_e_max <= 0.3            # m, every run; 0.2000 at most
       - p95(steady.d_e_max) <= 0.25      # m
       - p95(steady.gamma2_abs_max) <= 0.1    # rad; 0.0055 at most
@@ -48,6 +50,7 @@ scenarios:
     mission: ../missions/helix-turn-first.yaml
     expectations:
       - status == ok
+      - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - switch_time_s <= 30              # s; 17.3 (turn with surge off, section 13.5)
       - steady.d_e_max <= 0.25           # m; 0.2000
       - steady.gamma2_abs_max <= 0.1     # rad; 0.0061
@@ -59,6 +62,7 @@ scenarios:
     mission: ../missions/parking.yaml
     expectations:
       - status == ok
+      - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - parking.final_position_error <= 0.7  # m; 0.2000 (d_e settles near delta_e = 0.2 m)
       - parking.final_heading_error <= 0.01  # rad; 1.2e-4
       - parking.final_heading_error >= -0.01
@@ -79,6 +83,7 @@ scenarios:
       attitude_sigma: 0.05               # rad, per angle
     expectations:
       - status == ok
+      - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - parking.final_position_error <= 0.7  # m, every run; 0.2000 at most
       - p95(parking.final_position_error) <= 0.25   # m
       - parking.final_speed <= 0.01      # m/s; 1.5e-7 at most
@@ -88,6 +93,7 @@ scenarios:
     mission: ../missions/waypoints.yaml
     expectations:
       - status == ok
+      - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - waypoints.in_order == true       # every waypoint passed, in order
       - waypoints.final_distance_to_last <= 0.5  # m; 0.2000
       - steady.d_e_max <= 0.25           # m; 0.2049
@@ -102,6 +108,7 @@ scenarios:
     dispersion: *chapter
     expectations:
       - status == ok
+      - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - waypoints.in_order == true
       - waypoints.final_distance_to_last <= 0.5  # m, every run; 0.2000 at most
       - steady.d_e_max <= 0.3            # m, every run; 0.215 at most (24 runs)

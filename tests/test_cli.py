@@ -21,7 +21,7 @@ import yaml
 from click.testing import CliRunner
 
 from auvpf import report, simulate
-from auvpf.cli import main
+from auvpf.cli import main, summary_line
 from auvpf.config import ConfigError, Mission, load_mission, resolved_mission_dict
 from auvpf.controller import THETA_NAMES
 from helpers import HELIX, ROOT
@@ -520,9 +520,10 @@ def test_estimate_panels_draw_the_projection_bounds(short_mission, monkeypatch):
     panel = figures["errors.png"].axes[2]
     flat = sorted({round(float(line.get_ydata()[0]), 6) for line in panel.lines if len(line.get_ydata()) == 2})
     assert flat == [-1.2075, -1.15, 1.0, 1.15, 1.2075]
-    labels = [t.get_text() for t in panel.get_legend().get_texts()]
-    assert labels == ["nominal", "+-(1 + spread) = +-1.15: omega_M",
-                      f"+-(1 + spread)(1 + mu) = +-{1.15 * 1.05:.4g}: projection limit (13.52)"]  # fmt: skip
+    (legend,) = figures["errors.png"].legends  # one legend for the four estimate panels, below them
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels == ["nominal", r"$\pm(1 + $spread$) = \pm$1.15: $\omega_M$",
+                      rf"$\pm(1 + $spread$)(1 + \mu) = \pm${1.15 * 1.05:.4g}: projection limit (13.52)"]  # fmt: skip
 
 
 def test_schema_mission_is_json_with_the_mission_sections():
@@ -715,3 +716,37 @@ def test_forced_guard_trip_exits_1_with_a_complete_partial_trajectory(tmp_path):
     assert float(rows[-1][0]) == pytest.approx(summary["t_end"])
     est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
     assert est.shape[0] == len(rows) and np.all(np.isfinite(est))
+
+
+def test_summary_line_of_a_path_following_run_is_exact():
+    summary = report.summarise(fake_result(load_mission(HELIX)))
+    assert summary_line(summary, Path("OUT")) == (
+        "helix: ok, t_end 400 s, 12000 steps in 0.5 s; converged (distance to the path and d_e within 0.5 m); "
+        "steady (t >= 240 s): distance to the path max 0.02114 m, mean 0.02001 m; d_e max 0.2104 m, "
+        "mean 0.2001 m; |gamma1| max 9.410e-12 rad, |gamma2| max 7.550e-12 rad; max |tau_u| 250 N -> OUT"
+    )
+
+
+def _summary(**extra) -> dict:
+    steady = {"from_t": 180.0, "d_e_max": 0.2000021, "d_e_mean": 0.2, "dist_path_max": 3.3e-5,
+              "dist_path_mean": 2.5e-5, "gamma1_abs_max": 1e-8, "gamma2_abs_max": 2e-9, "phi_abs_max": 0.0}  # fmt: skip
+    return {"mission": "m", "status": "ok", "t_end": 300.0, "steps": 10, "wall_time_s": 1.0, "converged": True,
+            "converged_within_m": 0.5, "steady": steady, "max_abs_tau": {"tau_u": 2292.4}, **extra}  # fmt: skip
+
+
+def test_summary_line_fits_the_mission_kind_and_tells_close_numbers_apart():
+    parking = _summary(parking={"final_position_error": 0.2, "final_heading_error": -1.163e-4})
+    assert summary_line(parking, Path("OUT")) == (
+        "m: ok, t_end 300 s, 10 steps in 1 s; converged (distance to the path and d_e within 0.5 m); "
+        "steady (t >= 180 s): distance to the path max 3.300e-05 m, mean 2.500e-05 m; "
+        "d_e max 0.200002 m, mean 0.200000 m; |gamma1| max 1.000e-08 rad, |gamma2| max 2.000e-09 rad; "
+        "final position error 0.2000 m, heading error -0.0001163 rad; max |tau_u| 2292 N -> OUT"
+    )
+    wps = [{"index": 0, "closest_approach": 0.49, "t": 5.8}, {"index": 1, "closest_approach": 0.07, "t": 90.0},
+           {"index": 2, "closest_approach": None, "t": None}]  # fmt: skip
+    waypoints = _summary(waypoints={"waypoints": wps, "in_order": False, "final_distance_to_last": 3.0},
+                         converged=False)  # fmt: skip
+    line = summary_line(waypoints, Path("OUT"))
+    assert "; NOT converged (distance to the path and d_e within 0.5 m); " in line
+    assert line.endswith("; waypoints NOT in order, worst closest approach 0.4900 m (waypoint 0), "
+                         "1 not reached; max |tau_u| 2292 N -> OUT")  # fmt: skip

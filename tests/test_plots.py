@@ -50,3 +50,101 @@ def test_lines_draw_one_curve_per_column_in_the_colours_and_limits_of_plot():
     assert np.allclose(collected.get_xlim(), plotted.get_xlim())
     assert np.allclose(collected.get_ylim(), plotted.get_ylim())
     assert max(seg[:, 1].max() for seg in lc.get_segments()) == 9.0
+
+
+# --------------------------------------------------------------------------- the figures of a run
+MISSION_OF_KIND = {"path_following": "helix.yaml", "parking": "parking.yaml", "waypoints": "waypoints.yaml"}
+
+
+@pytest.fixture(scope="module")
+def short_runs():
+    """One 30 s run of each mission kind (the shipped missions, shortened)."""
+    from auvpf import simulate
+    from auvpf.config import load_mission, mission_from_mapping, resolved_mission_dict
+    from helpers import ROOT
+
+    runs = {}
+    for kind, name in MISSION_OF_KIND.items():
+        data = resolved_mission_dict(load_mission(ROOT / "missions" / name))
+        data["simulation"]["duration"] = 30.0
+        runs[kind] = simulate.run(mission_from_mapping(data, ROOT / "missions" / name))
+    return runs
+
+
+@pytest.mark.parametrize("kind", list(MISSION_OF_KIND))
+def test_every_figure_is_written_for_every_mission_kind(tmp_path, short_runs, kind):
+    report.write_plots(short_runs[kind], tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(report.PLOT_FILES)
+    for name in report.PLOT_FILES:
+        data = (tmp_path / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, name
+
+
+def _drawn(result, monkeypatch) -> dict:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    figures = {}
+    monkeypatch.setattr(report, "_save", lambda fig, opener, name: figures.setdefault(name, fig))
+    report._draw_plots(result, opener=None)
+    for fig in figures.values():
+        FigureCanvasAgg(fig).draw()
+    return figures
+
+
+def _overlap(a, b) -> float:
+    """Area (pixels^2) shared by two display-space bounding boxes."""
+    w = min(a.x1, b.x1) - max(a.x0, b.x0)
+    h = min(a.y1, b.y1) - max(a.y0, b.y0)
+    return max(w, 0.0) * max(h, 0.0)
+
+
+@pytest.mark.parametrize("kind", list(MISSION_OF_KIND))
+def test_figures_show_the_plane_from_above_log_errors_and_legends_off_the_data(short_runs, monkeypatch, kind):
+    result = short_runs[kind]
+    figures = _drawn(result, monkeypatch)
+    plane, errors = figures["horizontal_and_error.png"].axes[:2]
+    assert plane.get_xlabel().startswith("y, east") and plane.get_ylabel().startswith("x, north")
+    vehicle = plane.lines[0]
+    col = {n: i for i, n in enumerate(result.columns)}
+    np.testing.assert_array_equal(vehicle.get_xdata(), result.trajectory[:, col["y"]])  # east to the right
+    assert errors.get_yscale() == "log"
+    labels = [line.get_label() for line in errors.lines]
+    assert "distance to the path" in labels and any("d_e" in lab for lab in labels)
+    title = figures["path_3d.png"].axes[0].get_title()
+    assert {"path_following": "figure 13.3", "parking": "Parking", "waypoints": "waypoints"}[kind] in title
+    if kind == "waypoints":  # numbered on both path figures
+        n = len(result.mission.waypoints.points)
+        for axis in (plane, figures["path_3d.png"].axes[0]):
+            assert {t.get_text().strip() for t in axis.texts} >= {str(i) for i in range(n)}
+    for name, fig in figures.items():  # no legend covers the data of any panel
+        for axis in fig.axes:
+            legend = axis.get_legend()
+            if legend is not None:
+                assert _overlap(legend.get_window_extent(), axis.get_window_extent()) < 1.0, name
+        for legend in fig.legends:
+            for axis in fig.axes:
+                assert _overlap(legend.get_window_extent(), axis.get_window_extent()) < 1.0, name
+
+
+def test_controls_have_a_steady_window_column_and_the_speed_panel_has_u0(short_runs, monkeypatch):
+    result = short_runs["path_following"]
+    figures = _drawn(result, monkeypatch)
+    axes = figures["controls.png"].axes
+    assert len(axes) == 8
+    from_t = 0.6 * result.mission.simulation.duration
+    for right in axes[1::2]:  # the right column starts at the steady window
+        x = right.lines[0].get_xdata()
+        assert x[0] >= from_t - 1e-9 and x[-1] == result.t_end
+        y = right.lines[0].get_ydata()
+        lo, hi = right.get_ylim()
+        assert lo <= y.min() and y.max() <= hi and hi - lo < 2 * (y.max() - y.min()) + 1e-9
+    depth, speed = figures["depth_and_speed.png"].axes
+    assert depth.yaxis_inverted(), "z is down"
+    labels = [line.get_label() for line in speed.lines]
+    assert any("u_0" in lab for lab in labels) and any("u_d" in lab for lab in labels)
+    u0 = next(line for line in speed.lines if "u_0" in line.get_label()).get_ydata()
+    # (13.44): u0 = u0* (1 - chi1 e^(-chi2 t)) e^(-chi3 d_e) with the run's d_e
+    sp = result.mission.speed
+    col = {n: i for i, n in enumerate(result.columns)}
+    t, d_e = result.trajectory[:, 0], result.trajectory[:, col["d_e"]]
+    np.testing.assert_allclose(u0, sp.u0_star * (1 - sp.chi1 * np.exp(-sp.chi2 * t)) * np.exp(-sp.chi3 * d_e))
