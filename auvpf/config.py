@@ -720,7 +720,7 @@ class Mission(_Strict):
             unit = "rad" if self.path.type == "helix" else "m"
             raise ValueError(
                 f"initial.s: {self.initial.s:g} {unit} is far outside the path's meaningful range (expected "
-                f"|s| <= {S_MAX:g} {unit}, or 'auto'; docs/controller.md section 6.1)"
+                f"|s| <= {S_MAX:g} {unit}, or 'auto'; docs/controller.md section 6.4)"
             )
         return self
 

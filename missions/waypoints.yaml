@@ -1,6 +1,7 @@
 # Point-to-point navigation (section 13.6.2): six waypoints in 3-D with 90 and 135 degree
-# turns and depth changes; 4 m arcs at the corners (each passes within 1.7 m of its
-# waypoint); the virtual vessel stops at the last waypoint (13.96).
+# turns and depth changes; a lead-in leg from the start to waypoint 0 and corner curves of
+# 4 m arcs through every waypoint (passed within 0.1 m; 0.49 m for waypoint 0, 5.2 m from
+# the start); the virtual vessel stops at the last waypoint (13.96).
 name: waypoints
 kind: waypoints
 vehicle: ../configs/vehicles/stand-in.yaml
@@ -13,7 +14,7 @@ waypoints:
     - [-100.0, 140.0, 15.0]
     - [-100.0, 40.0, 5.0]
     - [0.0, 40.0, 20.0]
-  radius: 4.0                    # m, corner arcs
+  radius: 4.0                    # m, arcs of the corner curves (corners: through)
   calm_radius: 10.0              # m, disturbance fades at the last waypoint
 initial:
   position: [-105.0, -11.0, -1.0]

@@ -436,3 +436,26 @@ def test_a_run_that_raises_on_dask_is_recorded(tmp_path):
     got = [(r["run"], r["result"], r["error"], r["reason"]) for r in rows(tmp_path / "out")]
     assert got == [("0", "pass", "", ""), ("1", "error", "raised", "RuntimeError: injected fault"), ("2", "pass", "", "")]
     assert not outcome.passed
+
+
+def test_histogram_of_a_tiny_spread_reads_as_numbers_with_the_legend_off_the_bars(tmp_path, monkeypatch):
+    """A spread of 6 um on 0.2 m: drawn as differences in um, no offset label, the
+    legend above the axes (issue 9, item 7)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    assert B._histogram_scale([0.2, 0.2000061]) == (0.2, 1e6, "µm")
+    assert B._histogram_scale([0.2, 0.3]) == (0.0, 1.0, "m") and B._histogram_scale([0.2]) == (0.0, 1.0, "m")
+    sc = next(s for s in B.load_suite(ROOT / "suites" / "ci.yaml").scenarios if s.name == "helix-monte-carlo")
+    rows = [{"steady.d_e_max": repr(0.2 + k * 1e-6)} for k in range(7)]
+    figures = {}
+    monkeypatch.setattr(B, "_save_figure", lambda fig, path: figures.setdefault(path.name, fig))
+    B.write_plots(tmp_path, sc, rows, {})
+    fig = figures["helix-monte-carlo-d_e_max.png"]
+    FigureCanvasAgg(fig).draw()
+    (ax,) = fig.axes
+    assert ax.get_xlabel() == "steady.d_e_max - 0.2 m [µm]"
+    assert ax.xaxis.get_offset_text().get_text() == ""
+    ticks = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
+    assert len(set(ticks)) == len(ticks) >= 3, ticks
+    legend, box = ax.get_legend().get_window_extent(), ax.get_window_extent()
+    assert legend.y0 >= box.y1 - 1.0, "the legend sits above the bars"

@@ -9,6 +9,9 @@ import pytest
 
 from auvpf.paths import (
     CHAIN,
+    HELIX,
+    LINE,
+    path_distance,
     START_AT_FIRST,
     corner_reach,
     SEG_ARC,
@@ -155,3 +158,42 @@ def test_regularity_of_chain():
 def test_infeasible_legs_are_refused_with_their_index(points, message):
     with pytest.raises(ValueError, match=message):
         chain_from_waypoints(points, 0.0)
+
+
+def _grid(kind, prm, lo, hi, n):
+    return np.array([path_eval(kind, prm, s)[:3] for s in np.linspace(lo, hi, n)])
+
+
+@pytest.mark.parametrize("dz,sign", [(3.0, 1.0), (-20.0, -1.0), (0.0, 1.0)])
+def test_distance_to_a_helix_is_the_nearest_point_of_every_turn(dz, sign):
+    """path_distance on a helix (section 13.7's, a steep one and a flat circle) against a
+    dense grid of its points over several turns: never above it, and within the grid's
+    resolution below it."""
+    prm = np.array([5.0, -3.0, 2.0, 90.0, dz, 0.4, sign])
+    rng = np.random.default_rng(7)
+    pos = rng.normal(size=(12, 3)) * [70.0, 70.0, 25.0] + [5.0, -3.0, 30.0]
+    pos[0] = [5.0, -3.0, 11.0]  # on the axis: every bearing equally near
+    out = np.zeros(len(pos))
+    path_distance(HELIX, prm, pos, np.zeros(len(pos)), out)
+    pts = _grid(HELIX, prm, -6 * math.pi, 8 * math.pi, 100_001)
+    for p, d in zip(pos, out):
+        grid = np.min(np.linalg.norm(pts - p, axis=1))
+        assert grid - 2e-3 <= d <= grid + 1e-9, (p, d, grid)
+
+
+def test_distance_to_a_chain_and_a_line():
+    segs, _ = chain_from_waypoints(POINTS, 15.0, "through")
+    prm = pack_chain(segs)
+    rng = np.random.default_rng(3)
+    pos = rng.normal(size=(12, 3)) * [60.0, 60.0, 15.0] + [60.0, 50.0, 15.0]
+    pos[0] = path_eval(CHAIN, prm, 100.0)[:3]  # on the path
+    out = np.zeros(len(pos))
+    path_distance(CHAIN, prm, pos, np.zeros(len(pos)), out)
+    assert out[0] < 1e-9
+    pts = _grid(CHAIN, prm, 0.0, segs[-1].s1, 50_001)
+    for p, d in zip(pos[1:], out[1:]):
+        grid = np.min(np.linalg.norm(pts - p, axis=1))
+        assert grid - 2e-3 <= d <= grid + 1e-9, (p, d, grid)
+    line = np.array([0.0, 0.0, 0.0, 0.6, 0.8, 0.0])
+    path_distance(LINE, line, np.array([[3.0, 4.0, 12.0], [-4.0, 3.0, 0.0]]), np.zeros(2), out[:2])
+    np.testing.assert_allclose(out[:2], [12.0, 5.0], rtol=1e-15)
