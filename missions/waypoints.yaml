@@ -1,6 +1,6 @@
 # Point-to-point navigation (section 13.6.2): six waypoints in 3-D with 90 and 135 degree
 # turns and depth changes; a lead-in leg from the start to waypoint 0 and corner curves of
-# 4 m arcs through every waypoint (passed within 0.1 m; 0.49 m for waypoint 0, 5.2 m from
+# 4 m arcs through every waypoint (passed within 0.11 m; 0.49 m for waypoint 0, 5.2 m from
 # the start); the virtual vessel stops at the last waypoint (13.96).
 name: waypoints
 kind: waypoints

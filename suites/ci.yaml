@@ -97,11 +97,11 @@ scenarios:
       - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - waypoints.in_order == true       # every waypoint passed, in order
       - waypoints.final_distance_to_last <= 0.5  # m; 0.2000
-      - steady.d_e_max <= 0.25           # m; 0.2125
+      - steady.d_e_max <= 0.25           # m; 0.2116
       - steady.d_e_mean <= 0.21          # m; 0.2005
-      - steady.dist_path_max <= 0.3      # m; 0.128 (the true distance to the path, after the corners)
-      - max_abs_tau.tau_u <= 1000        # N; 659
-      - max_abs_tau.tau_r <= 1000        # N m; 699 (corner curves through the waypoints)
+      - steady.dist_path_max <= 0.3      # m; 0.123 (the true distance to the path, after the corners)
+      - max_abs_tau.tau_u <= 1000        # N; 654
+      - max_abs_tau.tau_r <= 1000        # N m; 717 (corner curves through the waypoints)
 
   - name: waypoints-monte-carlo
     mission: ../missions/waypoints.yaml
@@ -113,7 +113,7 @@ scenarios:
       - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
       - waypoints.in_order == true
       - waypoints.final_distance_to_last <= 0.5  # m, every run; 0.2000 at most
-      - steady.d_e_max <= 0.3            # m, every run; 0.229 at most (8 runs)
+      - steady.d_e_max <= 0.3            # m, every run; 0.228 at most (8 runs)
       - p95(steady.d_e_max) <= 0.25      # m
       - p95(steady.phi_abs_max) <= 0.15  # rad; 0.049 at most
-      - max_abs_tau.tau_u <= 1000        # N; 590 at most
+      - max_abs_tau.tau_u <= 1000        # N; 691 at most
