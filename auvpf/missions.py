@@ -154,32 +154,21 @@ def parking_metrics(result) -> dict:
 
 
 def waypoint_metrics(result) -> dict:
-    """Closest approach of the vehicle to each waypoint (m) and its time (s).
+    """Closest approach of the vehicle to each waypoint (m) and its time (s), over every
+    accepted integration step (kept inside the compiled loop: ``result.peaks``, see
+    :func:`auvpf.simulate.peak_figures`), and the distance to the last waypoint at the
+    last saved sample (the final state).
 
     Waypoint i is looked for while the virtual vessel is between waypoints i-1 and i+1
     (s_{i-1} <= s <= s_{i+1}), so that a route that comes back near an earlier waypoint
     does not count twice; "passed in order" means these times increase."""
     cols = {n: i for i, n in enumerate(result.columns)}
-    tr = result.trajectory
-    mp = mission_path(result.mission)
+    last = result.trajectory[-1]
     pts = np.asarray(result.mission.waypoints.points, dtype=float)
-    s_wp = mp.s_waypoints
-    s = tr[:, cols["s"]]
-    pos = tr[:, [cols["x"], cols["y"], cols["z"]]]
-    out = []
-    for i, p in enumerate(pts):
-        lo = s_wp[i - 1] if i > 0 else -np.inf
-        hi = s_wp[i + 1] if i + 1 < len(pts) else np.inf
-        sel = np.flatnonzero((s >= lo) & (s <= hi))
-        if len(sel) == 0:
-            out.append({"index": i, "closest_approach": None, "t": None})
-            continue
-        d = np.linalg.norm(pos[sel] - p, axis=1)
-        j = int(np.argmin(d))
-        out.append({"index": i, "closest_approach": float(d[j]), "t": float(tr[sel[j], cols["t"]])})
+    out = [dict(w) for w in result.peaks["waypoints"]]
     times = [w["t"] for w in out]
     in_order = all(a is not None and b is not None and a <= b for a, b in zip(times, times[1:]))
-    final = float(np.linalg.norm(pos[-1] - pts[-1]))
+    final = float(np.linalg.norm(last[[cols["x"], cols["y"], cols["z"]]] - pts[-1]))
     return {"waypoints": out, "in_order": in_order, "final_distance_to_last": final}
 
 

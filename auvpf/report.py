@@ -52,6 +52,7 @@ from typing import Any, Callable, Iterator, Sequence
 import numpy as np
 import yaml
 
+from auvpf import simulate
 from auvpf.config import resolved_mission_dict
 
 __all__ = [
@@ -78,30 +79,17 @@ OUTPUT_FILES = DATA_FILES + PLOT_FILES
 PHASE_NAMES = ("turn", "follow")
 """Text of the ``phase`` column codes 0 and 1 in trajectory.csv (section 13.5)."""
 
-STEADY_FRACTION = 0.4
+STEADY_FRACTION = simulate.STEADY_FRACTION
 """The steady-state window is the last 40 % of the requested duration."""
 
 _DPI = 110  # dots per inch of every PNG
 
 
 # --------------------------------------------------------------------------- metrics
-def _column(result: Any, name: str) -> np.ndarray:
-    try:
-        return result.trajectory[:, list(result.columns).index(name)]
-    except ValueError:
-        raise ValueError(
-            f"trajectory has no column {name!r} (expected it among {', '.join(result.columns)})"
-        ) from None
-
-
 def _num(x: Any) -> float | None:
     """A JSON-safe float: None for a missing or non-finite value."""
     x = float(x)
     return x if math.isfinite(x) else None
-
-
-def _abs_max(x: np.ndarray) -> float | None:
-    return _num(np.max(np.abs(x))) if x.size else None
 
 
 def _jsonable(x: Any) -> Any:
@@ -134,23 +122,26 @@ def summarise(result: Any) -> dict:
     * ``integration``: ``method`` (``rk4``, ``dopri5`` or ``bs3``), ``steps``,
       ``rejected_steps`` (0 for rk4), ``step_min_s`` and ``step_max_s`` (s, the smallest
       and largest step taken; rk4: the step).
-    * ``steady``: metrics over the samples with ``t >= from_t``, where
-      ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
-      *requested* duration, t0 the time of the first sample (0 if there is none) and
-      ``duration`` the mission's ``simulation.duration``. A failed run may stop before
-      ``from_t``: then every metric below is null. The comparison allows a round-off of
-      1e-9 relative so that the sample at exactly ``from_t`` is included.
+    * ``steady``, ``max_abs_tau``, ``tau_u_peak``, ``peak_times_s``: the running extremes
+      of ``result.peaks`` (:func:`auvpf.simulate.peak_figures`), kept inside the compiled
+      loop over every accepted integration step, not over the saved samples only, so
+      they do not depend on ``output_step``:
 
-      - ``d_e_max``, m: max d_e, the distance to the virtual vessel (13.11);
-      - ``d_e_mean``, m: arithmetic mean of d_e over the window's samples (they are
-        equally spaced, so this is the time average at the output step);
-      - ``gamma1_abs_max``, ``gamma2_abs_max``, rad: max |gamma1|, max |gamma2|, the
-        orientation errors (13.32);
-      - ``phi_abs_max``, rad: max |phi|, the roll angle.
-    * ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
-      N m, over every saved sample of the run (null if there is none).
-    * ``tau_u_peak``: ``value`` (N), the signed tau_u at the sample of max |tau_u| (the
-      first such sample), and ``t`` (s), its time.
+      - ``steady``: over the states with ``t >= from_t``, where
+        ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
+        *requested* duration (a round-off of 1e-9 relative is allowed); a failed run may
+        stop before ``from_t``: then every metric below is null. ``d_e_max``, m: max d_e,
+        the distance to the virtual vessel (13.11); ``d_e_mean``, m: the time average of
+        d_e over the window, by the trapezoidal rule on every step; ``gamma1_abs_max``,
+        ``gamma2_abs_max``, rad: max |gamma1|, |gamma2| (13.32); ``phi_abs_max``, rad:
+        max |phi|, the roll angle.
+      - ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
+        N m, over the run (null if no state counted).
+      - ``tau_u_peak``: ``value`` (N), the signed tau_u at max |tau_u| (the first such
+        state), and ``t`` (s), its time.
+      - ``peak_times_s``: the time (s) of each maximum: ``tau_u``, ``tau_p``, ``tau_q``,
+        ``tau_r`` of ``max_abs_tau``, and ``d_e``, ``gamma1``, ``gamma2``, ``phi`` of
+        ``steady``.
     * ``switch_time_s``: when the turn-first manoeuvre of section 13.5 handed over to
       path following (s), null if the run started by following the path (or never
       switched).
@@ -170,27 +161,7 @@ def summarise(result: Any) -> dict:
 
     The last three are read with defaults (null, [], null) from results that lack them.
     """
-    t = _column(result, "t")
-    sim = result.mission.simulation
-    t0 = float(t[0]) if t.size else 0.0
-    from_t = t0 + (1.0 - STEADY_FRACTION) * sim.duration
-    window = t >= from_t - 1e-9 * max(1.0, abs(from_t))
-    d_e = _column(result, "d_e")[window]
-    steady = {
-        "from_t": from_t,
-        "d_e_max": _num(np.max(d_e)) if d_e.size else None,
-        "d_e_mean": _num(np.mean(d_e)) if d_e.size else None,
-        "gamma1_abs_max": _abs_max(_column(result, "gamma1")[window]),
-        "gamma2_abs_max": _abs_max(_column(result, "gamma2")[window]),
-        "phi_abs_max": _abs_max(_column(result, "phi")[window]),
-    }
-    max_abs_tau = {name: _abs_max(_column(result, name)) for name in ("tau_u", "tau_p", "tau_q", "tau_r")}
-    tau_u = _column(result, "tau_u")
-    if tau_u.size:
-        k = int(np.argmax(np.abs(tau_u)))
-        peak = {"value": _num(tau_u[k]), "t": _num(t[k])}
-    else:
-        peak = {"value": None, "t": None}
+    peaks = result.peaks
     return {
         "mission": result.mission.name,
         "status": result.status,
@@ -199,9 +170,10 @@ def summarise(result: Any) -> dict:
         "steps": int(result.steps),
         "wall_time_s": _num(result.wall_time_s),
         "integration": _jsonable(dict(result.integration)),
-        "steady": steady,
-        "max_abs_tau": max_abs_tau,
-        "tau_u_peak": peak,
+        "steady": _jsonable(peaks["steady"]),
+        "max_abs_tau": _jsonable(peaks["max_abs_tau"]),
+        "tau_u_peak": _jsonable(peaks["tau_u_peak"]),
+        "peak_times_s": _jsonable(peaks["peak_times_s"]),
         "switch_time_s": _num(switch) if (switch := getattr(result, "switch_time", None)) is not None else None,
         "feasibility": _jsonable(list(getattr(result, "feasibility", None) or [])),
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,

@@ -13,7 +13,9 @@ The Runge-Kutta method is data (a Butcher tableau, :data:`RK4`).
 Run-time guards (checked at every step on the accepted state, before stepping on):
 the run stops with status "failed" when the state or an input is not finite, when
 d_e < d_e* or a_e < a_e* (13.40), when |gamma1| or |gamma2| (13.40) or |gamma| (13.45)
-comes within ``GUARD_MARGIN`` of pi/2, or when |theta| does (J2 singular, 13.2).
+comes within ``GUARD_MARGIN`` of pi/2, or when |theta| does (J2 singular, 13.2), or
+when the body speed exceeds ``SPEED_LIMIT`` or the body rate ``RATE_LIMIT`` (a diverging
+closed loop, stopped before its numbers overflow).
 """
 
 from __future__ import annotations
@@ -55,6 +57,10 @@ __all__ = [
     "integrate_adaptive",
     "run",
     "GUARD_MARGIN",
+    "SPEED_LIMIT",
+    "RATE_LIMIT",
+    "STEADY_FRACTION",
+    "peak_figures",
     "DE_STAR",
     "AE_STAR",
 ]
@@ -140,6 +146,14 @@ AE_STAR = 1e-3
 """a_e* of (13.40), m: the run stops if a_e falls below it."""
 GUARD_MARGIN = 0.01
 """rad: the run stops when |gamma|, |gamma1|, |gamma2| or |theta| comes this close to pi/2."""
+SPEED_LIMIT = 100.0
+"""m/s: the run stops when the body speed |v1| = |(u, v, w)| exceeds it. No underwater
+vehicle reaches it (the section 13.7 cruise speed is 5 m/s, the fastest torpedoes about
+100 knots = 51 m/s): a state beyond it is a diverging closed loop, stopped before its
+numbers overflow."""
+RATE_LIMIT = 50.0
+"""rad/s: the run stops when the body rate |v2| = |(p, q, r)| exceeds it (about 8 turns
+a second; AUV rates are well under 1 rad/s)."""
 
 TRAJECTORY_COLUMNS = (
     "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "s",
@@ -163,11 +177,13 @@ GUARD_REASONS = {
     7: "|theta| came within {margin:g} rad of pi/2 (J2 singular, 13.2)",
     8: "the adaptive step fell below min_step = {min_step:g} s (the closed loop is too stiff or diverging)",
     9: "the adaptive integration needed more than max_steps = {max_steps:d} steps",
+    10: "the speed |(u, v, w)| exceeded {speed_limit:g} m/s (no vehicle reaches it: the closed loop diverges)",
+    11: "the rate |(p, q, r)| exceeded {rate_limit:g} rad/s (no vehicle reaches it: the closed loop diverges)",
 }
 INTERRUPTED = -1
 
 # indices of the guard/start array gp
-G_DE, G_AE, G_MARGIN, G_CONE, G_AE0, G_RETURN = range(6)
+G_DE, G_AE, G_MARGIN, G_CONE, G_AE0, G_RETURN, G_SPEED, G_RATE = range(8)
 # indices of the integer state istate: phase, whether xprev holds the previous state
 I_PHASE, I_PREV = range(2)
 # indices of the float state fs: time of the TURN -> FOLLOW switch (-1: none), time of the
@@ -177,6 +193,27 @@ F_SWITCH, F_T, F_TPREV, F_H, F_ERROLD, F_NACC, F_NREJ, F_HMIN, F_HMAX = range(9)
 NFS = 9
 # indices of the adaptive-step settings tol
 T_RTOL, T_ATOL, T_HMIN, T_MAXSTEPS = range(4)
+
+STEADY_FRACTION = 0.4
+"""The steady-state window is the last 40 % of the requested duration."""
+
+# Running extremes pk over every accepted state (every step start, and the last state
+# recorded), kept by _peaks inside the compiled loops. P_FROM is an input: the start of
+# the steady window less a round-off of 1e-9 relative. The maxima start at -1 (below any
+# magnitude) and their times at NaN (no state yet).
+P_FROM = 0
+P_TAU = 1  # 4 entries: max |tau_u| (N), |tau_p|, |tau_q|, |tau_r| (N m)
+P_TAU_T = 5  # 4 entries: their times, s
+P_TAU_U = 9  # the signed tau_u at max |tau_u| (the first such state), N
+P_STEADY = 10  # 4 entries, t >= from_t: max d_e (m), |gamma1|, |gamma2|, |phi| (rad)
+P_STEADY_T = 14  # 4 entries: their times, s
+P_DE_INT = 18  # integral of d_e dt over the window by the trapezoidal rule, m s
+P_WIN_T0, P_WIN_T1, P_WIN_DE, P_WIN_N = 19, 20, 21, 22  # first and last time in the window, last d_e, states
+NPK = 23
+# columns of the waypoint array wpk (one row per waypoint): position (m), s of the
+# waypoint, then the closest approach (m) and its time (s), kept by _peaks
+W_X, W_Y, W_Z, W_S, W_D, W_T = range(6)
+NWPK = 6
 
 
 class Problem(NamedTuple):
@@ -205,6 +242,8 @@ class Problem(NamedTuple):
     out_dt: float = 0.0  # s, output step
     t_end: float = 0.0  # s, duration
     tol: np.ndarray = np.zeros(4)  # adaptive: rtol, atol, min_step (s), max_steps (T_* indices)
+    steady_from: float = 0.0  # s, start of the steady window, t0 + (1 - STEADY_FRACTION) duration
+    wpk: np.ndarray = np.zeros((0, NWPK))  # waypoints: x, y, z (m), s (W_* columns); the rest is output
 
     @property
     def adaptive(self) -> bool:
@@ -256,7 +295,13 @@ def build_problem(mission: Mission) -> Problem:
     x0 = np.concatenate([ini.position, ini.attitude, ini.velocity, [s0], theta0]).astype(np.float64)
     sim = mission.simulation
     back = mission.waypoints.turn_angle if mission.kind == "waypoints" else 0.0
-    gp = np.array([DE_STAR, AE_STAR, GUARD_MARGIN, ini.cone_half_angle, ini.a_e_min, back])
+    gp = np.array([DE_STAR, AE_STAR, GUARD_MARGIN, ini.cone_half_angle, ini.a_e_min, back, SPEED_LIMIT, RATE_LIMIT])
+    wpk = np.zeros((0, NWPK))
+    if mission.kind == "waypoints":
+        pts = np.asarray(mission.waypoints.points, dtype=np.float64)
+        wpk = np.zeros((pts.shape[0], NWPK))
+        wpk[:, W_X : W_Z + 1] = pts
+        wpk[:, W_S] = mp.s_waypoints
     if sim.method != "rk4":
         timing = dict(
             dt=sim.first_step, n_steps=sim.n_outputs, every=1, method=sim.method, out_dt=sim.output_step,
@@ -268,7 +313,8 @@ def build_problem(mission: Mission) -> Problem:
     return Problem(
         x0=x0, vp=pack_vehicle(mission.vehicle), cp=cp, pkind=mp.kind, pprm=mp.prm, bound=bound, mu=mu,
         db=db, da=da, dw=dw, dph=dph, calm=np.asarray(mp.calm, dtype=np.float64), gp=gp,
-        t0=0.0, nominal=nominal, phase0=C.FOLLOW, **timing,
+        t0=0.0, nominal=nominal, phase0=C.FOLLOW, steady_from=(1.0 - STEADY_FRACTION) * sim.duration,
+        wpk=wpk, **timing,
     )  # fmt: skip
 
 
@@ -301,6 +347,11 @@ def _guard(x, dx, aux, gp, phase):
         acc += aux[i]
     if not math.isfinite(acc):
         return 1
+    # a diverging loop first: its state then breaks the conditions below too
+    if x[6] * x[6] + x[7] * x[7] + x[8] * x[8] > gp[G_SPEED] * gp[G_SPEED]:
+        return 10
+    if x[9] * x[9] + x[10] * x[10] + x[11] * x[11] > gp[G_RATE] * gp[G_RATE]:
+        return 11
     lim = 0.5 * math.pi - gp[G_MARGIN]
     if aux[C.ADE] < gp[G_DE]:
         return 2
@@ -361,6 +412,55 @@ def _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est):
 
 
 @njit(cache=True, error_model="numpy")
+def _peaks(t, x, aux, pk, wpk):
+    """Fold the accepted state (t, x) with its inputs and errors aux into the running
+    extremes pk (P_* indices) and the waypoints' closest approaches wpk (W_* columns).
+    Allocation-free; a state counted twice (a chunk boundary) changes nothing."""
+    for i in range(4):
+        v = aux[C.ATU + i]
+        if abs(v) > pk[P_TAU + i]:
+            pk[P_TAU + i] = abs(v)
+            pk[P_TAU_T + i] = t
+            if i == 0:
+                pk[P_TAU_U] = v
+    if t >= pk[P_FROM]:
+        de = aux[C.ADE]
+        vals = (de, abs(aux[C.AG1]), abs(aux[C.AG2]), abs(x[3]))
+        for i in range(4):
+            if vals[i] > pk[P_STEADY + i]:
+                pk[P_STEADY + i] = vals[i]
+                pk[P_STEADY_T + i] = t
+        if pk[P_WIN_N] > 0.0:
+            pk[P_DE_INT] += 0.5 * (pk[P_WIN_DE] + de) * (t - pk[P_WIN_T1])  # trapezoidal rule
+        else:
+            pk[P_WIN_T0] = t
+        pk[P_WIN_T1] = t
+        pk[P_WIN_DE] = de
+        pk[P_WIN_N] += 1.0
+    nwp = wpk.shape[0]
+    if nwp == 0:
+        return
+    # waypoint j is sought while s_{j-1} <= s <= s_{j+1} (missions.waypoint_metrics): with
+    # i the last waypoint at or behind s, only j = i-1 .. i+2 can qualify
+    s = x[C.X_S]
+    lo, hi = 0, nwp  # bisection for the number of waypoints with s_j <= s
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if wpk[mid, W_S] <= s:
+            lo = mid + 1
+        else:
+            hi = mid
+    for j in range(max(0, lo - 2), min(nwp, lo + 2)):
+        if (j > 0 and s < wpk[j - 1, W_S]) or (j + 1 < nwp and s > wpk[j + 1, W_S]):
+            continue
+        dx, dy, dz = x[0] - wpk[j, W_X], x[1] - wpk[j, W_Y], x[2] - wpk[j, W_Z]
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if d < wpk[j, W_D]:
+            wpk[j, W_D] = d
+            wpk[j, W_T] = t
+
+
+@njit(cache=True, error_model="numpy")
 def _clip_estimates(x, bound, mu):
     """Keep every estimate inside the set |est| <= omega_M + mu that the exact flow of
     the projection (13.52) never leaves (property 1 after 13.52). Returns whether any
@@ -415,7 +515,7 @@ def _begin_step(t, x, istate, fs, vp, cp, pkind, pprm, bound, mu, db, da, dw, dp
 
 @njit(cache=True, error_model="numpy")
 def _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
-          e, ed, F, G, aux, tau_e, k0, traj, est, row):  # fmt: skip
+          e, ed, F, G, aux, tau_e, k0, traj, est, row, pk, wpk):  # fmt: skip
     """A guard tripped at (t, x): record the last state that can be recorded, x itself
     or, when it is not finite, the previous state xprev (at fs[F_TPREV]). Sets fs[F_T]
     to the time recorded; returns the next free row (row itself if nothing could be)."""
@@ -431,13 +531,15 @@ def _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db, da
                         e, ed, F, G, aux, tau_e, k0)  # fmt: skip
         if not _all_finite(x, aux, e):
             return row
+    _peaks(t, x, aux, pk, wpk)
     _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
     return row + 1
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, fs, vp, cp, pkind, pprm, bound, mu,
-              db, da, dw, dph, calm, gp, A, b, c, traj, est, k, xs, xprev, e, ed, F, G, aux, tau_e):  # fmt: skip
+              db, da, dw, dph, calm, gp, A, b, c, traj, est, pk, wpk, k, xs, xprev, e, ed, F, G, aux,
+              tau_e):  # fmt: skip
     """Fixed steps: advance x in place by the steps n_begin .. n_end - 1 (t = t0 + n dt),
     recording a row at every step start n with n % every == 0, and the final state when
     n_end == n_total. ``istate`` and ``fs`` carry the phase, the switch time and xprev
@@ -455,9 +557,10 @@ def integrate(x, t0, dt, n_begin, n_end, n_total, every, row, istate, fs, vp, cp
                                   e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
         if code != 0:
             row = _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
-                        e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+                        e, ed, F, G, aux, tau_e, k[0], traj, est, row, pk, wpk)  # fmt: skip
             return code, int(round((fs[F_T] - t0) / dt)), row
         fs[F_T] = t
+        _peaks(t, x, aux, pk, wpk)
         if n == n_end:
             if n_end == n_total:
                 _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
@@ -497,8 +600,8 @@ SAFE, FAC_MIN, FAC_MAX = 0.9, 0.2, 10.0
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate_adaptive(x, t0, out_dt, t_end, j_begin, j_end, n_out, row, istate, fs, tol, vp, cp, pkind, pprm,
-                       bound, mu, db, da, dw, dph, calm, gp, A, c, eb, ctl, traj, est, er, k, xs, xprev,
-                       e, ed, F, G, aux, tau_e):  # fmt: skip
+                       bound, mu, db, da, dw, dph, calm, gp, A, c, eb, ctl, traj, est, pk, wpk, er, k, xs,
+                       xprev, e, ed, F, G, aux, tau_e):  # fmt: skip
     """Adaptive steps of an embedded first-same-as-last pair (A, c, eb = b - b^, and ctl =
     (expo, beta) of its step-size controller): advance x in place from output time j_begin
     to j_end, t_j = t0 + j out_dt (t_n_out = t_end),
@@ -526,7 +629,8 @@ def integrate_adaptive(x, t0, out_dt, t_end, j_begin, j_end, n_out, row, istate,
                                   e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
         if code != 0:
             return code, 0, _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw,
-                                  dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+                                  dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row, pk, wpk)  # fmt: skip
+        _peaks(t, x, aux, pk, wpk)
         _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
         row += 1
     phase = istate[I_PHASE]
@@ -591,7 +695,8 @@ def integrate_adaptive(x, t0, out_dt, t_end, j_begin, j_end, n_out, row, istate,
                     code = 9
                 if code != 0:
                     return code, j, _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db,
-                                          da, dw, dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+                                          da, dw, dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row, pk, wpk)  # fmt: skip
+                _peaks(t, x, aux, pk, wpk)
                 if land:
                     break
             else:  # reject: shrink the step and try again from (t, x)
@@ -607,7 +712,7 @@ def integrate_adaptive(x, t0, out_dt, t_end, j_begin, j_end, n_out, row, istate,
                     closed_loop_rhs(t, x, phase, vp, cp, pkind, pprm, bound, mu, db, da, dw, dph, calm,
                                     e, ed, F, G, aux, tau_e, k[0])  # fmt: skip
                     return 8, j, _stop(t, x, xprev, istate, fs, phase, vp, cp, pkind, pprm, bound, mu, db,
-                                       da, dw, dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row)  # fmt: skip
+                                       da, dw, dph, calm, e, ed, F, G, aux, tau_e, k[0], traj, est, row, pk, wpk)  # fmt: skip
         _record(row, t, x, phase, pkind, pprm, e, aux, tau_e, traj, est)
         row += 1
     return 0, j_end, row
@@ -640,6 +745,7 @@ class SimResult:
     initial_s: float = 0.0
     compile_time_s: float = 0.0
     integration: dict = field(default_factory=dict)  # method, steps, rejected_steps, step_min_s, step_max_s
+    peaks: dict = field(default_factory=dict)  # extremes over every accepted step (peak_figures)
 
 
 def new_work(nx: int = NX, stages: int = 4):
@@ -672,6 +778,8 @@ class Integration(NamedTuple):
     rejected: int = 0  # dopri5: rejected steps
     step_min: float = 0.0  # s, smallest step taken (rk4: the step)
     step_max: float = 0.0  # s, largest step taken
+    pk: np.ndarray = np.zeros(NPK)  # running extremes (P_* indices)
+    wpk: np.ndarray = np.zeros((0, NWPK))  # waypoints and their closest approaches (W_* columns)
 
 
 def simulate_problem(prob: Problem, tableau: Tableau | None = None,
@@ -683,19 +791,20 @@ def simulate_problem(prob: Problem, tableau: Tableau | None = None,
     if prob.adaptive:
         return _simulate_adaptive(prob, progress, max(1, chunk // 20))
     tableau = RK4 if tableau is None else tableau
-    traj, est, x, cp, istate, fs, work = _buffers(prob, prob.n_steps // prob.every + 2, tableau.b.shape[0])
+    traj, est, x, cp, istate, fs, pk, wpk, work = _buffers(prob, prob.n_steps // prob.every + 2,
+                                                           tableau.b.shape[0])  # fmt: skip
 
     def call(n_begin, n_end, row):
         return integrate(
             x, prob.t0, prob.dt, n_begin, n_end, prob.n_steps, prob.every, row, istate, fs, prob.vp, cp,
             prob.pkind, prob.pprm, prob.bound, prob.mu, prob.db, prob.da, prob.dw, prob.dph, prob.calm,
-            prob.gp, tableau.a, tableau.b, tableau.c, traj, est, *work,
+            prob.gp, tableau.a, tableau.b, tableau.c, traj, est, pk, wpk, *work,
         )  # fmt: skip
 
     code, n, row, wall, compile_time = _in_chunks(call, prob.n_steps, chunk, progress)
     t_end = float(traj[row - 1, 0]) if row else prob.t0
     return Integration(traj[:row], est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time, t_end,
-                       0, prob.dt, prob.dt)  # fmt: skip
+                       0, prob.dt, prob.dt, pk, wpk)  # fmt: skip
 
 
 def _in_chunks(call: Callable[[int, int, int], tuple], total: int, chunk: int,
@@ -723,8 +832,15 @@ def _in_chunks(call: Callable[[int, int, int], tuple], total: int, chunk: int,
 
 
 def _buffers(prob: Problem, n_rows: int, stages: int):
-    """Everything a compiled loop writes into: (traj, est, x, cp, istate, fs, work).
+    """Everything a compiled loop writes into: (traj, est, x, cp, istate, fs, pk, wpk, work).
     x and cp are copies (the loop sets t0 of (13.44) in cp at the switch)."""
+    pk = np.full(NPK, -1.0)
+    pk[P_TAU_T : P_TAU_T + 4] = pk[P_STEADY_T : P_STEADY_T + 4] = math.nan
+    pk[P_TAU_U] = math.nan
+    pk[P_DE_INT] = pk[P_WIN_N] = 0.0
+    pk[P_FROM] = prob.steady_from - 1e-9 * max(1.0, abs(prob.steady_from))  # the sample at from_t counts
+    wpk = prob.wpk.copy()
+    wpk[:, W_D], wpk[:, W_T] = math.inf, math.nan
     fs = np.zeros(NFS)
     fs[F_SWITCH] = -1.0
     fs[F_T] = fs[F_TPREV] = prob.t0
@@ -734,28 +850,78 @@ def _buffers(prob: Problem, n_rows: int, stages: int):
     x = prob.x0.copy()
     return (
         np.zeros((n_rows, NCOL)), np.zeros((n_rows, 1 + NTH)), x, prob.cp.copy(),
-        np.array([prob.phase0, 0], dtype=np.int64), fs, new_work(x.shape[0], stages),
+        np.array([prob.phase0, 0], dtype=np.int64), fs, pk, wpk, new_work(x.shape[0], stages),
     )  # fmt: skip
 
 
 def _simulate_adaptive(prob: Problem, progress: Callable[[int, int], None] | None, chunk: int) -> Integration:
     tab = ADAPTIVE[prob.method]
-    traj, est, x, cp, istate, fs, work = _buffers(prob, prob.n_steps + 1, tab.c.shape[0])
+    traj, est, x, cp, istate, fs, pk, wpk, work = _buffers(prob, prob.n_steps + 1, tab.c.shape[0])
     er = np.zeros(x.shape[0])  # the local error estimate
 
     def call(j_begin, j_end, row):
         return integrate_adaptive(
             x, prob.t0, prob.out_dt, prob.t0 + prob.t_end, j_begin, j_end, prob.n_steps, row, istate, fs,
             prob.tol, prob.vp, cp, prob.pkind, prob.pprm, prob.bound, prob.mu, prob.db, prob.da, prob.dw,
-            prob.dph, prob.calm, prob.gp, tab.a, tab.c, tab.e, tab.control, traj, est, er, *work,
+            prob.dph, prob.calm, prob.gp, tab.a, tab.c, tab.e, tab.control, traj, est, pk, wpk, er, *work,
         )  # fmt: skip
 
     code, _, row, wall, compile_time = _in_chunks(call, prob.n_steps, chunk, progress)
     n = int(fs[F_NACC])
     return Integration(
         traj[:row], est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time, float(fs[F_T]),
-        int(fs[F_NREJ]), float(fs[F_HMIN]) if n else 0.0, float(fs[F_HMAX]),
+        int(fs[F_NREJ]), float(fs[F_HMIN]) if n else 0.0, float(fs[F_HMAX]), pk, wpk,
     )  # fmt: skip
+
+
+def peak_figures(prob: Problem, res: Integration) -> dict:
+    """The running extremes of a run, over every accepted integration step (not only the
+    saved samples), as plain floats (None where no state counted):
+
+    * ``max_abs_tau``: max |tau_u| (N), |tau_p|, |tau_q|, |tau_r| (N m) over the run;
+      ``tau_u_peak``: the signed tau_u at max |tau_u| (the first such state) and its time;
+    * ``steady``: over the states with t >= ``from_t`` = t0 + (1 - STEADY_FRACTION)
+      duration (s): max d_e (13.11), max |gamma1|, |gamma2| (13.32) and |phi|, and
+      ``d_e_mean``, the time average of d_e over the window by the trapezoidal rule on
+      every step (m);
+    * ``peak_times_s``: the time of each maximum above (s);
+    * ``waypoints``: per waypoint its closest approach (m) and its time (s), sought
+      while s_{i-1} <= s <= s_{i+1} (:func:`auvpf.missions.waypoint_metrics`)."""
+    pk = res.pk
+
+    def peak(i):
+        return float(pk[i]) if pk[i] >= 0.0 else None
+
+    def when(i):
+        return float(pk[i]) if math.isfinite(pk[i]) else None
+
+    taus = ("tau_u", "tau_p", "tau_q", "tau_r")
+    steady = ("d_e", "gamma1", "gamma2", "phi")
+    mean = None
+    if pk[P_WIN_N] > 0.0:
+        span = pk[P_WIN_T1] - pk[P_WIN_T0]
+        mean = float(pk[P_DE_INT] / span) if span > 0.0 else float(pk[P_WIN_DE])
+    return {
+        "max_abs_tau": {n: peak(P_TAU + i) for i, n in enumerate(taus)},
+        "tau_u_peak": {"value": when(P_TAU_U), "t": when(P_TAU_T)},
+        "steady": {
+            "from_t": prob.t0 + prob.steady_from,
+            "d_e_max": peak(P_STEADY),
+            "d_e_mean": mean,
+            "gamma1_abs_max": peak(P_STEADY + 1),
+            "gamma2_abs_max": peak(P_STEADY + 2),
+            "phi_abs_max": peak(P_STEADY + 3),
+        },
+        "peak_times_s": {
+            **{n: when(P_TAU_T + i) for i, n in enumerate(taus)},
+            **{n: when(P_STEADY_T + i) for i, n in enumerate(steady)},
+        },
+        "waypoints": [
+            {"index": j, "closest_approach": float(w[W_D]) if math.isfinite(w[W_D]) else None,
+             "t": float(w[W_T]) if math.isfinite(w[W_T]) else None}
+            for j, w in enumerate(res.wpk)
+        ],  # fmt: skip
+    }
 
 
 def run(mission: Mission, progress: Callable[[int, int], None] | None = None) -> SimResult:
@@ -777,6 +943,7 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         what = GUARD_REASONS[res.code].format(
             de_star=gp[G_DE], ae_star=gp[G_AE], margin=gp[G_MARGIN],
             min_step=prob.tol[T_HMIN], max_steps=int(prob.tol[T_MAXSTEPS]),
+            speed_limit=gp[G_SPEED], rate_limit=gp[G_RATE],
         )  # fmt: skip
         if res.code == 1:
             reason = f"{what} in the step after t = {t_end:.6g} s"
@@ -787,6 +954,9 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
             last = traj[-1]
             for name in ("d_e", "gamma1", "gamma2", "theta", "phi", "u", "tau_u"):
                 guard[name] = float(last[TRAJECTORY_COLUMNS.index(name)])
+            if res.code in (10, 11):  # m/s and rad/s
+                guard["speed"] = float(np.linalg.norm(last[7:10]))
+                guard["rate"] = float(np.linalg.norm(last[10:13]))
     switch = None if res.switch_time < 0 else res.switch_time
     integration = {
         "method": prob.method,
@@ -813,4 +983,5 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         initial_s=float(prob.x0[C.X_S]),
         compile_time_s=res.compile_time,
         integration=integration,
+        peaks=peak_figures(prob, res),
     )

@@ -32,7 +32,7 @@ COLUMNS = tuple(
     "tau_u,tau_p,tau_q,tau_r,tau_Eu,tau_Ev,tau_Ew,tau_Ep,tau_Eq,tau_Er".split(",")
 )
 SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "integration", "steady",
-                "max_abs_tau", "tau_u_peak", "switch_time_s", "feasibility", "guard"}  # fmt: skip
+                "max_abs_tau", "tau_u_peak", "peak_times_s", "switch_time_s", "feasibility", "guard"}  # fmt: skip
 STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "gamma1_abs_max", "gamma2_abs_max", "phi_abs_max"}
 
 
@@ -77,7 +77,40 @@ def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimRe
     step = getattr(sim, "step", None)  # rk4: the step; adaptive: none given
     integration = {"method": sim.method, "steps": steps, "rejected_steps": 0, "step_min_s": step, "step_max_s": step}
     return simulate.SimResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
-                              t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration)  # fmt: skip
+                              t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration,
+                              peaks=sample_peaks(tr, sim.duration))  # fmt: skip
+
+
+def sample_peaks(tr: np.ndarray, duration: float) -> dict:
+    """The running extremes the compiled loop keeps (simulate.peak_figures), taken here from
+    the fake's samples (its "steps"): maxima by argmax, d_e_mean as the samples' mean (they
+    are equally spaced: the trapezoidal average up to the end points)."""
+    col = {c: i for i, c in enumerate(COLUMNS)}
+    t = tr[:, 0]
+    from_t = (1.0 - report.STEADY_FRACTION) * duration
+    win = t >= from_t - 1e-9 * max(1.0, from_t)
+
+    def peak(values, window=None):
+        v = values if window is None else values[window]
+        tt = t if window is None else t[window]
+        if not v.size:
+            return None, None
+        k = int(np.argmax(v))
+        return float(v[k]), float(tt[k])
+
+    taus = {n: peak(np.abs(tr[:, col[n]])) for n in ("tau_u", "tau_p", "tau_q", "tau_r")}
+    steady = {n: peak(np.abs(tr[:, col[n]]), win) for n in ("d_e", "gamma1", "gamma2", "phi")}
+    k = int(np.argmax(np.abs(tr[:, col["tau_u"]]))) if len(t) else None
+    return {
+        "max_abs_tau": {n: v for n, (v, _) in taus.items()},
+        "tau_u_peak": {"value": None if k is None else float(tr[k, col["tau_u"]]), "t": taus["tau_u"][1]},
+        "steady": {"from_t": from_t, "d_e_max": steady["d_e"][0],
+                   "d_e_mean": float(np.mean(tr[win, col["d_e"]])) if win.any() else None,
+                   "gamma1_abs_max": steady["gamma1"][0], "gamma2_abs_max": steady["gamma2"][0],
+                   "phi_abs_max": steady["phi"][0]},  # fmt: skip
+        "peak_times_s": {**{n: v for n, (_, v) in taus.items()}, **{n: v for n, (_, v) in steady.items()}},
+        "waypoints": [],
+    }
 
 
 def fake_steps(sim, t_end: float) -> int:
@@ -150,12 +183,18 @@ def test_summary_metrics_on_known_signals(tmp_path):
     assert summary["tau_u_peak"] == {"value": -250.0, "t": 0.0}, "signed value at max |tau_u|"
 
 
-def test_steady_window_includes_the_sample_at_from_t_despite_round_off(tmp_path):
-    result = fake_result(load_mission(HELIX))
-    i = np.searchsorted(result.trajectory[:, 0], 240.0)
-    result.trajectory[i, 0] = 240.0 - 1e-12  # as t0 + n dt may land
-    result.trajectory[i, COLUMNS.index("d_e")] = 7.0
-    assert report.summarise(result)["steady"]["d_e_max"] == 7.0
+def test_steady_window_includes_the_state_at_from_t_despite_round_off():
+    """The compiled extremes count a state at t0 + n dt = from_t - 1e-12 (round-off) in the
+    steady window, and not one a microsecond earlier."""
+    mission = load_mission(HELIX)  # 400 s: from_t = 240 s
+    prob = simulate.build_problem(mission)
+    *_, pk, wpk, work = simulate._buffers(prob, 1, 4)
+    aux, x = np.zeros(simulate.NAUX), prob.x0.copy()
+    for t, d_e in ((240.0 - 1e-6, 9.0), (240.0 - 1e-12, 7.0), (240.1, 5.0)):
+        aux[simulate.C.ADE] = d_e
+        simulate._peaks(t, x, aux, pk, wpk)
+    assert pk[simulate.P_STEADY] == 7.0 and pk[simulate.P_STEADY_T] == 240.0 - 1e-12
+    assert pk[simulate.P_DE_INT] == pytest.approx(0.5 * (7.0 + 5.0) * (0.1 + 1e-12), rel=1e-12)
 
 
 def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):

@@ -128,10 +128,15 @@ def test_line_path_converges():
 
 
 def test_guard_stops_run_and_keeps_finite_rows():
-    """A step far too large for the stiff adaptive loop: the run stops, rows stay finite."""
+    """A step far too large for the stiff loop (RK4 at 0.01 s diverges): the run stops when
+    the speed passes SPEED_LIMIT, before any number overflows; the rows stay finite."""
     m = helix_mission(duration=10.0, step=0.01, output_step=0.01)
     r = S.run(m)
-    assert r.status == "failed" and "t = " in r.reason and r.guard["code"] == 1
+    assert r.status == "failed" and "t = " in r.reason and r.guard["code"] == 10, r.reason
+    assert r.reason.startswith("the speed |(u, v, w)| exceeded 100 m/s")
+    assert r.guard["speed"] > S.SPEED_LIMIT and r.guard["t"] == r.t_end
+    speed = np.linalg.norm(r.trajectory[:, [COL["u"], COL["v"], COL["w"]]], axis=1)
+    assert speed[-1] > S.SPEED_LIMIT >= speed[:-1].max(), "stopped at the first state past the limit"
     assert np.all(np.isfinite(r.trajectory)) and len(r.trajectory) >= 2
     assert r.t_end < 10.0
 
