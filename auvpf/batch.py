@@ -107,6 +107,11 @@ up to its ``distributed.scheduler.allowed-failures`` setting (start the schedule
 ``DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=1`` for exactly one retry), then recorded
 as ``error: worker died``; tasks are submitted with ``retries=1``.
 
+A local worker process exits within :data:`WATCHDOG_PERIOD_S` of the batch process dying,
+even by SIGKILL (:func:`_watch_parent`). A scheduler is checked before anything is
+written, within bounded times (:func:`_connect`): its address, its Dask handshake
+(:func:`_probe`), the client, and a first worker; each failure is one ConfigError line.
+
 Speed: a local worker process imports auvpf once and runs many missions with the same
 compiled (numba, ``cache=True``) functions; a run writes no file and draws no plot.
 """
@@ -124,6 +129,9 @@ import os
 import re
 import secrets
 import signal
+import socket
+import struct
+import threading
 import time
 import uuid
 import xml.etree.ElementTree as ET
@@ -193,8 +201,20 @@ BARREN_POOLS = 3
 """The batch stops when this many local worker pools in a row break before finishing a run
 (the workers cannot start, rather than one run killing its worker)."""
 
-CONNECT_TIMEOUT_S = 20.0
-"""s: how long to wait for a Dask scheduler."""
+CONNECT_TIMEOUT_S = 5.0
+"""s: default of ``--connect-timeout``: how long a Dask scheduler has to accept the
+connection and send its handshake (and the client to connect)."""
+
+WORKER_TIMEOUT_S = 30.0
+"""s: default of ``--worker-timeout``: how long to wait for the scheduler's first worker."""
+
+SCENARIO_NAME_MAX = 128
+"""Longest scenario name, characters: its plot files (``NAME-d_e_max.png``, and their
+temporary ``.NAME-d_e_max.png.PID.HEX.tmp``) must stay well under the 255-byte file name
+limit of common file systems."""
+
+WATCHDOG_PERIOD_S = 0.5
+"""s: how often a local worker process checks that the batch process is still alive."""
 
 _NAME = r"^[A-Za-z0-9_.-]+$"
 
@@ -329,8 +349,10 @@ class Scenario(_Strict):
 
     name: str = Field(
         pattern=_NAME,
-        description="Scenario name (letters, digits, _ . -): the JUnit testcase name and the "
-        "'scenario' column of results.csv; unique in the suite.",
+        max_length=SCENARIO_NAME_MAX,
+        description=f"Scenario name (letters, digits, _ . -; at most {SCENARIO_NAME_MAX} characters, as "
+        "it names the plot files): the JUnit testcase name and the 'scenario' column of results.csv; "
+        "unique in the suite.",
     )
     mission: str = Field(description="Mission file, relative to the suite file.")
     overrides: dict[str, Any] = Field(
@@ -709,10 +731,23 @@ def make_tasks(suite: LoadedSuite) -> tuple[list[Task], dict[tuple[str, int], di
 OnDone = Callable[[Task, dict], None]
 
 
-def _init_worker() -> None:
-    """Worker start: ignore Ctrl-C (the parent stops the batch) and import the core once."""
+def _init_worker(parent: int) -> None:
+    """Worker start: ignore Ctrl-C (the parent stops the batch), watch the parent process
+    ``parent`` (:func:`_watch_parent`), and import the core once."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_watch_parent, args=(parent,), name="auvpf-parent-watchdog", daemon=True).start()
     from auvpf import report, simulate  # noqa: F401
+
+
+def _watch_parent(parent: int) -> None:
+    """Exit this worker process within :data:`WATCHDOG_PERIOD_S` of its batch process
+    ``parent`` dying, even by SIGKILL (which runs no clean-up in the parent): the worker is
+    then re-parented, so ``os.getppid()`` changes. A worker busy in the compiled loop
+    exits too, since the loop releases the GIL. Once the parent and every worker are gone,
+    multiprocessing's resource tracker sees its pipe close and exits as well."""
+    while os.getppid() == parent:
+        time.sleep(WATCHDOG_PERIOD_S)
+    os._exit(3)
 
 
 def default_workers() -> int:
@@ -746,7 +781,8 @@ def _execute_local(tasks: list[Task], workers: int, on_done: OnDone, runner: Cal
     try:
         while queue or retry or running:
             if pool is None:
-                pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker)
+                pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
+                                           initargs=(os.getpid(),))  # fmt: skip
             if retry:
                 if not running:
                     task = retry.popleft()
@@ -786,9 +822,76 @@ def _execute_local(tasks: list[Task], workers: int, on_done: OnDone, runner: Cal
             pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _connect(address: str) -> Any:
-    """A ``distributed.Client`` of the scheduler at ``address``; ConfigError if dask.distributed
-    is not installed or no scheduler answers there within :data:`CONNECT_TIMEOUT_S`."""
+_ADDRESS = re.compile(r"^(?:tcp://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):([0-9]{1,5})$")
+"""A Dask scheduler address: ``tcp://HOST:PORT`` or ``HOST:PORT`` (an IPv6 host in brackets)."""
+
+
+def _scheduler_address(address: str) -> tuple[str, int]:
+    """(host, port) of a ``--scheduler`` address; ConfigError if it is not one."""
+    m = _ADDRESS.match(address)
+    if m is None or not 0 < int(m[2]) < 65536:
+        raise ConfigError([f"--scheduler {address!r}: not a Dask scheduler address "
+                           "(expected tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786)"])  # fmt: skip
+    return m[1].strip("[]"), int(m[2])
+
+
+def _probe(address: str, host: str, port: int, timeout: float) -> None:
+    """Check, within ``timeout`` s in all, that a Dask scheduler listens at (host, port):
+    it sends its handshake as soon as it accepts a connection (distributed's TCP comm: an
+    8-byte little-endian byte count, then msgpack frames naming ``pickle-protocol``). A
+    server that says nothing (a web server waits for a request), or something else (an
+    HTTP error page, whose first 8 bytes would read as a 3 EiB message), is refused here,
+    before distributed would wait on it without bound or try to allocate that much."""
+    where = f"--scheduler {address}"
+    deadline = time.monotonic() + timeout
+    data, need = b"", 8
+    try:
+        with socket.create_connection((host, port), timeout=timeout) as sock:
+            while len(data) < need:
+                left = deadline - time.monotonic()
+                if left <= 0.0:
+                    raise TimeoutError
+                sock.settimeout(left)
+                chunk = sock.recv(need - len(data))
+                if not chunk:
+                    raise ConfigError([f"{where}: the server there closed the connection without a Dask "
+                                       "handshake (expected a Dask scheduler)"])  # fmt: skip
+                data += chunk
+                if need == 8 and len(data) == 8:
+                    size = struct.unpack("<Q", data)[0]
+                    if size > 1 << 16:
+                        raise ConfigError([f"{where}: the server there is not a Dask scheduler (it answered "
+                                           f"{data!r}...)"])  # fmt: skip
+                    need += size
+    except TimeoutError:
+        raise ConfigError([f"{where}: no Dask scheduler answered there within {timeout:g} s (a server that "
+                           "is not a Dask scheduler, or none reachable; see --connect-timeout)"]) from None  # fmt: skip
+    except OSError as exc:
+        raise ConfigError([f"{where}: cannot connect to a Dask scheduler there "
+                           f"({exc.strerror or type(exc).__name__})"]) from None  # fmt: skip
+    if b"pickle-protocol" not in data:
+        raise ConfigError([f"{where}: the server there is not a Dask scheduler (its first message is not a "
+                           "Dask handshake)"])  # fmt: skip
+
+
+def _close_quietly(client: Any, timeout: float) -> None:
+    try:
+        client.close(timeout=timeout)
+    except Exception:  # noqa: BLE001 - closing a client that failed; the failure is reported
+        pass
+
+
+def _connect(address: str, timeout: float | None = None, worker_timeout: float | None = None) -> Any:
+    """A ``distributed.Client`` of the scheduler at ``address`` with at least one worker.
+
+    ConfigError (exit 2, one line) if dask.distributed is not installed, if ``address`` is
+    not a scheduler address, if no Dask scheduler answers there within ``timeout`` s
+    (default :data:`CONNECT_TIMEOUT_S`; :func:`_probe`), or if no worker joins within
+    ``worker_timeout`` s (default :data:`WORKER_TIMEOUT_S`): "the scheduler has no
+    workers". A client made half-way is closed before the error is raised."""
+    timeout = CONNECT_TIMEOUT_S if timeout is None else timeout
+    worker_timeout = WORKER_TIMEOUT_S if worker_timeout is None else worker_timeout
+    host, port = _scheduler_address(address)
     try:
         import distributed
     except ImportError:
@@ -796,12 +899,29 @@ def _connect(address: str) -> Any:
             [f"--scheduler {address}: needs dask.distributed, which is not installed "
              "(pip install 'auvpf[distributed]')"]  # fmt: skip
         ) from None
+    _probe(address, host, port, timeout)
+    made: list[Any] = []
+
+    class Client(distributed.Client):  # keeps a handle on itself, to close it if it fails half-way
+        def start(self, **kwargs: Any) -> Any:
+            made.append(self)
+            return super().start(**kwargs)
+
     try:
-        return distributed.Client(address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as exc:
+        client = Client(address, timeout=timeout, set_as_default=False)
+    except Exception as exc:  # noqa: BLE001 - any failure to connect is an unusable scheduler
+        for half in made:
+            _close_quietly(half, timeout)
         raise ConfigError(
             [f"--scheduler {address}: cannot connect to a Dask scheduler there ({type(exc).__name__}: {exc})"]
         ) from None
+    try:
+        client.wait_for_workers(1, timeout=worker_timeout)
+    except Exception:  # noqa: BLE001 - a timeout, or the scheduler went away
+        _close_quietly(client, timeout)
+        raise ConfigError([f"--scheduler {address}: the scheduler has no workers (none joined within "
+                           f"{worker_timeout:g} s; start some, or see --worker-timeout)"]) from None  # fmt: skip
+    return client
 
 
 def _execute_dask(tasks: list[Task], client: Any, on_done: OnDone, runner: Callable = run_task) -> None:
@@ -979,15 +1099,30 @@ def _csv_text(header: list[str], rows: Iterable[dict[str, str]]) -> str:
     return buf.getvalue()
 
 
-def _complete_lines(text: str) -> str:
-    """``text`` without a last line cut short by a kill."""
-    return text if text.endswith("\n") else text[: text.rfind("\n") + 1]
+def _complete_lines(data: bytes) -> bytes:
+    """``data`` without a last line cut short by a kill."""
+    return data if data.endswith(b"\n") else data[: data.rfind(b"\n") + 1]
+
+
+def _read_complete_text(path: Path) -> str:
+    """The complete lines of a file that --resume reads, as UTF-8 text; ConfigError naming
+    the file and the line when a byte is not UTF-8 (the file is damaged)."""
+    data = _complete_lines(path.read_bytes())
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise ConfigError(
+            [f"{path}: line {line}, column {column}: --resume: byte 0x{data[exc.start]:02x} is not UTF-8 text "
+             "(the file is damaged; use --force to start the batch again)"]  # fmt: skip
+        ) from None
 
 
 def _read_rows(path: Path, header: list[str]) -> list[dict[str, str]]:
     if not path.exists():
         return []
-    text = _complete_lines(path.read_text(encoding="utf-8"))
+    text = _read_complete_text(path)
     reader = csv.reader(io.StringIO(text))
     first = next(reader, None)
     if first is None:
@@ -1001,7 +1136,7 @@ def _read_series(path: Path) -> dict[tuple[str, int], dict]:
     out: dict[tuple[str, int], dict] = {}
     if not path.exists():
         return out
-    for line in _complete_lines(path.read_text(encoding="utf-8")).splitlines():
+    for line in _read_complete_text(path).splitlines():
         try:
             rec = json.loads(line)
             out.setdefault((rec["scenario"], int(rec["run"])), rec)
@@ -1229,6 +1364,8 @@ def run_suite(
     junit: str | Path | None = None,
     workers: int | None = None,
     scheduler: str | None = None,
+    connect_timeout: float | None = None,
+    worker_timeout: float | None = None,
     resume: bool = False,
     force: bool = False,
     plots: bool = True,
@@ -1242,7 +1379,8 @@ def run_suite(
     An output folder that already holds a batch (results.csv or batch.json) is refused
     unless ``resume`` (complete it) or ``force`` (start it again). Runs go to ``workers``
     local processes (default: the CPUs this process may use), or to the Dask scheduler at
-    ``scheduler``. ``progress(done, total)`` is called as runs finish.
+    ``scheduler``, which must answer within ``connect_timeout`` s and have a worker within
+    ``worker_timeout`` s (:func:`_connect`). ``progress(done, total)`` is called as runs finish.
     ``runner`` simulates one :class:`Task` (a picklable module-level function; the tests
     replace it to inject faults). Raises :class:`auvpf.config.ConfigError` for invalid
     input (the suite, its missions, a resume that does not match, an unusable scheduler)
@@ -1259,7 +1397,10 @@ def run_suite(
              "--force to start it again, or -o DIR)"]  # fmt: skip
         )
     tasks, invalid = make_tasks(suite)
-    client = _connect(scheduler) if scheduler is not None else None  # before any file is written
+    if scheduler is not None:  # before any file is written
+        client = _connect(scheduler, connect_timeout, worker_timeout)
+    else:
+        client = None
     try:
         store = _Store(outdir, tasks, _header(suite), {sc.name: sc for sc in suite.scenarios})
         store.open(resume)

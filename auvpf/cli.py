@@ -298,23 +298,31 @@ def schema(what: str) -> None:
 @click.option("--scheduler", metavar="ADDRESS", default=None,
               help="Run on the Dask distributed scheduler at ADDRESS (tcp://host:port) instead of local "
                    "processes; needs pip install 'auvpf[distributed]'.")
+@click.option("--connect-timeout", type=click.FloatRange(min=0.0, min_open=True), default=None, metavar="S",
+              help="With --scheduler: seconds the scheduler has to answer [default: 5].")
+@click.option("--worker-timeout", type=click.FloatRange(min=0.0, min_open=True), default=None, metavar="S",
+              help="With --scheduler: seconds to wait for its first worker [default: 30].")
 @click.option("--resume", is_flag=True, help="Keep the finished runs in DIR; run only the missing ones.")
 @plots_option
 @quiet_option
 @force_option
 @click.pass_context
 def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | None, workers: int | None,
-          scheduler: str | None, resume: bool, plots: bool, quiet: bool, force: bool) -> None:
+          scheduler: str | None, connect_timeout: float | None, worker_timeout: float | None, resume: bool,
+          plots: bool, quiet: bool, force: bool) -> None:
     """Run every scenario of the SUITE file and check its expectations (auvpf.batch):
     exit code 0 when all hold, 1 when one fails, 2 for invalid input."""
     from auvpf import batch as batch_  # deferred: numba is slow to import
 
     if workers is not None and scheduler is not None:
         raise click.UsageError("give --workers or --scheduler, not both")
+    if scheduler is None and (connect_timeout is not None or worker_timeout is not None):
+        raise click.UsageError("--connect-timeout and --worker-timeout need --scheduler")
     with _sigterm_interrupts():
         try:
             with _progress(1, not quiet and _interactive()) as progress:
                 outcome = batch_.run_suite(suite, outdir, junit=junit, workers=workers, scheduler=scheduler,
+                                           connect_timeout=connect_timeout, worker_timeout=worker_timeout,
                                            resume=resume, force=force, plots=plots, progress=progress)
         except ConfigError as exc:
             raise InputError(exc.messages) from None

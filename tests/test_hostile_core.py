@@ -6,14 +6,25 @@ most a few seconds; the slow measurements are in benchmarks/bench_memory.py."""
 from __future__ import annotations
 
 import math
+import os
+import signal
+import socket
+import struct
+import subprocess
+import sys
+import threading
+import time
+from contextlib import contextmanager
+from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
+from auvpf import batch as B
 from auvpf import report
 from auvpf import simulate as S
-from auvpf.config import load_mission
+from auvpf.config import ConfigError, load_mission
 from helpers import ROOT, helix_mission
 
 COL = {c: i for i, c in enumerate(S.TRAJECTORY_COLUMNS)}
@@ -118,3 +129,234 @@ def test_a_diverging_run_stops_while_the_state_is_still_near_the_vehicle(tmp_pat
     assert np.all(np.isfinite(r.trajectory))
     assert np.max(np.abs(r.trajectory[:, COL["x"] : COL["z"] + 1])) < 100.0, "stopped near the waypoints"
     assert math.isfinite(r.t_end) and 30.0 < r.t_end < 60.0
+
+
+# --------------------------------------------------------------------------- the scheduler
+SUITE = """scenarios:
+  - name: short
+    mission: {mission}
+    overrides: {{simulation: {{duration: 0.5}}}}
+"""
+
+
+def _suite(folder: Path, name: str = "short") -> Path:
+    path = folder / "suite.yaml"
+    path.write_text(SUITE.format(mission=(ROOT / "missions" / "helix.yaml").as_posix()).replace("short", name))
+    return path
+
+
+@contextmanager
+def _server(reply: bytes | None):
+    """A TCP server on 127.0.0.1 that, on each connection, says nothing (``reply`` None)
+    or answers the first bytes it receives with ``reply`` (an HTTP server). Bounded: it
+    stops with the block, and each connection waits at most 30 s."""
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(8)
+    srv.settimeout(0.2)
+    stop = threading.Event()
+    conns = []
+
+    def serve():
+        while not stop.is_set():
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                continue
+            conns.append(conn)
+            if reply is not None:
+                conn.settimeout(30.0)
+                try:
+                    conn.recv(65536)
+                    conn.sendall(reply)
+                except OSError:
+                    pass
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+    try:
+        yield f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    finally:
+        stop.set()
+        thread.join(5.0)
+        for c in conns:
+            c.close()
+        srv.close()
+
+
+def _batch(tmp_path, *args, timeout=60):
+    return subprocess.run([sys.executable, "-m", "auvpf", "batch", str(_suite(tmp_path)), "-o",
+                           str(tmp_path / "out"), "-q", *args], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=timeout)  # fmt: skip
+
+
+def _one_line_exit_2(res, start: str) -> None:
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    lines = res.stderr.splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr and "Exception ignored" not in res.stderr, res.stderr
+    assert lines[0].startswith(start), lines[0]
+
+
+@pytest.mark.parametrize("reply", [None, b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n"],
+                         ids=["silent-web-server", "http-400"])  # fmt: skip
+def test_a_server_that_is_not_a_scheduler_fails_fast_with_one_line(tmp_path, reply):
+    pytest.importorskip("distributed")
+    with _server(reply) as address:
+        t = time.monotonic()
+        res = _batch(tmp_path, "--scheduler", address, "--connect-timeout", "1")
+        took = time.monotonic() - t
+    _one_line_exit_2(res, f"--scheduler {address}: no Dask scheduler answered there within 1 s")
+    assert took < 15.0, f"took {took:.1f} s"
+    assert not (tmp_path / "out").exists(), "nothing written"
+
+
+def test_a_server_answering_http_first_is_no_scheduler(tmp_path):
+    """A server that speaks first but not Dask: its first 8 bytes would read as a 3 EiB
+    message; refused on the spot."""
+    pytest.importorskip("distributed")
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(1)
+    address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+
+    def greet():
+        srv.settimeout(20.0)
+        try:
+            conn, _ = srv.accept()
+        except OSError:
+            return
+        conn.sendall(b"HTTP/1.1 400 Bad Request\r\n\r\n")
+        conn.close()
+
+    thread = threading.Thread(target=greet, daemon=True)
+    thread.start()
+    try:
+        with pytest.raises(ConfigError) as exc:
+            B._connect(address, timeout=2.0, worker_timeout=1.0)
+    finally:
+        thread.join(5.0)
+        srv.close()
+    assert exc.value.messages == [f"--scheduler {address}: the server there is not a Dask scheduler "
+                                  "(it answered b'HTTP/1.1'...)"]  # fmt: skip
+
+
+def test_a_client_made_half_way_is_closed(tmp_path):
+    """A server that sends a Dask handshake and hangs up: the probe passes, the client fails
+    half-way; it is closed, so no "Exception ignored in Client.__del__" at exit."""
+    pytest.importorskip("distributed")
+    handshake = b"\x83\xabcompression\xc0\xa6python\x93\x03\x0b\x07\xafpickle-protocol\x05"
+    frames = struct.pack("<QQ", 1, len(handshake)) + handshake
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(8)
+    srv.settimeout(0.2)
+    stop = threading.Event()
+
+    def serve():
+        while not stop.is_set():
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                continue
+            conn.sendall(struct.pack("<Q", len(frames)) + frames)
+            time.sleep(0.1)
+            conn.close()
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+    address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    try:
+        res = _batch(tmp_path, "--scheduler", address, "--connect-timeout", "2")
+    finally:
+        stop.set()
+        thread.join(5.0)
+        srv.close()
+    _one_line_exit_2(res, f"--scheduler {address}: cannot connect to a Dask scheduler there")
+
+
+def test_not_a_url_is_refused_at_once(tmp_path):
+    res = _batch(tmp_path, "--scheduler", "not a url")
+    _one_line_exit_2(res, "--scheduler 'not a url': not a Dask scheduler address "
+                          "(expected tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786)")  # fmt: skip
+
+
+def test_a_scheduler_without_workers_says_so(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=0, processes=False, host="127.0.0.1", protocol="tcp://",
+                                  dashboard_address=None) as cluster:  # fmt: skip
+        address = cluster.scheduler_address
+        t = time.monotonic()
+        with pytest.raises(ConfigError) as exc:
+            B._connect(address, timeout=5.0, worker_timeout=1.0)
+        took = time.monotonic() - t
+    assert exc.value.messages == [f"--scheduler {address}: the scheduler has no workers (none joined within 1 s; "
+                                  "start some, or see --worker-timeout)"]  # fmt: skip
+    assert took < 10.0
+
+
+# --------------------------------------------------------------------------- orphan workers
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().split(")")[-1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_workers_exit_when_the_batch_process_is_killed(tmp_path):
+    """SIGKILL of the batch process: its worker processes and multiprocessing's resource
+    tracker exit within a few seconds (the workers watch their parent)."""
+    suite = tmp_path / "long.yaml"
+    suite.write_text(SUITE.format(mission=(ROOT / "missions" / "helix.yaml").as_posix())
+                     .replace("duration: 0.5", "duration: 400.0") + "    runs: 4\n")  # fmt: skip
+    proc = subprocess.Popen([sys.executable, "-m", "auvpf", "batch", str(suite), "-o", str(tmp_path / "out"),
+                             "-q", "--workers", "2", "--no-plots"], cwd=tmp_path,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    children: set[int] = set()
+    deadline = time.monotonic() + 30.0
+    try:
+        while time.monotonic() < deadline:  # wait for the two workers (and the tracker)
+            kids = Path(f"/proc/{proc.pid}/task/{proc.pid}/children")
+            children = {int(p) for p in kids.read_text().split()} if kids.exists() else set()
+            if len(children) >= 3:
+                break
+            time.sleep(0.1)
+        assert len(children) >= 2, f"worker processes did not start: {children}"
+        time.sleep(1.0)  # the workers are in their first run
+    finally:
+        proc.kill()
+        proc.wait(10)
+    deadline = time.monotonic() + 10.0
+    while time.monotonic() < deadline and any(_alive(c) for c in children):
+        time.sleep(0.1)
+    left = [c for c in children if _alive(c)]
+    for c in left:  # clean up before failing
+        os.kill(c, signal.SIGKILL)
+    assert not left, f"processes still alive 10 s after the batch was killed: {left}"
+
+
+# --------------------------------------------------------------------------- resume, names
+@pytest.mark.parametrize("name", [B.RESULTS_FILE, B.SERIES_FILE])
+def test_resume_with_a_byte_that_is_not_utf8_names_file_and_line(tmp_path, name):
+    suite = _suite(tmp_path)
+    out = tmp_path / "out"
+    assert B.run_suite(suite, out, workers=1, plots=False).passed
+    path = out / name
+    lines = path.read_bytes().splitlines(keepends=True)
+    lines[-1] = lines[-1][:3] + b"\xff" + lines[-1][3:]
+    path.write_bytes(b"".join(lines))
+    with pytest.raises(ConfigError) as exc:
+        B.run_suite(suite, out, workers=1, plots=False, resume=True)
+    assert exc.value.messages == [f"{path}: line {len(lines)}, column 4: --resume: byte 0xff is not UTF-8 text "
+                                  "(the file is damaged; use --force to start the batch again)"]  # fmt: skip
+
+
+def test_an_over_long_scenario_name_is_refused_when_the_suite_is_validated(tmp_path):
+    long = "s" * (B.SCENARIO_NAME_MAX + 1)
+    suite = _suite(tmp_path, long)
+    with pytest.raises(ConfigError) as exc:
+        B.load_suite(suite)
+    assert len(exc.value.messages) == 1 and "scenarios.0.name" in exc.value.messages[0], exc.value.messages
+    assert f"at most {B.SCENARIO_NAME_MAX} characters" in exc.value.messages[0], exc.value.messages
+    B.load_suite(_suite(tmp_path, "s" * B.SCENARIO_NAME_MAX))  # the longest name is fine
