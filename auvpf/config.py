@@ -17,8 +17,9 @@ Loading rules
 * The physical conditions that the chapter's proof uses are checked here: positive
   masses and inertias (13.3), positive linear damping (D20 > 0 in 13.64, d11 in
   13.70, d22, d33 in 13.88), d_v3, d_w3 > 0 (13.87), and a regular path (13.14).
-* The run must fit: at most :data:`MAX_STEPS` RK4 steps, and the saved samples of
-  the trajectory and the estimates at most :data:`MEMORY_BUDGET` bytes.
+* The run must fit: at most :data:`MAX_STEPS` RK4 steps, and a peak memory, counted
+  from the saved rows (:data:`ROW_PEAK_BYTES`, :data:`BASE_BYTES`), of at most
+  :data:`MEMORY_BUDGET` bytes.
 * Every problem is reported at once, one line each, as
   ``FILE: field.path: what is wrong (what was expected) (line N)``, collected in a
   :class:`ConfigError`. The line is that of the key in the YAML text, where known.
@@ -75,6 +76,8 @@ __all__ = [
     "MAX_STEPS",
     "MEMORY_BUDGET",
     "OUTPUT_COLUMNS",
+    "ROW_PEAK_BYTES",
+    "BASE_BYTES",
     "file_kind",
     "load_file",
     "load_mission",
@@ -92,7 +95,19 @@ MAX_STEPS = 2e8
 """Largest number of RK4 steps, duration/step, that a mission may ask for."""
 
 MEMORY_BUDGET = 4 * 2**30
-"""Bytes, 4 GiB: the largest size of the saved trajectory and estimate arrays."""
+"""Bytes, 4 GiB: the largest peak memory of a run that a mission may ask for, counted as
+:data:`BASE_BYTES` + rows x :data:`ROW_PEAK_BYTES`: a mission the budget accepts runs,
+writes its files and draws its figures on a machine with that much memory free."""
+
+ROW_PEAK_BYTES = 1700
+"""Bytes of peak memory per saved row of a run (``auvpf run`` with the figures): the
+saved arrays (:data:`OUTPUT_COLUMNS` float64, 1064 bytes) and what drawing the figures
+takes on top. Measured by benchmarks/bench_memory.py: 1595 bytes a row (fitted over
+50 000 - 1 000 000 rows of the helix), rounded up."""
+
+BASE_BYTES = 256 * 2**20
+"""Bytes, 256 MiB: the peak memory of a run apart from its rows (the interpreter, numpy,
+numba, matplotlib). Measured by benchmarks/bench_memory.py: 230 MB, rounded up."""
 
 OUTPUT_COLUMNS = 36 + 97
 """float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: 36 trajectory
@@ -458,12 +473,14 @@ def _fmt_num(x: float) -> str:
 
 
 def _fits_memory(rows: int) -> None:
-    """Refuse saved samples of ``rows`` rows that would need more than MEMORY_BUDGET."""
-    size = rows * OUTPUT_COLUMNS * 8
+    """Refuse a run of ``rows`` saved rows whose peak memory, BASE_BYTES + rows x
+    ROW_PEAK_BYTES, would exceed MEMORY_BUDGET."""
+    size = BASE_BYTES + rows * ROW_PEAK_BYTES
     if size > MEMORY_BUDGET:
         raise _Check(
-            f"the saved samples need {rows} rows x {OUTPUT_COLUMNS} columns x 8 bytes = "
-            f"{size:.3g} bytes ({size / 2**30:.3g} GiB) "
+            f"the saved samples need {rows} rows: at {ROW_PEAK_BYTES} bytes a row (their {OUTPUT_COLUMNS} "
+            f"float64 columns and drawing the figures) + {BASE_BYTES / 2**20:g} MiB, the run needs about "
+            f"{size:.3g} bytes ({size / 2**30:.3g} GiB) of memory "
             f"(expected at most {MEMORY_BUDGET / 2**30:g} GiB: raise output_step or shorten duration)"
         )
 
@@ -478,7 +495,7 @@ class Simulation(_Strict):
     step: Num = _f("Fixed RK4 step, s.")
     output_step: Num = _f("Interval between saved samples, s; a whole multiple of step.")
     duration: Num = _f(
-        "Simulated time, s; at most 2e8 steps, and the saved samples must fit in 4 GiB."
+        "Simulated time, s; at most 2e8 steps, and the run's memory (counted from the saved rows) at most 4 GiB."
     )
 
     @field_validator("output_step")
@@ -543,7 +560,7 @@ class AdaptiveSimulation(_Strict):
     )
     output_step: Num = _f("Interval between saved samples, s; every one is a step end.")
     duration: Num = _f(
-        "Simulated time, s; the saved samples must fit in 4 GiB."
+        "Simulated time, s; the run's memory (counted from the saved rows) at most 4 GiB."
     )
     rtol: Num = Field(1e-6, gt=0, lt=1, description="Relative error tolerance per step (dimensionless).")
     atol: Num = Field(

@@ -398,16 +398,18 @@ def _estimate_groups(names: Sequence[str]) -> dict[str, list[int]]:
     return groups
 
 
-def _relative_estimates(result: Any) -> np.ndarray:
-    """Each estimate divided by its nominal value; where the nominal value is zero (or not
-    finite), by the magnitude of its final value; where that is zero too, by 1."""
-    est = np.asarray(result.estimates, dtype=float)[:, 1:]
+def _estimate_scale(result: Any) -> np.ndarray:
+    """The divisor of each estimate in errors.png: its nominal value; where that is zero (or
+    not finite), the magnitude of its final value; where that is zero too, 1. Only the
+    divisors: the estimates are divided column by column as they are drawn (:func:`_lines`),
+    never as a whole copy of the array."""
+    est = result.estimates
     scale = np.asarray(result.estimate_nominal, dtype=float).copy()
-    final = est[-1] if est.shape[0] else np.ones(est.shape[1])
+    final = np.abs(np.asarray(est[-1, 1:], dtype=float)) if est.shape[0] else np.ones(est.shape[1] - 1)
     bad = ~np.isfinite(scale) | (scale == 0.0)
-    scale[bad] = np.abs(final[bad])
+    scale[bad] = final[bad]
     scale[~np.isfinite(scale) | (scale == 0.0)] = 1.0
-    return est / scale
+    return scale
 
 
 def _cycle_colors() -> list:
@@ -422,39 +424,60 @@ _MAX_POINTS = 1500
 :func:`_lines`; see :func:`_min_max_rows`."""
 
 
-def _min_max_rows(ys: np.ndarray, max_points: int = _MAX_POINTS) -> np.ndarray:
-    """Row indices (one column of them per column of ``ys``) that draw like all the rows:
-    the rows are cut into runs of equal length, each well under a pixel wide, and each
-    run keeps its minimum and its maximum in time order, so every peak stays; the first
-    and the last row are kept too. All rows when there are few, or any is not finite."""
-    n, k = ys.shape
-    if n <= max_points or not np.isfinite(ys).all():
+def _min_max_rows(ys: np.ndarray, max_points: int = _MAX_POINTS, columns: Sequence[int] | None = None) -> np.ndarray:
+    """Row indices (one column of them per column of ``ys``, or per index in ``columns``)
+    that draw like all the rows: the rows are cut into runs of equal length, each well
+    under a pixel wide, and each run keeps its minimum and its maximum in time order, so
+    every peak stays; the first and the last row are kept too. All rows when there are
+    few, or any is not finite. Column by column, so that the memory it takes is a few
+    copies of one column, not of ``ys``."""
+    n = ys.shape[0]
+    columns = list(range(ys.shape[1])) if columns is None else list(columns)
+    k = len(columns)
+    if n <= max_points or not all(np.isfinite(ys[:, j]).all() for j in columns):
         return np.broadcast_to(np.arange(n)[:, None], (n, k))
     length = -(-n // ((max_points - 2) // 2))  # rows per run
-    runs = -(-n // length)
-    padded = np.concatenate([ys, np.repeat(ys[-1:], runs * length - n, axis=0)])
-    blocks = padded.reshape(runs, length, k)
-    first = (np.arange(runs) * length)[:, None]
-    lo, hi = blocks.argmin(axis=1) + first, blocks.argmax(axis=1) + first
-    rows = np.stack([np.minimum(lo, hi), np.maximum(lo, hi)], axis=1).reshape(2 * runs, k)
-    ends = np.array([[0], [n - 1]]).repeat(k, axis=1)
-    return np.minimum(np.concatenate([ends[:1], rows, ends[1:]]), n - 1)
+    runs, full = -(-n // length), n // length  # runs, and runs without the short last one
+    first = np.arange(runs) * length
+    rows = np.empty((2 * runs + 2, k), dtype=np.intp)
+    rows[0], rows[-1] = 0, n - 1
+    for c, j in enumerate(columns):
+        col = ys[:, j]
+        blocks = np.ascontiguousarray(col[: full * length]).reshape(full, length)
+        lo, hi = np.empty(runs, dtype=np.intp), np.empty(runs, dtype=np.intp)
+        lo[:full], hi[:full] = blocks.argmin(axis=1), blocks.argmax(axis=1)
+        if runs > full:
+            tail = col[full * length :]
+            lo[-1], hi[-1] = tail.argmin(), tail.argmax()
+        lo += first
+        hi += first
+        rows[1:-1:2, c] = np.minimum(lo, hi)
+        rows[2:-1:2, c] = np.maximum(lo, hi)
+    return rows
 
 
-def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: float) -> None:
-    """Draw each column of ``ys`` against ``x`` (increasing) as ``axis.plot(x, ys)`` would,
-    one colour of ``colors`` after the other, but as one
+def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: float,
+           columns: Sequence[int] | None = None, scale: np.ndarray | None = None) -> None:  # fmt: skip
+    """Draw each column of ``ys`` (or those of ``columns``), divided by ``scale`` (one
+    divisor per column drawn; default 1), against ``x`` (increasing) as ``axis.plot(x, ys)``
+    would, one colour of ``colors`` after the other, but as one
     :class:`~matplotlib.collections.LineCollection` of min/max-decimated curves
-    (:func:`_min_max_rows`): with 96 estimates, 96 Line2D cost more to make and to draw."""
+    (:func:`_min_max_rows`): with 96 estimates, 96 Line2D cost more to make and to draw.
+    Only the rows kept are copied and scaled."""
     from matplotlib.collections import LineCollection
 
-    ys = np.asarray(ys, dtype=float)
     x = np.asarray(x, dtype=float)
     if ys.ndim != 2 or 0 in ys.shape:
         return
-    rows = _min_max_rows(ys)
-    segments = np.stack([x[rows].T, np.take_along_axis(ys, rows, axis=0).T], axis=-1)
-    colours = [colors[i % len(colors)] for i in range(ys.shape[1])]
+    columns = list(range(ys.shape[1])) if columns is None else list(columns)
+    if not columns:
+        return
+    rows = _min_max_rows(ys, columns=columns)
+    segments = np.empty((len(columns), rows.shape[0], 2))
+    for c, j in enumerate(columns):
+        segments[c, :, 0] = x[rows[:, c]]
+        segments[c, :, 1] = np.asarray(ys[rows[:, c], j], dtype=float) / (1.0 if scale is None else scale[c])
+    colours = [colors[i % len(colors)] for i in range(len(columns))]
     axis.add_collection(LineCollection(segments, colors=colours, linewidths=lw,
                                        capstyle="projecting", joinstyle="round"))  # fmt: skip
     axis.autoscale_view()  # matplotlib < 3.11 does not rescale for a collection
@@ -563,15 +586,15 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     axes[1].plot(t, c["u"] - c["u_d"], lw=1.0)
     axes[1].set_ylabel("u - u_d [m/s]")
     axes[1].set_title("surge error u~ = u - u_d (13.41)")
-    t_est = np.asarray(result.estimates)[:, 0]
-    rel = _relative_estimates(result)
+    t_est = result.estimates[:, 0]
+    scale = _estimate_scale(result)
     gains = result.mission.gains
     omega = 1.0 + gains.bound_spread  # omega_M / |nominal| (13.52)
     limit = omega * (1.0 + gains.mu)  # (omega_M + mu_i) / |nominal|: the projection's limit
     groups = list(_estimate_groups(result.estimate_names).items())[:4]
     colors = _cycle_colors()
     for axis, (group, idx) in zip(axes[2:], groups):
-        _lines(axis, t_est, rel[:, idx], colors, lw=0.9)
+        _lines(axis, t_est, result.estimates, colors, lw=0.9, columns=[1 + i for i in idx], scale=scale[idx])
         marks = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
         for sign in (1.0, -1.0):
             a = axis.axhline(sign * omega, color="0.45", ls="--", lw=0.8,

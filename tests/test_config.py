@@ -8,6 +8,7 @@ import re
 import typing
 
 import pytest
+from pydantic_core import PydanticCustomError
 import yaml
 from pydantic import BaseModel
 
@@ -346,12 +347,23 @@ def test_outputs_too_large_for_memory_name_rows_and_bytes(tmp_path):
     text = re.sub(r"(?m)^  output_step: .*$", "  output_step: 0.0005", text)
     path = write_mission(tmp_path, text)
     rows = 180_000_000 + 2
-    size = rows * config.OUTPUT_COLUMNS * 8
+    size = 256 * 2**20 + rows * 1700
     assert messages(path) == [
-        f"{path}: simulation.duration: the saved samples need {rows} rows x {config.OUTPUT_COLUMNS} columns "
-        f"x 8 bytes = {size:.3g} bytes ({size / 2**30:.3g} GiB) (expected at most 4 GiB: raise output_step "
+        f"{path}: simulation.duration: the saved samples need {rows} rows: at 1700 bytes a row (their "
+        f"{config.OUTPUT_COLUMNS} float64 columns and drawing the figures) + 256 MiB, the run needs about "
+        f"{size:.3g} bytes ({size / 2**30:.3g} GiB) of memory (expected at most 4 GiB: raise output_step "
         f"or shorten duration) (line {line_of(text, 'duration:')})"
     ]
+
+
+def test_the_memory_budget_is_the_largest_run_that_fits():
+    """The budget counts BASE_BYTES + rows x ROW_PEAK_BYTES against MEMORY_BUDGET: the last
+    row count accepted and the first refused."""
+    fits = (config.MEMORY_BUDGET - config.BASE_BYTES) // config.ROW_PEAK_BYTES
+    config._fits_memory(fits)
+    with pytest.raises(PydanticCustomError, match="the saved samples need"):
+        config._fits_memory(fits + 1)
+    assert config.ROW_PEAK_BYTES > config.OUTPUT_COLUMNS * 8, "the saved arrays and more"
 
 
 def test_memory_columns_bound_the_real_outputs():
