@@ -109,6 +109,41 @@ def test_waypoint_closest_approach_is_over_every_step(tmp_path):
     assert len(reached) >= 3 and reached[1]["closest_approach"] < 2.0
 
 
+# --------------------------------------------------------------------------- memory
+_RSS_PROBE = """
+import contextlib, io, resource, sys
+sys.path.insert(0, sys.argv[1])
+from helpers import helix_mission
+from auvpf import report, simulate as S
+
+@contextlib.contextmanager
+def opener(name):
+    yield io.BytesIO()
+
+report._draw_plots(S.run(helix_mission(step=0.0005, duration=0.5, output_step=0.0005)), opener)  # imports, fonts
+r = S.run(helix_mission(step=0.0005, duration=50.0, output_step=0.0005))
+with open("/proc/self/statm") as fh:
+    before = int(fh.read().split()[1]) * resource.getpagesize()
+report._draw_plots(r, opener)
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+print(len(r.trajectory), r.trajectory.nbytes + r.estimates.nbytes, peak - before)
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_drawing_the_figures_takes_a_fraction_of_the_saved_arrays(tmp_path):
+    """Drawing every figure of a 100 001-row run raises the peak RSS by less than the saved
+    arrays themselves (measured 0.7 times): no whole-array copies (the estimate panels
+    took 2.9 times, copying all 96 estimates twice). The whole run's peak RSS against the
+    rows is measured by benchmarks/bench_memory.py."""
+    res = subprocess.run([sys.executable, "-c", _RSS_PROBE, str(ROOT / "tests")], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    rows, saved, growth = map(int, res.stdout.split())
+    assert rows == 100001
+    assert growth < 1.2 * saved, f"drawing took {growth / 1e6:.0f} MB over {saved / 1e6:.0f} MB saved"
+
+
 # --------------------------------------------------------------------------- divergence
 def test_a_diverging_run_stops_while_the_state_is_still_near_the_vehicle(tmp_path):
     """Waypoints (0,0,0), (50,0,0), (0,0,0) at radius 0: the path reverses, the loop diverges
