@@ -111,7 +111,7 @@ def test_waypoint_closest_approach_is_over_every_step(tmp_path):
 
 # --------------------------------------------------------------------------- memory
 _RSS_PROBE = """
-import contextlib, io, resource, sys
+import contextlib, io, resource, sys, threading
 sys.path.insert(0, sys.argv[1])
 from helpers import helix_mission
 from auvpf import report, simulate as S
@@ -120,21 +120,33 @@ from auvpf import report, simulate as S
 def opener(name):
     yield io.BytesIO()
 
+def rss():
+    with open("/proc/self/statm") as fh:
+        return int(fh.read().split()[1]) * resource.getpagesize()
+
 report._draw_plots(S.run(helix_mission(step=0.0005, duration=0.5, output_step=0.0005)), opener)  # imports, fonts
 r = S.run(helix_mission(step=0.0005, duration=50.0, output_step=0.0005))
-with open("/proc/self/statm") as fh:
-    before = int(fh.read().split()[1]) * resource.getpagesize()
+before, high, done = rss(), [0], threading.Event()
+
+def sample():
+    while not done.is_set():
+        high[0] = max(high[0], rss())
+        done.wait(0.002)
+
+thread = threading.Thread(target=sample)
+thread.start()
 report._draw_plots(r, opener)
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-print(len(r.trajectory), r.trajectory.nbytes + r.estimates.nbytes, peak - before)
+done.set()
+thread.join()
+print(len(r.trajectory), r.trajectory.nbytes + r.estimates.nbytes, max(high[0], rss()) - before)
 """
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_drawing_the_figures_takes_a_fraction_of_the_saved_arrays(tmp_path):
-    """Drawing every figure of a 100 001-row run raises the peak RSS by less than the saved
-    arrays themselves (measured 0.7 times): no whole-array copies (the estimate panels
-    took 2.9 times, copying all 96 estimates twice). The whole run's peak RSS against the
+    """Drawing every figure of a 100 001-row run raises the resident memory (sampled every
+    2 ms) by less than the saved arrays themselves (measured 0.6-0.7 times): no
+    whole-array copies (the estimate panels took 2.9 times, copying all 96 estimates twice). The whole run's peak RSS against the
     rows is measured by benchmarks/bench_memory.py."""
     res = subprocess.run([sys.executable, "-c", _RSS_PROBE, str(ROOT / "tests")], cwd=tmp_path,
                          capture_output=True, text=True, timeout=120)  # fmt: skip
@@ -181,10 +193,9 @@ def _suite(folder: Path, name: str = "short") -> Path:
 
 
 @contextmanager
-def _server(reply: bytes | None):
-    """A TCP server on 127.0.0.1 that, on each connection, says nothing (``reply`` None)
-    or answers the first bytes it receives with ``reply`` (an HTTP server). Bounded: it
-    stops with the block, and each connection waits at most 30 s."""
+def _server(on_connect):
+    """A TCP server on 127.0.0.1 calling ``on_connect(conn)`` for each connection it
+    accepts; bounded: it stops with the block, and connections are closed then."""
     srv = socket.socket()
     srv.bind(("127.0.0.1", 0))
     srv.listen(8)
@@ -199,13 +210,11 @@ def _server(reply: bytes | None):
             except OSError:
                 continue
             conns.append(conn)
-            if reply is not None:
-                conn.settimeout(30.0)
-                try:
-                    conn.recv(65536)
-                    conn.sendall(reply)
-                except OSError:
-                    pass
+            conn.settimeout(30.0)
+            try:
+                on_connect(conn)
+            except OSError:
+                pass
 
     thread = threading.Thread(target=serve, daemon=True)
     thread.start()
@@ -217,6 +226,31 @@ def _server(reply: bytes | None):
         for c in conns:
             c.close()
         srv.close()
+
+
+def _silent(conn) -> None:
+    """A web server: it waits for a request and says nothing first."""
+
+
+def _http_400(conn) -> None:
+    """A web server answering the first bytes it receives with an error."""
+    conn.recv(65536)
+    conn.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+
+
+def _http_first(conn) -> None:
+    """A server that speaks first, but not Dask."""
+    conn.sendall(b"HTTP/1.1 400 Bad Request\r\n\r\n")
+    conn.close()
+
+
+def _handshake_then_hang_up(conn) -> None:
+    """A Dask handshake (one msgpack frame), then the connection closes."""
+    handshake = b"\x83\xabcompression\xc0\xa6python\x93\x03\x0b\x07\xafpickle-protocol\x05"
+    frames = struct.pack("<QQ", 1, len(handshake)) + handshake
+    conn.sendall(struct.pack("<Q", len(frames)) + frames)
+    time.sleep(0.1)
+    conn.close()
 
 
 def _batch(tmp_path, *args, timeout=60):
@@ -232,11 +266,10 @@ def _one_line_exit_2(res, start: str) -> None:
     assert lines[0].startswith(start), lines[0]
 
 
-@pytest.mark.parametrize("reply", [None, b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n"],
-                         ids=["silent-web-server", "http-400"])  # fmt: skip
-def test_a_server_that_is_not_a_scheduler_fails_fast_with_one_line(tmp_path, reply):
+@pytest.mark.parametrize("on_connect", [_silent, _http_400], ids=["silent-web-server", "http-400"])
+def test_a_server_that_is_not_a_scheduler_fails_fast_with_one_line(tmp_path, on_connect):
     pytest.importorskip("distributed")
-    with _server(reply) as address:
+    with _server(on_connect) as address:
         t = time.monotonic()
         res = _batch(tmp_path, "--scheduler", address, "--connect-timeout", "1")
         took = time.monotonic() - t
@@ -249,28 +282,8 @@ def test_a_server_answering_http_first_is_no_scheduler(tmp_path):
     """A server that speaks first but not Dask: its first 8 bytes would read as a 3 EiB
     message; refused on the spot."""
     pytest.importorskip("distributed")
-    srv = socket.socket()
-    srv.bind(("127.0.0.1", 0))
-    srv.listen(1)
-    address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
-
-    def greet():
-        srv.settimeout(20.0)
-        try:
-            conn, _ = srv.accept()
-        except OSError:
-            return
-        conn.sendall(b"HTTP/1.1 400 Bad Request\r\n\r\n")
-        conn.close()
-
-    thread = threading.Thread(target=greet, daemon=True)
-    thread.start()
-    try:
-        with pytest.raises(ConfigError) as exc:
-            B._connect(address, timeout=2.0, worker_timeout=1.0)
-    finally:
-        thread.join(5.0)
-        srv.close()
+    with _server(_http_first) as address, pytest.raises(ConfigError) as exc:
+        B._connect(address, timeout=2.0, worker_timeout=1.0)
     assert exc.value.messages == [f"--scheduler {address}: the server there is not a Dask scheduler "
                                   "(it answered b'HTTP/1.1'...)"]  # fmt: skip
 
@@ -279,33 +292,8 @@ def test_a_client_made_half_way_is_closed(tmp_path):
     """A server that sends a Dask handshake and hangs up: the probe passes, the client fails
     half-way; it is closed, so no "Exception ignored in Client.__del__" at exit."""
     pytest.importorskip("distributed")
-    handshake = b"\x83\xabcompression\xc0\xa6python\x93\x03\x0b\x07\xafpickle-protocol\x05"
-    frames = struct.pack("<QQ", 1, len(handshake)) + handshake
-    srv = socket.socket()
-    srv.bind(("127.0.0.1", 0))
-    srv.listen(8)
-    srv.settimeout(0.2)
-    stop = threading.Event()
-
-    def serve():
-        while not stop.is_set():
-            try:
-                conn, _ = srv.accept()
-            except OSError:
-                continue
-            conn.sendall(struct.pack("<Q", len(frames)) + frames)
-            time.sleep(0.1)
-            conn.close()
-
-    thread = threading.Thread(target=serve, daemon=True)
-    thread.start()
-    address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
-    try:
+    with _server(_handshake_then_hang_up) as address:
         res = _batch(tmp_path, "--scheduler", address, "--connect-timeout", "2")
-    finally:
-        stop.set()
-        thread.join(5.0)
-        srv.close()
     _one_line_exit_2(res, f"--scheduler {address}: cannot connect to a Dask scheduler there")
 
 
