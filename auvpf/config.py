@@ -19,6 +19,11 @@ Loading rules
   13.70, d22, d33 in 13.88), d_v3, d_w3 > 0 (13.87), and a regular path (13.14).
 * The run must fit: at most :data:`MAX_STEPS` RK4 steps, and the saved samples of
   the trajectory and the estimates at most :data:`MEMORY_BUDGET` bytes.
+* Input files are read within limits, enforced while reading and parsing (never after):
+  a regular file (not a folder, FIFO or device) of at most :data:`MAX_FILE_BYTES`
+  bytes, at most :data:`MAX_YAML_NODES` YAML values (:data:`MAX_VALUES` once aliases
+  are expanded), :data:`MAX_YAML_DEPTH` levels of nesting and :data:`MAX_SCALAR_CHARS`
+  characters in one value (:func:`read_text_file`, :func:`parse_yaml`).
 * Every problem is reported at once, one line each, as
   ``FILE: field.path: what is wrong (what was expected) (line N)``, collected in a
   :class:`ConfigError`. The line is that of the key in the YAML text, where known.
@@ -32,6 +37,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import stat
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
@@ -52,10 +58,13 @@ from pydantic_core import PydanticCustomError
 
 __all__ = [
     "read_yaml",
+    "read_text_file",
+    "parse_yaml",
     "line_of",
     "format_errors",
     "duplicate_keys",
     "ConfigError",
+    "printable",
     "Vehicle",
     "Gains",
     "Helix",
@@ -72,6 +81,11 @@ __all__ = [
     "AdaptiveSimulation",
     "Mission",
     "AXES",
+    "MAX_FILE_BYTES",
+    "MAX_YAML_NODES",
+    "MAX_VALUES",
+    "MAX_YAML_DEPTH",
+    "MAX_SCALAR_CHARS",
     "MAX_STEPS",
     "MEMORY_BUDGET",
     "OUTPUT_COLUMNS",
@@ -88,6 +102,21 @@ __all__ = [
 AXES = ("u", "v", "w", "p", "q", "r")
 """The six body axes, in the order of tau_E = [tau_1E; tau_2E] (13.8)."""
 
+MAX_FILE_BYTES = 4 * 2**20
+"""Bytes, 4 MiB: the largest input file (mission, vehicle, gains, suite, waypoints)."""
+
+MAX_YAML_NODES = 100_000
+"""Most values (scalars, lists and mappings) written in one YAML input file."""
+
+MAX_VALUES = 1_000_000
+"""Most values in one YAML input file once its aliases are expanded."""
+
+MAX_YAML_DEPTH = 100
+"""Most levels of nesting of lists and mappings in one YAML input file."""
+
+MAX_SCALAR_CHARS = 4096
+"""Most characters of one YAML value (a path can be 4096 bytes long)."""
+
 MAX_STEPS = 2e8
 """Largest number of RK4 steps, duration/step, that a mission may ask for."""
 
@@ -101,12 +130,22 @@ and 97 of the estimates (t and 96 estimates). An upper bound is enough here; the
 suite checks that it is one."""
 
 
+def printable(text: str) -> str:
+    """``text`` with every character that is not printable (NUL, escape, a line break,
+    ...) written as its Python escape (``\\x00``, ``\\x1b``, ``\\n``), so that a message
+    stays one line and shows what the file holds."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class ConfigError(Exception):
-    """One or more problems in input files; ``messages`` holds one line per problem."""
+    """One or more problems in input files; ``messages`` holds one line per problem,
+    each with its control characters escaped (:func:`printable`)."""
 
     def __init__(self, messages: list[str]):
-        super().__init__("\n".join(messages))
-        self.messages = list(messages)
+        self.messages = [printable(str(m)) for m in messages]
+        super().__init__("\n".join(self.messages))
 
 
 def _Check(message: str) -> PydanticCustomError:
@@ -125,8 +164,11 @@ Pos = Annotated[Num, Field(gt=0)]
 NonNeg = Annotated[Num, Field(ge=0)]
 Vec3 = Annotated[list[Num], Field(min_length=3, max_length=3)]
 PosVec3 = Annotated[list[Pos], Field(min_length=3, max_length=3)]
-# Every list with a length constraint has an exact length (min_length == max_length):
-# the messages say "must have exactly N entries".
+# Every list with a length constraint has an exact length (min_length == max_length),
+# except those of _MINIMUM_ONLY: the messages say "must have exactly N entries", or
+# "at least N entries" for those.
+_MINIMUM_ONLY = {"points", "scenarios"}
+"""Names of the list fields with a least length only (waypoints.points; a suite's scenarios)."""
 
 
 # --------------------------------------------------------------------------- vehicle
@@ -705,9 +747,55 @@ class _LinedList(list):
         self.lines = lines
 
 
+class _LimitError(yaml.YAMLError):
+    """A YAML value beyond one of the reading limits (:data:`MAX_YAML_NODES`, ...)."""
+
+    def __init__(self, problem: str, mark: Any = None):
+        super().__init__(problem)
+        self.problem = problem
+        self.problem_mark = mark
+
+
 class _LineLoader(yaml.SafeLoader):
     """SafeLoader that remembers the line of every mapping key and sequence item, and
-    every key repeated within one mapping."""
+    every key repeated within one mapping, and that enforces the reading limits while it
+    composes the file, before any large value exists in memory: at most
+    :data:`MAX_YAML_NODES` values written in the file, :data:`MAX_VALUES` once aliases
+    are expanded, :data:`MAX_YAML_DEPTH` levels of nesting and :data:`MAX_SCALAR_CHARS`
+    characters in one value."""
+
+    def __init__(self, stream: Any):
+        super().__init__(stream)
+        self._nodes = 0  # values written in the file
+        self._depth = 0
+        self._size: dict[int, int] = {}  # id(collection node) -> its values, aliases expanded
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            return super().compose_node(parent, index)  # its size is that of its anchor
+        event = self.peek_event()
+        self._nodes += 1
+        if self._nodes > MAX_YAML_NODES:
+            raise _LimitError(f"more than {MAX_YAML_NODES} values (expected a smaller file)", event.start_mark)
+        if self._depth >= MAX_YAML_DEPTH:
+            raise _LimitError(f"nested more than {MAX_YAML_DEPTH} levels deep (expected a plainer file)",
+                              event.start_mark)  # fmt: skip
+        if isinstance(event, yaml.ScalarEvent) and len(event.value) > MAX_SCALAR_CHARS:
+            raise _LimitError(f"a value of {len(event.value)} characters (expected at most "
+                              f"{MAX_SCALAR_CHARS})", event.start_mark)  # fmt: skip
+        self._depth += 1
+        try:
+            node = super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+        if isinstance(node, (yaml.SequenceNode, yaml.MappingNode)):
+            children = node.value if isinstance(node, yaml.SequenceNode) else [n for kv in node.value for n in kv]
+            size = 1 + sum(self._size.get(id(c), 1) for c in children)
+            if size > MAX_VALUES:
+                raise _LimitError(f"more than {MAX_VALUES} values once YAML aliases are expanded "
+                                  "(expected a plainer file)", event.start_mark)  # fmt: skip
+            self._size[id(node)] = size
+        return node
 
 
 _MERGE_TAG = "tag:yaml.org,2002:merge"
@@ -755,61 +843,98 @@ _LineLoader.add_implicit_resolver(
     list("-+.0123456789"),
 )
 
-_MAX_VALUES = 1_000_000  # values in one file once YAML aliases are expanded
-
-
-def _expanded_size(data: Any, memo: dict) -> int:
-    """Number of values in ``data`` with every alias expanded (memoised per object)."""
-    if not isinstance(data, (dict, list)):
-        return 1
-    key = id(data)
-    if key not in memo:
-        memo[key] = 0  # a recursive alias counts once
-        children = data.values() if isinstance(data, dict) else data
-        memo[key] = 1 + sum(_expanded_size(c, memo) for c in children)
-        memo[key] = min(memo[key], 10 * _MAX_VALUES)
-    return memo[key]
-
-
 def _display(path: Path) -> str:
     """A path as shown in messages: as given, with ``a/../`` folded."""
     return os.path.normpath(str(path))
 
 
-def _read_yaml(path: Path, what: str) -> _LinedDict:
-    """The top-level mapping of a YAML file; :class:`ConfigError` for a file that is
-    missing, unreadable, not YAML, empty or not a mapping. Duplicate keys are not
-    raised here: they are in ``duplicates`` of each mapping (see :func:`_duplicates`)."""
-    name = _display(path)
+def _file_type(mode: int) -> str:
+    for test, name in ((stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):  # fmt: skip
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
+def read_text_file(path: str | Path, what: str, form: str = "YAML") -> str:
+    """The text of the input file ``path`` (a ``form`` ``what`` file: YAML mission, CSV
+    waypoints, ...), read
+    with at most :data:`MAX_FILE_BYTES` bytes; :class:`ConfigError` for a file that is
+    missing, not a regular file (a folder, a FIFO, a device such as /dev/zero), larger
+    than the limit, unreadable or not UTF-8.
+
+    The file is opened without blocking (a FIFO without a writer does not hang) and
+    checked with ``fstat`` before anything is read; reading stops one byte past the
+    limit, so a file that grows while it is read is refused too."""
+    name = _display(Path(path))
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0)
     try:
-        text = path.read_text(encoding="utf-8")
+        fd = os.open(path, flags)
     except FileNotFoundError:
         raise ConfigError([f"{name}: file not found (expected an existing {what} file)"]) from None
-    except IsADirectoryError:
-        raise ConfigError([f"{name}: is a directory (expected a {what} file)"]) from None
-    except UnicodeDecodeError as exc:
-        raise ConfigError([f"{name}: not UTF-8 text: {exc.reason} (expected a YAML {what} file)"]) from None
     except (OSError, ValueError) as exc:
         raise ConfigError([f"{name}: cannot read: {getattr(exc, 'strerror', None) or exc}"]) from None
+    too_big = f"(expected a {what} file of at most {MAX_FILE_BYTES} bytes, {MAX_FILE_BYTES // 2**20} MiB)"
     try:
-        data = yaml.load(text, Loader=_LineLoader)  # noqa: S506 - a SafeLoader subclass
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise ConfigError([f"{name}: is a directory (expected a {what} file)"])
+        if not stat.S_ISREG(st.st_mode):
+            raise ConfigError([f"{name}: is {_file_type(st.st_mode)}, not a regular file (expected a {what} file)"])
+        if st.st_size > MAX_FILE_BYTES:
+            raise ConfigError([f"{name}: is {st.st_size} bytes {too_big}"])
+        chunks, total = [], 0
+        while total <= MAX_FILE_BYTES:
+            chunk = os.read(fd, min(2**20, MAX_FILE_BYTES + 1 - total))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+        if total > MAX_FILE_BYTES:
+            raise ConfigError([f"{name}: is more than {MAX_FILE_BYTES} bytes {too_big}"])
+    except OSError as exc:
+        raise ConfigError([f"{name}: cannot read: {exc.strerror or exc}"]) from None
+    finally:
+        os.close(fd)
+    data = b"".join(chunks)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            [f"{name}: not UTF-8 text: {exc.reason} at byte {exc.start} (expected a {form} {what} file)"]
+        ) from None
+
+
+def parse_yaml(text: str, name: str, what: str) -> Any:
+    """The data of the YAML ``text`` of the file shown as ``name``, read by
+    :class:`_LineLoader` within its limits; :class:`ConfigError` for text that is not
+    YAML or breaks a limit, with the line and column."""
+    try:
+        return yaml.load(text, Loader=_LineLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        if isinstance(exc, _LimitError):
+            raise ConfigError([f"{name}: {problem}{where}"]) from None
         sort = "YAML error" if isinstance(exc, yaml.constructor.ConstructorError) else "YAML syntax error"
         raise ConfigError([f"{name}: {sort}: {problem}{where}"]) from None
     except RecursionError:
         raise ConfigError([f"{name}: YAML nested too deeply (expected a plain {what} file)"]) from None
+
+
+def _read_yaml(path: Path, what: str) -> _LinedDict:
+    """The top-level mapping of a YAML file (:func:`read_text_file`, :func:`parse_yaml`);
+    :class:`ConfigError` for a file that is missing, not a regular file, too large,
+    unreadable, not YAML, beyond a reading limit, empty or not a mapping. Duplicate keys
+    are not raised here: they are in ``duplicates`` of each mapping (see
+    :func:`_duplicates`)."""
+    name = _display(Path(path))
+    data = parse_yaml(read_text_file(path, what), name, what)
     if data is None:
         raise ConfigError([f"{name}: (top level): empty file (expected a mapping of keys)"])
     if not isinstance(data, dict):
         raise ConfigError([f"{name}: (top level): must be a mapping of keys (got {_show(data)})"])
-    if _expanded_size(data, {}) > _MAX_VALUES:
-        raise ConfigError(
-            [f"{name}: (top level): more than {_MAX_VALUES} values once YAML aliases are expanded "
-             f"(expected a plain {what} file)"]  # fmt: skip
-        )
     return data
 
 
@@ -979,7 +1104,8 @@ def _describe(err: dict, loc: tuple) -> str:
         if actual is None and isinstance(got, list):
             actual = len(got)
         entries = "entry" if n == 1 else "entries"
-        return f"must have exactly {n} {entries} (got {actual if actual is not None else 'more'})"
+        how = "at least" if typ == "too_short" and loc and loc[-1] in _MINIMUM_ONLY else "exactly"
+        return f"must have {how} {n} {entries} (got {actual if actual is not None else 'more'})"
     if typ in ("list_type", "tuple_type"):
         return f"must be a list (got {shown})"
     if typ in ("dict_type", "mapping_type"):

@@ -203,9 +203,18 @@ def default_config(kind: str, name: str) -> Path:
 
 def load_points(path: Path) -> list[list[float]]:
     """Waypoints from a CSV file with the header line ``x,y,z`` or a YAML list of
-    [x, y, z]. Raises ValueError with the file and the line of the problem."""
-    text = Path(path).read_text(encoding="utf-8")
-    if Path(path).suffix.lower() == ".csv":
+    [x, y, z], read within the limits of :func:`auvpf.config.read_text_file` and
+    :func:`auvpf.config.parse_yaml`. Raises ValueError with the file and the line of the
+    problem."""
+    from .config import ConfigError, parse_yaml, read_text_file
+
+    csv = Path(path).suffix.lower() == ".csv"
+    try:
+        text = read_text_file(path, "waypoints", "CSV" if csv else "YAML")
+        data = None if csv else parse_yaml(text, str(path), "waypoints")
+    except ConfigError as exc:
+        raise ValueError("\n".join(exc.messages)) from None
+    if csv:
         lines = [ln.strip() for ln in text.splitlines()]
         if not lines or lines[0].replace(" ", "") != "x,y,z":
             raise ValueError(f"{path}: line 1: header must be 'x,y,z' (got {lines[0] if lines else ''!r})")
@@ -222,9 +231,6 @@ def load_points(path: Path) -> list[list[float]]:
                 raise ValueError(f"{path}: line {i}: expected three finite numbers x,y,z (got {ln!r})")
             out.append(vals)
         return out
-    import yaml
-
-    data = yaml.safe_load(text)
     if not isinstance(data, list) or not all(
         isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
         for p in data
