@@ -28,10 +28,13 @@ digits, enough to plot and to compare two runs of the same build, not to restart
 
 Nothing is lost or mixed: :func:`write_outputs` first writes every file into a hidden
 temporary file in the output folder (``.NAME.PID.HEX.tmp``); only when all of them are
-complete are they moved into place with :func:`os.replace`, summary.json last, with
-SIGINT and SIGTERM held back meanwhile. An error or a KeyboardInterrupt before that
-removes the temporary files and leaves the folder as it was, so a reader never sees
-half a file, nor one run's CSV beside another run's summary.
+complete are they moved into place together, summary.json last, with SIGINT and SIGTERM
+held back meanwhile (:func:`auvpf.folders.commit`: a rename that fails puts the old
+files back). An error or a KeyboardInterrupt before or during that removes the
+temporary files and leaves the folder as it was, so a reader never sees half a file,
+nor one run's CSV beside another run's summary. The command line holds the folder's
+lock (:func:`auvpf.folders.claim`) from its check of the folder to the commit, so two
+runs never write into one folder.
 The figures are drawn with matplotlib's object-oriented API on the Agg canvas
 (:class:`matplotlib.figure.Figure`), never through pyplot, so no global figure state is
 kept and nothing needs closing; no display is needed.
@@ -42,9 +45,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import secrets
-import signal
-import threading
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
@@ -53,6 +53,7 @@ import numpy as np
 import yaml
 
 from auvpf.config import resolved_mission_dict
+from auvpf.folders import commit, temporary
 
 __all__ = [
     "write_file_atomic",
@@ -221,14 +222,10 @@ def _kind_metrics(result: Any) -> dict:
 
 
 # --------------------------------------------------------------------------- files
-def _temporary(path: Path) -> Path:
-    return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
-
-
 @contextmanager
 def _atomic(path: Path) -> Iterator[Any]:
     """Open a binary temporary file beside ``path``; move it onto ``path`` on success."""
-    tmp = _temporary(path)
+    tmp = temporary(path)
     try:
         with open(tmp, "xb") as fh:
             yield fh
@@ -246,33 +243,6 @@ def write_file_atomic(path: Path, data: bytes) -> None:
         fh.write(data)
 
 
-@contextmanager
-def _signals_held() -> Iterator[None]:
-    """Hold back SIGINT and SIGTERM while the block runs, then act on the first one that
-    came as its own handler would have (KeyboardInterrupt for Ctrl-C). Python runs
-    signal handlers in the main thread only; elsewhere this does nothing."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    caught: list[int] = []
-    previous = {}
-    for name in ("SIGINT", "SIGTERM"):
-        sig = getattr(signal, name, None)
-        if sig is not None:
-            previous[sig] = signal.signal(sig, lambda signum, frame: caught.append(signum))
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-        if caught:
-            handler = previous[caught[0]]
-            if callable(handler):
-                handler(caught[0], None)  # e.g. signal.default_int_handler: KeyboardInterrupt
-            elif handler == signal.SIG_DFL:
-                os.kill(os.getpid(), caught[0])
-
-
 class _Staging:
     """Temporary files in ``outdir`` that :meth:`commit` moves into place together."""
 
@@ -282,7 +252,7 @@ class _Staging:
 
     @contextmanager
     def open(self, name: str) -> Iterator[Any]:
-        tmp = _temporary(self.outdir / name)
+        tmp = temporary(self.outdir / name)
         try:
             with open(tmp, "xb") as fh:
                 yield fh
@@ -297,18 +267,13 @@ class _Staging:
         self.done.clear()
 
     def commit(self, remove: Sequence[str] = (), last: str | None = None) -> None:
-        """Remove the files ``remove`` and ``last`` of an earlier run, then move every
-        staged file into place, ``last`` at the end, with SIGINT and SIGTERM held."""
-        with _signals_held():
-            try:
-                for name in (last, *remove):
-                    if name is not None:
-                        (self.outdir / name).unlink(missing_ok=True)
-                order = [n for n in self.done if n != last] + ([last] if last in self.done else [])
-                for name in order:
-                    os.replace(self.done.pop(name), self.outdir / name)
-            finally:
-                self.discard()
+        """Move every staged file into place and remove the files ``remove`` of an
+        earlier run, ``last`` at the end, all or nothing (:func:`auvpf.folders.commit`):
+        if a rename fails the folder is left as it was."""
+        try:
+            commit(self.outdir, dict(self.done), remove=remove, last=last)
+        finally:
+            self.done.clear()
 
 
 def existing_outputs(outdir: Path) -> list[str]:
