@@ -128,9 +128,10 @@ import time
 import uuid
 import xml.etree.ElementTree as ET
 from collections import Counter, deque
+from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, Callable, Iterable
+from typing import Annotated, Any, Callable, Iterable, Iterator
 
 import numpy as np
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
@@ -710,7 +711,11 @@ OnDone = Callable[[Task, dict], None]
 
 
 def _init_worker() -> None:
-    """Worker start: ignore Ctrl-C (the parent stops the batch) and import the core once."""
+    """Worker start: ignore Ctrl-C (the parent stops the batch), keep numpy's
+    RuntimeWarnings off stderr (as the parent does) and import the core once."""
+    import warnings
+
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     from auvpf import report, simulate  # noqa: F401
 
@@ -1251,6 +1256,35 @@ def run_suite(
     suite = load_suite(suite_path)
     outdir = Path(outdir) if outdir is not None else Path("runs") / "batch" / suite.name
     junit = Path(junit) if junit is not None else outdir / JUNIT_FILE
+    with _claim(outdir):
+        return _run_claimed(suite, outdir, junit, start, workers=workers, scheduler=scheduler, resume=resume,
+                            force=force, plots=plots, progress=progress, runner=runner)  # fmt: skip
+
+
+@contextmanager
+def _claim(outdir: Path) -> Iterator[None]:
+    """Hold the lock of the batch's output folder (:func:`auvpf.folders.claim`: the
+    temporary files of a killed batch there and in plots/ are removed) while the block
+    runs: ConfigError if another batch or run holds it, BatchError if it cannot be made."""
+    from auvpf import folders
+
+    with ExitStack() as stack:
+        try:
+            if outdir.exists() and not outdir.is_dir():
+                raise ConfigError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
+            stack.enter_context(folders.claim(outdir, subfolders=(PLOTS_DIR,)))
+        except folders.FolderBusy as exc:
+            raise ConfigError([f"auvpf: {exc}"]) from None
+        except OSError as exc:
+            raise BatchError(f"output folder {outdir}: cannot use it: {exc.strerror or exc}") from None
+        yield
+
+
+def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *, workers: int | None,
+                 scheduler: str | None, resume: bool, force: bool, plots: bool,
+                 progress: Callable[[int, int], None] | None,
+                 runner: Callable[[Task], dict]) -> BatchOutcome:  # fmt: skip
+    """The body of :func:`run_suite`, with the output folder claimed."""
     if workers is not None and workers < 1:
         raise ConfigError([f"--workers: must be >= 1 (got {workers})"])
     if not resume and not force and any((outdir / f).exists() for f in (RESULTS_FILE, MANIFEST_FILE)):

@@ -12,33 +12,39 @@ Errors are click exceptions, so that click prints them and sets the exit code:
 code  meaning
 ====  ===================================================================================
 0     the run finished with status ``ok`` (``validate``: every file is valid)
-1     the run failed (status ``failed``, outputs still written), or its outputs could not
-      be written
-2     bad input: a mission, vehicle or gains file (one line per problem on stderr, as
-      ``FILE: field.path: what is wrong (what was expected)``), a bad command line, or
-      an output folder that already holds a run (without ``--force``)
-130   interrupted by Ctrl-C (SIGINT) or ``kill`` (SIGTERM): what was computed is written
-      with status ``interrupted``
+1     the run failed (status ``failed``, outputs still written), or an output could not
+      be written (an output folder or file that cannot be made, a rename that fails,
+      standard output on a full disk)
+2     bad input: a mission, vehicle, gains, suite or waypoints file (one line per problem
+      on stderr, as ``FILE: field.path: what is wrong (what was expected)``), a bad
+      command line, an output folder that already holds a run (without ``--force``) or
+      that another run holds; ``validate``, ``check``: a mission that would stop at t = 0
+130   interrupted by Ctrl-C (SIGINT) or ``kill`` (SIGTERM), wherever it lands: during a
+      run, what was computed is written with status ``interrupted``
 ====  ===================================================================================
 
 Output folders: a simulating command refuses, before simulating, to write into a folder
 that already holds a run (any file of :data:`auvpf.report.OUTPUT_FILES`) unless
-``--force`` is given, which replaces that run's files.
+``--force`` is given, which replaces that run's files; it holds the folder's lock
+(:func:`auvpf.folders.claim`) from that check to the last rename, so a second run into
+the folder is refused meanwhile. The program's entry point, with the signal handling
+while it starts, is :func:`auvpf.__main__.main`.
 """
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import signal
 import sys
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import Callable, Iterator
 
 import click
 
-from auvpf.config import ConfigError, Mission, load_file, load_mission, mission_schema
+from auvpf.config import ConfigError, Mission, load_file, load_mission, mission_schema, printable
 
 __all__ = [
     "InputError",
@@ -64,8 +70,8 @@ class InputError(click.ClickException):
     exit_code = 2
 
     def __init__(self, messages: list[str]):
-        super().__init__("\n".join(messages))
-        self.messages = list(messages)
+        self.messages = [printable(str(m)) for m in messages]  # one line each, control characters escaped
+        super().__init__("\n".join(self.messages))
 
     def show(self, file=None) -> None:
         for line in self.messages:
@@ -78,7 +84,7 @@ class RunFailed(click.ClickException):
     exit_code = 1
 
     def show(self, file=None) -> None:
-        click.echo(f"auvpf: {self.message}", file=file, err=file is None)
+        click.echo(f"auvpf: {printable(self.message)}", file=file, err=file is None)
 
 
 class Interrupted(RunFailed):
@@ -169,15 +175,41 @@ def summary_line(summary: dict, outdir: Path) -> str:
 
 def check_output_folder(outdir: Path, force: bool) -> None:
     """Refuse (:class:`InputError`, exit code 2) an output folder that already holds a
-    run, unless ``force``, or a path that is not a folder."""
+    run, unless ``force``, or a path that is not a folder; :class:`RunFailed` (exit code
+    1) for a path that cannot be looked at (a name too long, a folder not readable)."""
     from auvpf.report import existing_outputs
 
-    if outdir.exists() and not outdir.is_dir():
-        raise InputError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
-    if not force and existing_outputs(outdir):
+    try:
+        if outdir.exists() and not outdir.is_dir():
+            raise InputError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
+        held = not force and existing_outputs(outdir)
+    except OSError as exc:
+        raise RunFailed(f"output folder {outdir}: cannot use it: {exc.strerror or exc}") from None
+    if held:
         raise InputError(
             [f"auvpf: output folder {outdir} already holds a run (use --force to replace it, or -o DIR)"]
         )
+
+
+@contextmanager
+def claim_output_folder(outdir: Path, force: bool) -> Iterator[None]:
+    """Check ``outdir`` (:func:`check_output_folder`) and hold its lock
+    (:func:`auvpf.folders.claim`, which also clears what a killed run left there) while
+    the block runs, so that no other run writes into it meanwhile. A folder that another
+    run holds is refused (:class:`InputError`, exit code 2, with that run's pid); one that
+    cannot be made or locked is :class:`RunFailed` (exit code 1)."""
+    from auvpf import folders
+
+    check_output_folder(outdir, force=True)  # is it a folder at all
+    with ExitStack() as stack:
+        try:
+            stack.enter_context(folders.claim(outdir))
+        except folders.FolderBusy as exc:
+            raise InputError([f"auvpf: {exc}"]) from None
+        except OSError as exc:
+            raise RunFailed(f"output folder {outdir}: cannot use it: {exc.strerror or exc}") from None
+        check_output_folder(outdir, force)
+        yield
 
 
 def _raise_interrupt(signum, frame) -> None:
@@ -204,33 +236,36 @@ def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quie
     """Simulate ``mission``, write its outputs into ``outdir`` (default runs/<name>/) and
     print the summary line.
 
-    The output folder is checked first (:func:`check_output_folder`). Ctrl-C or SIGTERM
-    during the run stops it: the core returns what was computed, with status
-    ``interrupted``, which is written like any result, then :class:`Interrupted` (exit
-    code 130). Interrupted while writing, no file is half-written (the writer stages
-    them); also exit code 130. A failed run raises :class:`RunFailed` after writing."""
+    The output folder is checked and locked first (:func:`claim_output_folder`) and
+    stays locked until the outputs are in place. Ctrl-C or SIGTERM during the run stops
+    it: the core returns what was computed, with status ``interrupted``, which is
+    written like any result, then :class:`Interrupted` (exit code 130). Interrupted
+    before or while writing, or after, every file is whole (the writer stages them); also
+    exit code 130. A failed run raises :class:`RunFailed` after writing."""
     outdir = outdir if outdir is not None else Path("runs") / mission.name
-    check_output_folder(outdir, force)
     stage = "before the simulation had a result: nothing written"
     with _sigterm_interrupts():
         try:
-            from auvpf import report, simulate  # deferred: numba and matplotlib are slow to import
+            with claim_output_folder(outdir, force):
+                from auvpf import report, simulate  # deferred: numba and matplotlib are slow to import
 
-            bar = not quiet and _interactive()
-            try:
-                with _progress(mission.simulation.progress_total, bar) as progress:
-                    result = simulate.run(mission, progress=progress)
-            except ConfigError as exc:
-                raise InputError(exc.messages) from None
-            stage = f"while writing the outputs: no file in {outdir} is half-written"
-            try:
-                summary = report.write_outputs(result, outdir, plots=plots)
-            except OSError as exc:
-                raise RunFailed(f"{outdir}: cannot write the outputs: {exc.strerror or exc}") from None
+                bar = not quiet and _interactive()
+                try:
+                    with _progress(mission.simulation.progress_total, bar) as progress:
+                        result = simulate.run(mission, progress=progress)
+                except ConfigError as exc:
+                    raise InputError(exc.messages) from None
+                stage = f"while writing the outputs: no file in {outdir} is half-written"
+                try:
+                    summary = report.write_outputs(result, outdir, plots=plots)
+                except OSError as exc:
+                    where = f" ({exc.filename})" if exc.filename else ""
+                    raise RunFailed(f"{outdir}: cannot write the outputs{where}: {exc.strerror or exc}") from None
+            stage = f"after writing the outputs: they are complete in {outdir}"
+            if not quiet:
+                click.echo(summary_line(summary, outdir))
         except KeyboardInterrupt:
             raise Interrupted(f"{mission.name}: interrupted {stage}") from None
-    if not quiet:
-        click.echo(summary_line(summary, outdir))
     if result.status == "interrupted":
         raise Interrupted(f"{mission.name}: {result.reason}; the outputs so far are in {outdir}")
     if result.status != "ok":
@@ -238,7 +273,48 @@ def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quie
 
 
 # --------------------------------------------------------------------------- commands
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+_STREAM_ERRORS = (errno.ENOSPC, errno.EIO, errno.EDQUOT, errno.EFBIG, errno.EBADF)
+
+
+class _Commands(click.Group):
+    """The group of every auvpf command: Ctrl-C or SIGTERM anywhere in a command (while
+    a file is read, say) ends it with one line and exit code 130; an OSError that no
+    command handled (standard output on a full disk: no file name) with one line and
+    exit code 1. A broken pipe is left to click (exit code 1, nothing shown)."""
+
+    def make_context(self, *args, **kwargs) -> click.Context:
+        try:
+            return super().make_context(*args, **kwargs)
+        except KeyboardInterrupt:
+            raise Interrupted("interrupted") from None
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            raise Interrupted("interrupted") from None
+        except OSError as exc:
+            if exc.errno == errno.EPIPE:
+                raise
+            if exc.filename is None and exc.errno in _STREAM_ERRORS:
+                _silence_stdout()
+                raise RunFailed(f"cannot write to standard output: {exc.strerror}") from None
+            where = f"{exc.filename}: " if exc.filename is not None else ""
+            raise RunFailed(f"{where}{exc.strerror or exc}") from None
+
+
+def _silence_stdout() -> None:
+    """Point standard output at /dev/null, so that what it still holds is not flushed
+    again (and fails again) when the program exits."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+@click.group(cls=_Commands, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="auvpf", prog_name="auvpf")
 def main() -> None:
     """Path following of an underactuated AUV by adaptive backstepping (6-DOF simulation)."""
@@ -263,7 +339,11 @@ def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
     ok = True
     for file in files:
         try:
-            kind, _ = load_file(file)
+            kind, model = load_file(file)
+            if kind == "mission":
+                problems = _start_problems(file, model)
+                if problems:
+                    raise ConfigError(problems)
         except ConfigError as exc:
             ok = False
             for line in exc.messages:
@@ -340,16 +420,70 @@ def check(ctx: click.Context, mission: Path) -> None:
     from auvpf import feasibility, simulate  # deferred: numba is slow to import
 
     m = _load(mission)
-    prob, conditions = feasibility.prepare(simulate.build_problem(m), m)
+    try:
+        prob, conditions = feasibility.prepare(simulate.build_problem(m), m)
+    except ConfigError as exc:
+        raise InputError(exc.messages) from None
     click.echo(feasibility.format_conditions(conditions, prob, m))
+    problems = _start_problems(mission, m, prob)
+    if problems:
+        raise InputError(problems)
+
+
+_START_FIELD = {1: ("initial",), 2: ("initial", "s"), 3: ("initial", "s"), 4: ("initial", "attitude"),
+                5: ("initial", "attitude"), 6: ("initial", "attitude"), 7: ("initial", "attitude")}  # fmt: skip
+"""The mission field that a start failure (a guard code of auvpf.simulate) points at."""
+
+
+def _start_problems(file: Path, mission: Mission, prob=None) -> list[str]:
+    """The message of a mission that would stop at t = 0 (:func:`auvpf.feasibility.start_failure`),
+    as ``FILE: field: ... (line N)``; none if it starts inside the region where the
+    controller is defined. ``prob``: the prepared problem, if there is one already."""
+    from auvpf import config, feasibility, simulate  # deferred: numba is slow to import
+
+    if prob is None:
+        prob, _ = feasibility.prepare(simulate.build_problem(mission), mission)
+    failure = feasibility.start_failure(prob)
+    if failure is None:
+        return []
+    code, what = failure
+    loc = _START_FIELD.get(code, ("initial",))
+    if loc == ("initial", "s") and mission.initial.s == "auto":
+        loc = ("initial", "position")
+    try:
+        line = config.line_of(config.read_yaml(Path(file), "mission"), loc)
+    except ConfigError:
+        line = None
+    where = f" (line {line})" if line else ""
+    return [f"{os.path.normpath(file)}: {'.'.join(loc)}: the run would stop at t = 0: {what} (expected a start "
+            f"inside the region where the controller is defined; auvpf check shows the start conditions){where}"]
 
 
 def _save_mission(mapping: dict, path: Path) -> None:
+    """Write the built mission to ``path`` (through a temporary file and a rename).
+    An existing path that is not a regular file (a device such as /dev/full, a FIFO) is
+    refused, exit code 2; a file that cannot be written (a name too long, /proc, a full
+    disk) is :class:`RunFailed`, exit code 1."""
+    import stat
+
     import yaml
 
     from auvpf.report import write_file_atomic
 
-    write_file_atomic(path, yaml.safe_dump(mapping, sort_keys=False).encode("utf-8"))
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise RunFailed(f"--save-mission {path}: cannot write it: {exc.strerror or exc}") from None
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise InputError(
+            [f"auvpf: --save-mission {path}: is not a regular file (expected a new file or a regular file)"]
+        )
+    try:
+        write_file_atomic(path, yaml.safe_dump(mapping, sort_keys=False).encode("utf-8"))
+    except OSError as exc:
+        raise RunFailed(f"--save-mission {path}: cannot write it: {exc.strerror or exc}") from None
 
 
 def _built(mapping: dict, save: Path | None, where: Path) -> Mission:

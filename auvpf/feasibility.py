@@ -30,9 +30,9 @@ import math
 import numpy as np
 
 from . import controller as C
-from .simulate import G_AE, G_AE0, G_CONE, G_DE, Problem, evaluate, start_ok
+from .simulate import G_AE, G_AE0, G_CONE, G_DE, G_MARGIN, GUARD_REASONS, Problem, _guard, evaluate, start_ok
 
-__all__ = ["prepare", "start_conditions", "choose_s"]
+__all__ = ["prepare", "start_conditions", "choose_s", "start_failure"]
 
 _TANH_BOUND = 0.2785  # |x| - x tanh(x/eps) <= 0.2785 eps (text after 13.64)
 
@@ -179,3 +179,16 @@ def format_conditions(conditions: list[dict], prob: Problem, mission) -> str:
     phase = "follow (path following from t0)" if prob.phase0 == C.FOLLOW else "turn (section 13.5: turn first, surge off)"
     lines.append(f"s(t0) = {s0:.6g} ({how}); first phase: {phase}")
     return "\n".join(lines)
+
+
+def start_failure(prob: Problem) -> tuple[int, str] | None:
+    """Whether the run would stop at t0: the run-time guard of :mod:`auvpf.simulate`
+    (13.40, 13.45, 13.2, finite values) on the initial state, in the first phase, after
+    s(t0) is chosen (:func:`prepare`). None if the start is inside the region where the
+    controller is defined; else (guard code, its reason from GUARD_REASONS)."""
+    dx, aux, _ = evaluate(prob, prob.t0, prob.x0)
+    code = int(_guard(prob.x0, dx, aux, prob.gp, prob.phase0))
+    if code == 0:
+        return None
+    gp = prob.gp
+    return code, GUARD_REASONS[code].format(de_star=gp[G_DE], ae_star=gp[G_AE], margin=gp[G_MARGIN])
