@@ -56,6 +56,8 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from .layout import ESTIMATE_GROUPS, TRAJECTORY_COLUMNS
+
 __all__ = [
     "read_yaml",
     "read_text_file",
@@ -123,11 +125,10 @@ MAX_STEPS = 2e8
 MEMORY_BUDGET = 4 * 2**30
 """Bytes, 4 GiB: the largest size of the saved trajectory and estimate arrays."""
 
-OUTPUT_COLUMNS = 36 + 97
-"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: 36 trajectory
-columns (the 34 of :data:`auvpf.simulate.TRAJECTORY_COLUMNS` plus phase and segment)
-and 97 of the estimates (t and 96 estimates). An upper bound is enough here; the test
-suite checks that it is one."""
+OUTPUT_COLUMNS = len(TRAJECTORY_COLUMNS) + 1 + sum(ESTIMATE_GROUPS)
+"""float64 columns of one saved sample, used for :data:`MEMORY_BUDGET`: the columns of
+:data:`auvpf.layout.TRAJECTORY_COLUMNS`, then t and every estimate
+(:data:`auvpf.layout.ESTIMATE_GROUPS`) of estimates.csv."""
 
 
 def printable(text: str) -> str:
@@ -236,8 +237,9 @@ class Gains(_Strict):
         0.15,
         gt=0,
         lt=1,
-        description="Relative spread of the true parameters about nominal: projection bound "
-        "omega_M = (1 + spread)|nominal|, minimum values (1 - spread) nominal (section 13.7: 0.15).",
+        description="Relative spread of the true parameters and disturbance bounds about nominal: "
+        "projection bound omega_M = the largest |theta| over the box nominal x [1 - spread, 1 + spread] "
+        "(13.52), minimum values (1 - spread) nominal (section 13.7: 0.15).",
     )
     initial_fraction: Num = Field(
         0.7,
@@ -844,8 +846,9 @@ _LineLoader.add_implicit_resolver(
 )
 
 def _display(path: Path) -> str:
-    """A path as shown in messages: as given, with ``a/../`` folded."""
-    return os.path.normpath(str(path))
+    """A path as shown in messages: as given, with ``a/../`` folded, and any character that
+    is not printable (a line or record separator would split the message) escaped."""
+    return printable(os.path.normpath(str(path)))
 
 
 def _file_type(mode: int) -> str:
