@@ -1395,7 +1395,8 @@ def run_suite(
     outdir = Path(outdir) if outdir is not None else Path("runs") / "batch" / suite.name
     junit = Path(junit) if junit is not None else outdir / JUNIT_FILE
     with _claim(outdir):
-        return _run_claimed(suite, outdir, junit, start, workers=workers, scheduler=scheduler, resume=resume,
+        return _run_claimed(suite, outdir, junit, start, workers=workers, scheduler=scheduler,
+                            connect_timeout=connect_timeout, worker_timeout=worker_timeout, resume=resume,
                             force=force, plots=plots, progress=progress, runner=runner)  # fmt: skip
 
 
@@ -1419,7 +1420,8 @@ def _claim(outdir: Path) -> Iterator[None]:
 
 
 def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *, workers: int | None,
-                 scheduler: str | None, resume: bool, force: bool, plots: bool,
+                 scheduler: str | None, connect_timeout: float | None, worker_timeout: float | None,
+                 resume: bool, force: bool, plots: bool,
                  progress: Callable[[int, int], None] | None,
                  runner: Callable[[Task], dict]) -> BatchOutcome:  # fmt: skip
     """The body of :func:`run_suite`, with the output folder claimed."""

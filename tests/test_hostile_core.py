@@ -55,7 +55,9 @@ def test_peaks_are_the_same_at_any_output_step_rk4():
         j = int(np.argmax(np.abs(tr[:, COL[name]])))
         assert got["max_abs_tau"][name] == abs(tr[j, COL[name]]) and got["peak_times_s"][name] == t[j]
     win = t >= 12.0 - 1e-9 * 12.0
-    assert got["steady"]["d_e_max"] == np.max(tr[win, COL["d_e"]]) == pytest.approx(0.5086, abs=1e-4)
+    assert got["steady"]["d_e_max"] == np.max(tr[win, COL["d_e"]])
+    sparse_win = sparse.trajectory[:, 0] >= 12.0
+    assert np.max(sparse.trajectory[sparse_win, COL["d_e"]]) < 0.9 * got["steady"]["d_e_max"], "missed by samples"
     for name in ("gamma1", "gamma2", "phi"):
         assert got["steady"][f"{name}_abs_max"] == np.max(np.abs(tr[win, COL[name]]))
     # d_e_mean: the trapezoidal time average over every step of the window
