@@ -147,14 +147,19 @@ AE_STAR = 1e-3
 """a_e* of (13.40), m: the run stops if a_e falls below it."""
 GUARD_MARGIN = 0.01
 """rad: the run stops when |gamma|, |gamma1|, |gamma2| or |theta| comes this close to pi/2."""
-SPEED_LIMIT = 100.0
+SPEED_LIMIT = 200.0
 """m/s: the run stops when the body speed |v1| = |(u, v, w)| exceeds it. No underwater
-vehicle reaches it (the section 13.7 cruise speed is 5 m/s, the fastest torpedoes about
-100 knots = 51 m/s): a state beyond it is a diverging closed loop, stopped before its
-numbers overflow."""
-RATE_LIMIT = 50.0
-"""rad/s: the run stops when the body rate |v2| = |(p, q, r)| exceeds it (about 8 turns
-a second; AUV rates are well under 1 rad/s)."""
+vehicle comes near it (the section 13.7 cruise speed is 5 m/s, the fastest torpedoes
+about 100 knots = 51 m/s): a state beyond it is a diverging closed loop, stopped before
+its numbers overflow. Set well above the start-up transients of the chapter's gains
+(u_d = k1 (d_e - delta_e), 13.42, reaches 28.5 m/s on the helix; 28 m/s is the largest
+speed over every step of suites/ci.yaml's helix Monte Carlo)."""
+RATE_LIMIT = 200.0
+"""rad/s: the run stops when the body rate |v2| = |(p, q, r)| exceeds it (about 32 turns
+a second; AUV rates are well under 1 rad/s). Set well above the transients of the
+chapter's gains: a dispersed helix run of suites/ci.yaml that converges reaches a roll
+rate of 58 rad/s between two saved samples; a diverging one passes 490 rad/s in one
+saved sample before its numbers overflow."""
 
 NCOL = len(TRAJECTORY_COLUMNS)
 

@@ -133,7 +133,7 @@ def test_guard_stops_run_and_keeps_finite_rows():
     m = helix_mission(duration=10.0, step=0.01, output_step=0.01)
     r = S.run(m)
     assert r.status == "failed" and "t = " in r.reason and r.guard["code"] == 10, r.reason
-    assert r.reason.startswith("the speed |(u, v, w)| exceeded 100 m/s")
+    assert r.reason.startswith("the speed |(u, v, w)| exceeded 200 m/s")
     assert r.guard["speed"] > S.SPEED_LIMIT and r.guard["t"] == r.t_end
     speed = np.linalg.norm(r.trajectory[:, [COL["u"], COL["v"], COL["w"]]], axis=1)
     assert speed[-1] > S.SPEED_LIMIT >= speed[:-1].max(), "stopped at the first state past the limit"
