@@ -155,32 +155,21 @@ def parking_metrics(result) -> dict:
 
 
 def waypoint_metrics(result) -> dict:
-    """Closest approach of the vehicle to each waypoint (m) and its time (s).
+    """Closest approach of the vehicle to each waypoint (m) and its time (s), over every
+    accepted integration step (kept inside the compiled loop: ``result.peaks``, see
+    :func:`auvpf.simulate.peak_figures`), and the distance to the last waypoint at the
+    last saved sample (the final state).
 
     Waypoint i is looked for while the virtual vessel is between waypoints i-1 and i+1
     (s_{i-1} <= s <= s_{i+1}), so that a route that comes back near an earlier waypoint
     does not count twice; "passed in order" means these times increase."""
     cols = {n: i for i, n in enumerate(result.columns)}
-    tr = result.trajectory
-    mp = mission_path(result.mission)
+    last = result.trajectory[-1]
     pts = np.asarray(result.mission.waypoints.points, dtype=float)
-    s_wp = mp.s_waypoints
-    s = tr[:, cols["s"]]
-    pos = tr[:, [cols["x"], cols["y"], cols["z"]]]
-    out = []
-    for i, p in enumerate(pts):
-        lo = s_wp[i - 1] if i > 0 else -np.inf
-        hi = s_wp[i + 1] if i + 1 < len(pts) else np.inf
-        sel = np.flatnonzero((s >= lo) & (s <= hi))
-        if len(sel) == 0:
-            out.append({"index": i, "closest_approach": None, "t": None})
-            continue
-        d = np.linalg.norm(pos[sel] - p, axis=1)
-        j = int(np.argmin(d))
-        out.append({"index": i, "closest_approach": float(d[j]), "t": float(tr[sel[j], cols["t"]])})
+    out = [dict(w) for w in result.peaks["waypoints"]]
     times = [w["t"] for w in out]
     in_order = all(a is not None and b is not None and a <= b for a, b in zip(times, times[1:]))
-    final = float(np.linalg.norm(pos[-1] - pts[-1]))
+    final = float(np.linalg.norm(last[[cols["x"], cols["y"], cols["z"]]] - pts[-1]))
     return {"waypoints": out, "in_order": in_order, "final_distance_to_last": final}
 
 
@@ -204,9 +193,18 @@ def default_config(kind: str, name: str) -> Path:
 
 def load_points(path: Path) -> list[list[float]]:
     """Waypoints from a CSV file with the header line ``x,y,z`` or a YAML list of
-    [x, y, z]. Raises ValueError with the file and the line of the problem."""
-    text = Path(path).read_text(encoding="utf-8")
-    if Path(path).suffix.lower() == ".csv":
+    [x, y, z], read within the limits of :func:`auvpf.config.read_text_file` and
+    :func:`auvpf.config.parse_yaml`. Raises ValueError with the file and the line of the
+    problem."""
+    from .config import ConfigError, parse_yaml, read_text_file
+
+    csv = Path(path).suffix.lower() == ".csv"
+    try:
+        text = read_text_file(path, "waypoints", "CSV" if csv else "YAML")
+        data = None if csv else parse_yaml(text, str(path), "waypoints")
+    except ConfigError as exc:
+        raise ValueError("\n".join(exc.messages)) from None
+    if csv:
         lines = [ln.strip() for ln in text.splitlines()]
         if not lines or lines[0].replace(" ", "") != "x,y,z":
             raise ValueError(f"{path}: line 1: header must be 'x,y,z' (got {lines[0] if lines else ''!r})")
@@ -223,9 +221,6 @@ def load_points(path: Path) -> list[list[float]]:
                 raise ValueError(f"{path}: line {i}: expected three finite numbers x,y,z (got {ln!r})")
             out.append(vals)
         return out
-    import yaml
-
-    data = yaml.safe_load(text)
     if not isinstance(data, list) or not all(
         isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
         for p in data

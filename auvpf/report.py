@@ -28,10 +28,13 @@ digits, enough to plot and to compare two runs of the same build, not to restart
 
 Nothing is lost or mixed: :func:`write_outputs` first writes every file into a hidden
 temporary file in the output folder (``.NAME.PID.HEX.tmp``); only when all of them are
-complete are they moved into place with :func:`os.replace`, summary.json last, with
-SIGINT and SIGTERM held back meanwhile. An error or a KeyboardInterrupt before that
-removes the temporary files and leaves the folder as it was, so a reader never sees
-half a file, nor one run's CSV beside another run's summary.
+complete are they moved into place together, summary.json last, with SIGINT and SIGTERM
+held back meanwhile (:func:`auvpf.folders.commit`: a rename that fails puts the old
+files back). An error or a KeyboardInterrupt before or during that removes the
+temporary files and leaves the folder as it was, so a reader never sees half a file,
+nor one run's CSV beside another run's summary. The command line holds the folder's
+lock (:func:`auvpf.folders.claim`) from its check of the folder to the commit, so two
+runs never write into one folder.
 The figures are drawn with matplotlib's object-oriented API on the Agg canvas
 (:class:`matplotlib.figure.Figure`), never through pyplot, so no global figure state is
 kept and nothing needs closing; no display is needed.
@@ -42,9 +45,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import secrets
-import signal
-import threading
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
@@ -52,7 +52,9 @@ from typing import Any, Callable, Iterator, Sequence
 import numpy as np
 import yaml
 
+from auvpf import simulate
 from auvpf.config import resolved_mission_dict
+from auvpf.folders import commit, temporary
 
 __all__ = [
     "write_file_atomic",
@@ -79,7 +81,7 @@ OUTPUT_FILES = DATA_FILES + PLOT_FILES
 PHASE_NAMES = ("turn", "follow")
 """Text of the ``phase`` column codes 0 and 1 in trajectory.csv (section 13.5)."""
 
-STEADY_FRACTION = 0.4
+STEADY_FRACTION = simulate.STEADY_FRACTION
 """The steady-state window is the last 40 % of the requested duration."""
 
 CONVERGED_MARGIN = 0.3
@@ -92,23 +94,10 @@ _DPI = 110  # dots per inch of every PNG
 
 
 # --------------------------------------------------------------------------- metrics
-def _column(result: Any, name: str) -> np.ndarray:
-    try:
-        return result.trajectory[:, list(result.columns).index(name)]
-    except ValueError:
-        raise ValueError(
-            f"trajectory has no column {name!r} (expected it among {', '.join(result.columns)})"
-        ) from None
-
-
 def _num(x: Any) -> float | None:
     """A JSON-safe float: None for a missing or non-finite value."""
     x = float(x)
     return x if math.isfinite(x) else None
-
-
-def _abs_max(x: np.ndarray) -> float | None:
-    return _num(np.max(np.abs(x))) if x.size else None
 
 
 def _jsonable(x: Any) -> Any:
@@ -141,30 +130,33 @@ def summarise(result: Any) -> dict:
     * ``integration``: ``method`` (``rk4``, ``dopri5`` or ``bs3``), ``steps``,
       ``rejected_steps`` (0 for rk4), ``step_min_s`` and ``step_max_s`` (s, the smallest
       and largest step taken; rk4: the step).
-    * ``steady``: metrics over the samples with ``t >= from_t``, where
-      ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
-      *requested* duration, t0 the time of the first sample (0 if there is none) and
-      ``duration`` the mission's ``simulation.duration``. A failed run may stop before
-      ``from_t``: then every metric below is null. The comparison allows a round-off of
-      1e-9 relative so that the sample at exactly ``from_t`` is included.
+    * ``steady``, ``max_abs_tau``, ``tau_u_peak``, ``peak_times_s``: the running extremes
+      of ``result.peaks`` (:func:`auvpf.simulate.peak_figures`), kept inside the compiled
+      loop over every accepted integration step, not over the saved samples only, so
+      they do not depend on ``output_step``:
 
-      - ``d_e_max``, m: max d_e, the distance to the virtual vessel (13.11);
-      - ``d_e_mean``, m: arithmetic mean of d_e over the window's samples (they are
-        equally spaced, so this is the time average at the output step);
-      - ``dist_path_max``, ``dist_path_mean``, m: max and mean of the distance from the
-        vehicle to the nearest point of the path (trajectory column ``dist_path``),
-        over the saved samples;
-      - ``gamma1_abs_max``, ``gamma2_abs_max``, rad: max |gamma1|, max |gamma2|, the
-        orientation errors (13.32);
-      - ``phi_abs_max``, rad: max |phi|, the roll angle.
+      - ``steady``: over the states with ``t >= from_t``, where
+        ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
+        *requested* duration (a round-off of 1e-9 relative is allowed); a failed run may
+        stop before ``from_t``: then every metric below is null. ``d_e_max``, m: max d_e,
+        the distance to the virtual vessel (13.11); ``d_e_mean``, m: the time average of
+        d_e over the window, by the trapezoidal rule on every step; ``gamma1_abs_max``,
+        ``gamma2_abs_max``, rad: max |gamma1|, |gamma2| (13.32); ``phi_abs_max``, rad:
+        max |phi|, the roll angle. Besides these, over the *saved samples* of the window
+        (:func:`_steady_path_distance`): ``dist_path_max``, ``dist_path_mean``, m, the max
+        and mean of the distance from the vehicle to the nearest point of the path
+        (trajectory column ``dist_path``).
+      - ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
+        N m, over the run (null if no state counted).
+      - ``tau_u_peak``: ``value`` (N), the signed tau_u at max |tau_u| (the first such
+        state), and ``t`` (s), its time.
+      - ``peak_times_s``: the time (s) of each maximum: ``tau_u``, ``tau_p``, ``tau_q``,
+        ``tau_r`` of ``max_abs_tau``, and ``d_e``, ``gamma1``, ``gamma2``, ``phi`` of
+        ``steady``.
     * ``converged``: true when the run ended ``ok`` and over the steady window
       ``dist_path_max`` and ``d_e_max`` are both at most ``converged_within_m`` =
       delta_e + :data:`CONVERGED_MARGIN` (m); false otherwise (also when the run stopped
       before the window).
-    * ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
-      N m, over every saved sample of the run (null if there is none).
-    * ``tau_u_peak``: ``value`` (N), the signed tau_u at the sample of max |tau_u| (the
-      first such sample), and ``t`` (s), its time.
     * ``switch_time_s``: when the turn-first manoeuvre of section 13.5 handed over to
       path following (s), null if the run started by following the path (or never
       switched).
@@ -184,30 +176,8 @@ def summarise(result: Any) -> dict:
 
     The last three are read with defaults (null, [], null) from results that lack them.
     """
-    t = _column(result, "t")
-    sim = result.mission.simulation
-    t0 = float(t[0]) if t.size else 0.0
-    from_t = t0 + (1.0 - STEADY_FRACTION) * sim.duration
-    window = t >= from_t - 1e-9 * max(1.0, abs(from_t))
-    d_e = _column(result, "d_e")[window]
-    dist = _column(result, "dist_path")[window]
-    steady = {
-        "from_t": from_t,
-        "d_e_max": _num(np.max(d_e)) if d_e.size else None,
-        "d_e_mean": _num(np.mean(d_e)) if d_e.size else None,
-        "dist_path_max": _num(np.max(dist)) if dist.size else None,
-        "dist_path_mean": _num(np.mean(dist)) if dist.size else None,
-        "gamma1_abs_max": _abs_max(_column(result, "gamma1")[window]),
-        "gamma2_abs_max": _abs_max(_column(result, "gamma2")[window]),
-        "phi_abs_max": _abs_max(_column(result, "phi")[window]),
-    }
-    max_abs_tau = {name: _abs_max(_column(result, name)) for name in ("tau_u", "tau_p", "tau_q", "tau_r")}
-    tau_u = _column(result, "tau_u")
-    if tau_u.size:
-        k = int(np.argmax(np.abs(tau_u)))
-        peak = {"value": _num(tau_u[k]), "t": _num(t[k])}
-    else:
-        peak = {"value": None, "t": None}
+    peaks = result.peaks
+    steady = {**_jsonable(peaks["steady"]), **_steady_path_distance(result, peaks["steady"]["from_t"])}
     return {
         "mission": result.mission.name,
         "status": result.status,
@@ -219,12 +189,30 @@ def summarise(result: Any) -> dict:
         "steady": steady,
         "converged": _converged(result.status, steady, result.mission.gains.delta_e),
         "converged_within_m": _num(result.mission.gains.delta_e + CONVERGED_MARGIN),
-        "max_abs_tau": max_abs_tau,
-        "tau_u_peak": peak,
+        "max_abs_tau": _jsonable(peaks["max_abs_tau"]),
+        "tau_u_peak": _jsonable(peaks["tau_u_peak"]),
+        "peak_times_s": _jsonable(peaks["peak_times_s"]),
         "switch_time_s": _num(switch) if (switch := getattr(result, "switch_time", None)) is not None else None,
         "feasibility": _jsonable(list(getattr(result, "feasibility", None) or [])),
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
+    }
+
+
+def _column(result: Any, name: str) -> np.ndarray:
+    """The trajectory column ``name`` (a view, no copy)."""
+    return result.trajectory[:, list(result.columns).index(name)]
+
+
+def _steady_path_distance(result: Any, from_t: float) -> dict:
+    """``dist_path_max`` and ``dist_path_mean`` (m) over the saved samples with
+    t >= from_t (a round-off of 1e-9 relative allowed); null when there is none."""
+    t = _column(result, "t")
+    window = t >= from_t - 1e-9 * max(1.0, abs(from_t))
+    dist = _column(result, "dist_path")[window]
+    return {
+        "dist_path_max": _num(np.max(dist)) if dist.size else None,
+        "dist_path_mean": _num(np.mean(dist)) if dist.size else None,
     }
 
 
@@ -248,14 +236,10 @@ def _kind_metrics(result: Any) -> dict:
 
 
 # --------------------------------------------------------------------------- files
-def _temporary(path: Path) -> Path:
-    return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
-
-
 @contextmanager
 def _atomic(path: Path) -> Iterator[Any]:
     """Open a binary temporary file beside ``path``; move it onto ``path`` on success."""
-    tmp = _temporary(path)
+    tmp = temporary(path)
     try:
         with open(tmp, "xb") as fh:
             yield fh
@@ -273,33 +257,6 @@ def write_file_atomic(path: Path, data: bytes) -> None:
         fh.write(data)
 
 
-@contextmanager
-def _signals_held() -> Iterator[None]:
-    """Hold back SIGINT and SIGTERM while the block runs, then act on the first one that
-    came as its own handler would have (KeyboardInterrupt for Ctrl-C). Python runs
-    signal handlers in the main thread only; elsewhere this does nothing."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    caught: list[int] = []
-    previous = {}
-    for name in ("SIGINT", "SIGTERM"):
-        sig = getattr(signal, name, None)
-        if sig is not None:
-            previous[sig] = signal.signal(sig, lambda signum, frame: caught.append(signum))
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-        if caught:
-            handler = previous[caught[0]]
-            if callable(handler):
-                handler(caught[0], None)  # e.g. signal.default_int_handler: KeyboardInterrupt
-            elif handler == signal.SIG_DFL:
-                os.kill(os.getpid(), caught[0])
-
-
 class _Staging:
     """Temporary files in ``outdir`` that :meth:`commit` moves into place together."""
 
@@ -309,7 +266,7 @@ class _Staging:
 
     @contextmanager
     def open(self, name: str) -> Iterator[Any]:
-        tmp = _temporary(self.outdir / name)
+        tmp = temporary(self.outdir / name)
         try:
             with open(tmp, "xb") as fh:
                 yield fh
@@ -324,18 +281,13 @@ class _Staging:
         self.done.clear()
 
     def commit(self, remove: Sequence[str] = (), last: str | None = None) -> None:
-        """Remove the files ``remove`` and ``last`` of an earlier run, then move every
-        staged file into place, ``last`` at the end, with SIGINT and SIGTERM held."""
-        with _signals_held():
-            try:
-                for name in (last, *remove):
-                    if name is not None:
-                        (self.outdir / name).unlink(missing_ok=True)
-                order = [n for n in self.done if n != last] + ([last] if last in self.done else [])
-                for name in order:
-                    os.replace(self.done.pop(name), self.outdir / name)
-            finally:
-                self.discard()
+        """Move every staged file into place and remove the files ``remove`` of an
+        earlier run, ``last`` at the end, all or nothing (:func:`auvpf.folders.commit`):
+        if a rename fails the folder is left as it was."""
+        try:
+            commit(self.outdir, dict(self.done), remove=remove, last=last)
+        finally:
+            self.done.clear()
 
 
 def existing_outputs(outdir: Path) -> list[str]:
@@ -453,16 +405,18 @@ def _estimate_groups(names: Sequence[str]) -> dict[str, list[int]]:
     return groups
 
 
-def _relative_estimates(result: Any) -> np.ndarray:
-    """Each estimate divided by its nominal value; where the nominal value is zero (or not
-    finite), by the magnitude of its final value; where that is zero too, by 1."""
-    est = np.asarray(result.estimates, dtype=float)[:, 1:]
+def _estimate_scale(result: Any) -> np.ndarray:
+    """The divisor of each estimate in errors.png: its nominal value; where that is zero (or
+    not finite), the magnitude of its final value; where that is zero too, 1. Only the
+    divisors: the estimates are divided column by column as they are drawn (:func:`_lines`),
+    never as a whole copy of the array."""
+    est = result.estimates
     scale = np.asarray(result.estimate_nominal, dtype=float).copy()
-    final = est[-1] if est.shape[0] else np.ones(est.shape[1])
+    final = np.abs(np.asarray(est[-1, 1:], dtype=float)) if est.shape[0] else np.ones(est.shape[1] - 1)
     bad = ~np.isfinite(scale) | (scale == 0.0)
-    scale[bad] = np.abs(final[bad])
+    scale[bad] = final[bad]
     scale[~np.isfinite(scale) | (scale == 0.0)] = 1.0
-    return est / scale
+    return scale
 
 
 def _cycle_colors() -> list:
@@ -477,39 +431,60 @@ _MAX_POINTS = 1500
 :func:`_lines`; see :func:`_min_max_rows`."""
 
 
-def _min_max_rows(ys: np.ndarray, max_points: int = _MAX_POINTS) -> np.ndarray:
-    """Row indices (one column of them per column of ``ys``) that draw like all the rows:
-    the rows are cut into runs of equal length, each well under a pixel wide, and each
-    run keeps its minimum and its maximum in time order, so every peak stays; the first
-    and the last row are kept too. All rows when there are few, or any is not finite."""
-    n, k = ys.shape
-    if n <= max_points or not np.isfinite(ys).all():
+def _min_max_rows(ys: np.ndarray, max_points: int = _MAX_POINTS, columns: Sequence[int] | None = None) -> np.ndarray:
+    """Row indices (one column of them per column of ``ys``, or per index in ``columns``)
+    that draw like all the rows: the rows are cut into runs of equal length, each well
+    under a pixel wide, and each run keeps its minimum and its maximum in time order, so
+    every peak stays; the first and the last row are kept too. All rows when there are
+    few, or any is not finite. Column by column, so that the memory it takes is a few
+    copies of one column, not of ``ys``."""
+    n = ys.shape[0]
+    columns = list(range(ys.shape[1])) if columns is None else list(columns)
+    k = len(columns)
+    if n <= max_points or not all(np.isfinite(ys[:, j]).all() for j in columns):
         return np.broadcast_to(np.arange(n)[:, None], (n, k))
     length = -(-n // ((max_points - 2) // 2))  # rows per run
-    runs = -(-n // length)
-    padded = np.concatenate([ys, np.repeat(ys[-1:], runs * length - n, axis=0)])
-    blocks = padded.reshape(runs, length, k)
-    first = (np.arange(runs) * length)[:, None]
-    lo, hi = blocks.argmin(axis=1) + first, blocks.argmax(axis=1) + first
-    rows = np.stack([np.minimum(lo, hi), np.maximum(lo, hi)], axis=1).reshape(2 * runs, k)
-    ends = np.array([[0], [n - 1]]).repeat(k, axis=1)
-    return np.minimum(np.concatenate([ends[:1], rows, ends[1:]]), n - 1)
+    runs, full = -(-n // length), n // length  # runs, and runs without the short last one
+    first = np.arange(runs) * length
+    rows = np.empty((2 * runs + 2, k), dtype=np.intp)
+    rows[0], rows[-1] = 0, n - 1
+    for c, j in enumerate(columns):
+        col = ys[:, j]
+        blocks = np.ascontiguousarray(col[: full * length]).reshape(full, length)
+        lo, hi = np.empty(runs, dtype=np.intp), np.empty(runs, dtype=np.intp)
+        lo[:full], hi[:full] = blocks.argmin(axis=1), blocks.argmax(axis=1)
+        if runs > full:
+            tail = col[full * length :]
+            lo[-1], hi[-1] = tail.argmin(), tail.argmax()
+        lo += first
+        hi += first
+        rows[1:-1:2, c] = np.minimum(lo, hi)
+        rows[2:-1:2, c] = np.maximum(lo, hi)
+    return rows
 
 
-def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: float) -> None:
-    """Draw each column of ``ys`` against ``x`` (increasing) as ``axis.plot(x, ys)`` would,
-    one colour of ``colors`` after the other, but as one
+def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: float,
+           columns: Sequence[int] | None = None, scale: np.ndarray | None = None) -> None:  # fmt: skip
+    """Draw each column of ``ys`` (or those of ``columns``), divided by ``scale`` (one
+    divisor per column drawn; default 1), against ``x`` (increasing) as ``axis.plot(x, ys)``
+    would, one colour of ``colors`` after the other, but as one
     :class:`~matplotlib.collections.LineCollection` of min/max-decimated curves
-    (:func:`_min_max_rows`): with 96 estimates, 96 Line2D cost more to make and to draw."""
+    (:func:`_min_max_rows`): with 96 estimates, 96 Line2D cost more to make and to draw.
+    Only the rows kept are copied and scaled."""
     from matplotlib.collections import LineCollection
 
-    ys = np.asarray(ys, dtype=float)
     x = np.asarray(x, dtype=float)
     if ys.ndim != 2 or 0 in ys.shape:
         return
-    rows = _min_max_rows(ys)
-    segments = np.stack([x[rows].T, np.take_along_axis(ys, rows, axis=0).T], axis=-1)
-    colours = [colors[i % len(colors)] for i in range(ys.shape[1])]
+    columns = list(range(ys.shape[1])) if columns is None else list(columns)
+    if not columns:
+        return
+    rows = _min_max_rows(ys, columns=columns)
+    segments = np.empty((len(columns), rows.shape[0], 2))
+    for c, j in enumerate(columns):
+        segments[c, :, 0] = x[rows[:, c]]
+        segments[c, :, 1] = np.asarray(ys[rows[:, c], j], dtype=float) / (1.0 if scale is None else scale[c])
+    colours = [colors[i % len(colors)] for i in range(len(columns))]
     axis.add_collection(LineCollection(segments, colors=colours, linewidths=lw,
                                        capstyle="projecting", joinstyle="round"))  # fmt: skip
     axis.autoscale_view()  # matplotlib < 3.11 does not rescale for a collection
@@ -555,8 +530,7 @@ _TITLES = {
 
 def _steady_from(result: Any) -> float:
     """``from_t`` of :func:`summarise`: the start of the steady window, s."""
-    t = _column(result, "t")
-    return (float(t[0]) if t.size else 0.0) + (1.0 - STEADY_FRACTION) * result.mission.simulation.duration
+    return float(result.peaks["steady"]["from_t"])
 
 
 def _title_and_legend(axis: Any, title: str, ncol: int = 3, handles: Any = None) -> None:
@@ -731,8 +705,8 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     axes[1].plot(t, np.where(follow, c["u"] - c["u_d"], np.nan), lw=1.0)
     axes[1].set_ylabel(r"$\tilde u = u - u_d$ [m/s]")
     _short_title(axes[1], r"b) surge error $\tilde u = u - u_d$ (13.41)")
-    t_est = np.asarray(result.estimates)[:, 0]
-    rel = _relative_estimates(result)
+    t_est = result.estimates[:, 0]
+    scale = _estimate_scale(result)
     gains = result.mission.gains
     omega = 1.0 + gains.bound_spread  # omega_M / |nominal| (13.52)
     limit = omega * (1.0 + gains.mu)  # (omega_M + mu_i) / |nominal|: the projection's limit
@@ -740,7 +714,7 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     colors = _cycle_colors()
     handles = []
     for k, (axis, (group, idx)) in enumerate(zip(axes[2:], groups)):
-        _lines(axis, t_est, rel[:, idx], colors, lw=0.9)
+        _lines(axis, t_est, result.estimates, colors, lw=0.9, columns=[1 + i for i in idx], scale=scale[idx])
         handles = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
         for sign in (1.0, -1.0):
             a = axis.axhline(sign * omega, color="0.45", ls="--", lw=0.8,
