@@ -14,34 +14,50 @@ Errors are click exceptions, so that click prints them and sets the exit code:
 code  meaning
 ====  ===================================================================================
 0     the run finished with status ``ok`` (``validate``: every file is valid)
-1     the run failed (status ``failed``, outputs still written), or its outputs could not
-      be written
-2     bad input: a mission, vehicle or gains file (one line per problem on stderr, as
-      ``FILE: field.path: what is wrong (what was expected)``), a bad command line, or
-      an output folder that already holds a run (without ``--force``)
-130   interrupted by Ctrl-C (SIGINT) or ``kill`` (SIGTERM): what was computed is written
-      with status ``interrupted``
+1     the run failed (status ``failed``, outputs still written), or an output could not
+      be written (an output folder or file that cannot be made, a rename that fails,
+      standard output on a full disk)
+2     bad input: a mission, vehicle, gains, suite or waypoints file (one line per problem
+      on stderr, as ``FILE: field.path: what is wrong (what was expected)``), a bad
+      command line, an output folder that already holds a run (without ``--force``) or
+      that another run holds; ``validate``, ``check``: a mission that would stop at t = 0
+130   interrupted by Ctrl-C (SIGINT) or ``kill`` (SIGTERM), wherever it lands: during a
+      run, what was computed is written with status ``interrupted``
 ====  ===================================================================================
 
 Output folders: a simulating command refuses, before simulating, to write into a folder
 that already holds a run (any file of :data:`auvpf.report.OUTPUT_FILES`) unless
-``--force`` is given, which replaces that run's files.
+``--force`` is given, which replaces that run's files; it holds the folder's lock
+(:func:`auvpf.folders.claim`) from that check to the last rename, so a second run into
+the folder is refused meanwhile. The program's entry point, with the signal handling
+while it starts, is :func:`auvpf.__main__.main`.
 """
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
 import signal
 import sys
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import Callable, Iterator
 
 import click
 
-from auvpf.config import ConfigError, Mission, file_kind, load_file, load_mission, mission_schema, read_yaml
+from auvpf.config import (
+    DEFAULT_CORNER_RADIUS,
+    ConfigError,
+    Mission,
+    file_kind,
+    load_file,
+    load_mission,
+    mission_schema,
+    printable,
+    read_yaml,
+)
 
 __all__ = [
     "InputError",
@@ -67,8 +83,8 @@ class InputError(click.ClickException):
     exit_code = 2
 
     def __init__(self, messages: list[str]):
-        super().__init__("\n".join(messages))
-        self.messages = list(messages)
+        self.messages = [printable(str(m)) for m in messages]  # one line each, control characters escaped
+        super().__init__("\n".join(self.messages))
 
     def show(self, file=None) -> None:
         for line in self.messages:
@@ -81,7 +97,7 @@ class RunFailed(click.ClickException):
     exit_code = 1
 
     def show(self, file=None) -> None:
-        click.echo(f"auvpf: {self.message}", file=file, err=file is None)
+        click.echo(f"auvpf: {printable(self.message)}", file=file, err=file is None)
 
 
 class Interrupted(RunFailed):
@@ -161,20 +177,57 @@ def _interactive() -> bool:
     return sys.stderr.isatty()
 
 
-def _fmt(value: float | None, unit: str) -> str:
+def _fmt(value: float | None, unit: str, digits: int = 4) -> str:
+    return "n/a" if value is None else f"{value:#.{digits}g} {unit}"
+
+
+def _plain(value: float | None, unit: str) -> str:
     return "n/a" if value is None else f"{value:.4g} {unit}"
 
 
+def _pair(a: float | None, b: float | None, unit: str) -> tuple[str, str]:
+    """Two values with enough significant digits (4 to 10) that they read differently
+    when they differ, e.g. '0.2000' against '0.2001' rather than '0.2' and '0.2'."""
+    if a is None or b is None or a == b:
+        return _fmt(a, unit), _fmt(b, unit)
+    digits = 4
+    while digits < 10 and f"{a:#.{digits}g}" == f"{b:#.{digits}g}":
+        digits += 1
+    return _fmt(a, unit, digits), _fmt(b, unit, digits)
+
+
+def _kind_part(summary: dict) -> str:
+    """The outcome of a parking or waypoints mission for the summary line ('' otherwise)."""
+    if "parking" in summary:
+        pk = summary["parking"]
+        return (f"; final position error {_fmt(pk['final_position_error'], 'm')}, "
+                f"heading error {_fmt(pk['final_heading_error'], 'rad')}")  # fmt: skip
+    if "waypoints" in summary:
+        wp = summary["waypoints"]
+        known = [(w["closest_approach"], w["index"]) for w in wp["waypoints"] if w["closest_approach"] is not None]
+        missed = len(wp["waypoints"]) - len(known)
+        worst = f"worst closest approach {_fmt(max(known)[0], 'm')} (waypoint {max(known)[1]})" if known else ""
+        order = "in order" if wp["in_order"] else "NOT in order"
+        return f"; waypoints {order}" + (f", {worst}" if worst else "") + (f", {missed} not reached" if missed else "")
+    return ""
+
+
 def summary_line(summary: dict, outdir: Path) -> str:
-    """One line for stdout from the summary dict of :func:`auvpf.report.summarise`."""
+    """One line for stdout from the summary dict of :func:`auvpf.report.summarise`: the
+    status and the converged verdict, the steady d_e and true distance to the path, the
+    outcome of a parking or waypoints mission, the peak surge force."""
     st = summary["steady"]
+    d_max, d_mean = _pair(st["d_e_max"], st["d_e_mean"], "m")
+    p_max, p_mean = _pair(st["dist_path_max"], st["dist_path_mean"], "m")
+    verdict = "converged" if summary["converged"] else "NOT converged"
     return (
-        f"{summary['mission']}: {summary['status']}, t_end {_fmt(summary['t_end'], 's')}, "
-        f"{summary['steps']} steps in {_fmt(summary['wall_time_s'], 's')}; "
-        f"steady (t >= {st['from_t']:g} s): d_e max {_fmt(st['d_e_max'], 'm')}, "
-        f"mean {_fmt(st['d_e_mean'], 'm')}, |gamma1| max {_fmt(st['gamma1_abs_max'], 'rad')}, "
-        f"|gamma2| max {_fmt(st['gamma2_abs_max'], 'rad')}; "
-        f"max |tau_u| {_fmt(summary['max_abs_tau']['tau_u'], 'N')} -> {outdir}"
+        f"{summary['mission']}: {summary['status']}, t_end {_plain(summary['t_end'], 's')}, "
+        f"{summary['steps']} steps in {_plain(summary['wall_time_s'], 's')}; "
+        f"{verdict} (distance to the path and d_e within {_plain(summary['converged_within_m'], 'm')}); "
+        f"steady (t >= {st['from_t']:g} s): distance to the path max {p_max}, mean {p_mean}; "
+        f"d_e max {d_max}, mean {d_mean}; |gamma1| max {_fmt(st['gamma1_abs_max'], 'rad')}, "
+        f"|gamma2| max {_fmt(st['gamma2_abs_max'], 'rad')}{_kind_part(summary)}; "
+        f"max |tau_u| {_plain(summary['max_abs_tau']['tau_u'], 'N')} -> {outdir}"
     )
 
 
@@ -191,15 +244,41 @@ def compile_notice(*methods: str | None) -> None:
 
 def check_output_folder(outdir: Path, force: bool) -> None:
     """Refuse (:class:`InputError`, exit code 2) an output folder that already holds a
-    run, unless ``force``, or a path that is not a folder."""
+    run, unless ``force``, or a path that is not a folder; :class:`RunFailed` (exit code
+    1) for a path that cannot be looked at (a name too long, a folder not readable)."""
     from auvpf.report import existing_outputs
 
-    if outdir.exists() and not outdir.is_dir():
-        raise InputError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
-    if not force and existing_outputs(outdir):
+    try:
+        if outdir.exists() and not outdir.is_dir():
+            raise InputError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
+        held = not force and existing_outputs(outdir)
+    except OSError as exc:
+        raise RunFailed(f"output folder {outdir}: cannot use it: {exc.strerror or exc}") from None
+    if held:
         raise InputError(
             [f"auvpf: output folder {outdir} already holds a run (use --force to replace it, or -o DIR)"]
         )
+
+
+@contextmanager
+def claim_output_folder(outdir: Path, force: bool) -> Iterator[None]:
+    """Check ``outdir`` (:func:`check_output_folder`) and hold its lock
+    (:func:`auvpf.folders.claim`, which also clears what a killed run left there) while
+    the block runs, so that no other run writes into it meanwhile. A folder that another
+    run holds is refused (:class:`InputError`, exit code 2, with that run's pid); one that
+    cannot be made or locked is :class:`RunFailed` (exit code 1)."""
+    from auvpf import folders
+
+    check_output_folder(outdir, force=True)  # is it a folder at all
+    with ExitStack() as stack:
+        try:
+            stack.enter_context(folders.claim(outdir))
+        except folders.FolderBusy as exc:
+            raise InputError([f"auvpf: {exc}"]) from None
+        except OSError as exc:
+            raise RunFailed(f"output folder {outdir}: cannot use it: {exc.strerror or exc}") from None
+        check_output_folder(outdir, force)
+        yield
 
 
 def _raise_interrupt(signum, frame) -> None:
@@ -226,35 +305,38 @@ def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quie
     """Simulate ``mission``, write its outputs into ``outdir`` (default runs/<name>/) and
     print the summary line.
 
-    The output folder is checked first (:func:`check_output_folder`). Ctrl-C or SIGTERM
-    during the run stops it: the core returns what was computed, with status
-    ``interrupted``, which is written like any result, then :class:`Interrupted` (exit
-    code 130). Interrupted while writing, no file is half-written (the writer stages
-    them); also exit code 130. A failed run raises :class:`RunFailed` after writing."""
+    The output folder is checked and locked first (:func:`claim_output_folder`) and
+    stays locked until the outputs are in place. Ctrl-C or SIGTERM during the run stops
+    it: the core returns what was computed, with status ``interrupted``, which is
+    written like any result, then :class:`Interrupted` (exit code 130). Interrupted
+    before or while writing, or after, every file is whole (the writer stages them); also
+    exit code 130. A failed run raises :class:`RunFailed` after writing."""
     outdir = outdir if outdir is not None else Path("runs") / mission.name
-    check_output_folder(outdir, force)
     stage = "before the simulation had a result: nothing written"
     with _sigterm_interrupts():
         try:
-            from auvpf import report, simulate  # deferred: numba and matplotlib are slow to import
+            with claim_output_folder(outdir, force):
+                from auvpf import report, simulate  # deferred: numba and matplotlib are slow to import
 
+                if not quiet:
+                    compile_notice(mission.simulation.method)
+                bar = not quiet and _interactive()
+                try:
+                    with _progress(mission.simulation.progress_total, bar) as progress:
+                        result = simulate.run(mission, progress=progress)
+                except ConfigError as exc:
+                    raise InputError(exc.messages) from None
+                stage = f"while writing the outputs: no file in {outdir} is half-written"
+                try:
+                    summary = report.write_outputs(result, outdir, plots=plots)
+                except OSError as exc:
+                    where = f" ({exc.filename})" if exc.filename else ""
+                    raise RunFailed(f"{outdir}: cannot write the outputs{where}: {exc.strerror or exc}") from None
+            stage = f"after writing the outputs: they are complete in {outdir}"
             if not quiet:
-                compile_notice(mission.simulation.method)
-            bar = not quiet and _interactive()
-            try:
-                with _progress(mission.simulation.progress_total, bar) as progress:
-                    result = simulate.run(mission, progress=progress)
-            except ConfigError as exc:
-                raise InputError(exc.messages) from None
-            stage = f"while writing the outputs: no file in {outdir} is half-written"
-            try:
-                summary = report.write_outputs(result, outdir, plots=plots)
-            except OSError as exc:
-                raise RunFailed(f"{outdir}: cannot write the outputs: {exc.strerror or exc}") from None
+                click.echo(summary_line(summary, outdir))
         except KeyboardInterrupt:
             raise Interrupted(f"{mission.name}: interrupted {stage}") from None
-    if not quiet:
-        click.echo(summary_line(summary, outdir))
     if result.status == "interrupted":
         raise Interrupted(f"{mission.name}: {result.reason}; the outputs so far are in {outdir}")
     if result.status != "ok":
@@ -274,7 +356,48 @@ def file_kind_of(path: Path) -> str | None:
 
 
 # --------------------------------------------------------------------------- commands
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+_STREAM_ERRORS = (errno.ENOSPC, errno.EIO, errno.EDQUOT, errno.EFBIG, errno.EBADF)
+
+
+class _Commands(click.Group):
+    """The group of every auvpf command: Ctrl-C or SIGTERM anywhere in a command (while
+    a file is read, say) ends it with one line and exit code 130; an OSError that no
+    command handled (standard output on a full disk: no file name) with one line and
+    exit code 1. A broken pipe is left to click (exit code 1, nothing shown)."""
+
+    def make_context(self, *args, **kwargs) -> click.Context:
+        try:
+            return super().make_context(*args, **kwargs)
+        except KeyboardInterrupt:
+            raise Interrupted("interrupted") from None
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            raise Interrupted("interrupted") from None
+        except OSError as exc:
+            if exc.errno == errno.EPIPE:
+                raise
+            if exc.filename is None and exc.errno in _STREAM_ERRORS:
+                _silence_stdout()
+                raise RunFailed(f"cannot write to standard output: {exc.strerror}") from None
+            where = f"{exc.filename}: " if exc.filename is not None else ""
+            raise RunFailed(f"{where}{exc.strerror or exc}") from None
+
+
+def _silence_stdout() -> None:
+    """Point standard output at /dev/null, so that what it still holds is not flushed
+    again (and fails again) when the program exits."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+@click.group(cls=_Commands, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="auvpf", prog_name="auvpf")
 def main() -> None:
     """Path following of an underactuated AUV by adaptive backstepping (6-DOF simulation)."""
@@ -307,7 +430,11 @@ def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
                 compile_notice("rk4", "bs3")
                 load_suite(file)
             else:
-                kind, _ = load_file(file)
+                kind, model = load_file(file)
+                if kind == "mission":
+                    problems = _start_problems(file, model)
+                    if problems:
+                        raise ConfigError(problems)
         except ConfigError as exc:
             ok = False
             for line in exc.messages:
@@ -342,25 +469,33 @@ def schema(what: str) -> None:
 @click.option("--scheduler", metavar="ADDRESS", default=None,
               help="Run on the Dask distributed scheduler at ADDRESS (tcp://host:port) instead of local "
                    "processes; needs pip install 'auvpf[distributed]'.")
+@click.option("--connect-timeout", type=click.FloatRange(min=0.0, min_open=True), default=None, metavar="S",
+              help="With --scheduler: seconds the scheduler has to answer [default: 5].")
+@click.option("--worker-timeout", type=click.FloatRange(min=0.0, min_open=True), default=None, metavar="S",
+              help="With --scheduler: seconds to wait for its first worker [default: 30].")
 @click.option("--resume", is_flag=True, help="Keep the finished runs in DIR; run only the missing ones.")
 @plots_option
 @quiet_option
 @force_option
 @click.pass_context
 def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | None, workers: int | None,
-          scheduler: str | None, resume: bool, plots: bool, quiet: bool, force: bool) -> None:
+          scheduler: str | None, connect_timeout: float | None, worker_timeout: float | None, resume: bool,
+          plots: bool, quiet: bool, force: bool) -> None:
     """Run every scenario of the SUITE file and check its expectations (auvpf.batch):
     exit code 0 when all hold, 1 when one fails, 2 for invalid input."""
     from auvpf import batch as batch_  # deferred: numba is slow to import
 
     if workers is not None and scheduler is not None:
         raise click.UsageError("give --workers or --scheduler, not both")
+    if scheduler is None and (connect_timeout is not None or worker_timeout is not None):
+        raise click.UsageError("--connect-timeout and --worker-timeout need --scheduler")
     if not quiet:
         compile_notice("rk4", "bs3")
     with _sigterm_interrupts():
         try:
             with _progress(1, not quiet and _interactive()) as progress:
                 outcome = batch_.run_suite(suite, outdir, junit=junit, workers=workers, scheduler=scheduler,
+                                           connect_timeout=connect_timeout, worker_timeout=worker_timeout,
                                            resume=resume, force=force, plots=plots, progress=progress)
         except ConfigError as exc:
             raise InputError(exc.messages) from None
@@ -400,13 +535,66 @@ def init(folder: Path, force: bool) -> None:
                f"{os.path.normpath(folder / 'missions' / 'helix.yaml')}")  # fmt: skip
 
 
+_START_FIELD = {1: ("initial",), 2: ("initial", "s"), 3: ("initial", "s"), 4: ("initial", "attitude"),
+                5: ("initial", "attitude"), 6: ("initial", "attitude"), 7: ("initial", "attitude")}  # fmt: skip
+"""The mission field that a start failure (a guard code of auvpf.simulate) points at."""
+
+
+def _start_problems(file: Path | None, mission: Mission, prob=None, where=None) -> list[str]:
+    """The message of a mission that would stop at t = 0 (:func:`auvpf.feasibility.start_failure`),
+    as ``FILE: field: ... (line N)``, or for a mission built from options (``where``, as
+    for :func:`auvpf.config.mission_from_mapping`) naming the option; none if it starts
+    inside the region where the controller is defined. ``prob``: the prepared problem,
+    if there is one already."""
+    from auvpf import config, feasibility, simulate  # deferred: numba is slow to import
+
+    if prob is None:
+        prob, _ = feasibility.prepare(simulate.build_problem(mission), mission)
+    failure = feasibility.start_failure(prob)
+    if failure is None:
+        return []
+    code, what = failure
+    loc = _START_FIELD.get(code, ("initial",))
+    if loc == ("initial", "s") and mission.initial.s == "auto":
+        loc = ("initial", "position")
+    text = (f"the run would stop at t = 0: {what} (expected a start inside the region where the controller is "
+            "defined; auvpf check shows the start conditions)")
+    if where is not None:
+        return [f"{where(loc, text)}: {text}"]
+    try:
+        line = config.line_of(config.read_yaml(Path(file), "mission"), loc)
+    except ConfigError:
+        line = None
+    at = f" (line {line})" if line else ""
+    return [f"{os.path.normpath(file)}: {'.'.join(loc)}: {text}{at}"]
+
+
 # --------------------------------------------------------------------------- missions built from options
 def _save_mission(mapping: dict, path: Path) -> None:
+    """Write the built mission to ``path`` (through a temporary file and a rename).
+    An existing path that is not a regular file (a device such as /dev/full, a FIFO) is
+    refused, exit code 2; a file that cannot be written (a name too long, /proc, a full
+    disk) is :class:`RunFailed`, exit code 1."""
+    import stat
+
     import yaml
 
     from auvpf.report import write_file_atomic
 
-    write_file_atomic(path, yaml.safe_dump(mapping, sort_keys=False).encode("utf-8"))
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise RunFailed(f"--save-mission {path}: cannot write it: {exc.strerror or exc}") from None
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise InputError(
+            [f"auvpf: --save-mission {path}: is not a regular file (expected a new file or a regular file)"]
+        )
+    try:
+        write_file_atomic(path, yaml.safe_dump(mapping, sort_keys=False).encode("utf-8"))
+    except OSError as exc:
+        raise RunFailed(f"--save-mission {path}: cannot write it: {exc.strerror or exc}") from None
 
 
 def _vec(name: str, metavar: str, help_: str):
@@ -432,7 +620,11 @@ points_option = click.option("--points", type=click.Path(dir_okay=False, path_ty
                              help="Waypoints: a CSV file with the header x,y,z, or a YAML list of [x, y, z], m, NED "
                                   "(or give the file as the positional argument).")  # fmt: skip
 radius_option = click.option("--radius", type=click.FloatRange(min=0.0), default=None,
-                             help="Radius of the arcs at the corners, m [default: 4; 0: sharp corners].")
+                             help=f"Radius of the arcs of the corner curves, m [default: {DEFAULT_CORNER_RADIUS:g}; "
+                                  "0: sharp corners].")  # fmt: skip
+corners_option = click.option("--corners", type=click.Choice(["through", "cut"]), default=None,
+                              help="Corner curves: 'through' each waypoint, or 'cut': one arc inside it "
+                                   "[default: through].")  # fmt: skip
 PARK_DURATION = 300.0  # s, the default duration of a parking mission built from options
 
 
@@ -448,10 +640,10 @@ def _duration_option(default: str):
 
 
 _WAYPOINTS_DURATION = "the route length at 1.5 m/s plus 120 s"
-_BUILD_KEYS = ("target", "heading", "pitch", "points", "radius", "start", "attitude", "duration", "name",
+_BUILD_KEYS = ("target", "heading", "pitch", "points", "radius", "corners", "start", "attitude", "duration", "name",
                "vehicle", "gains")  # fmt: skip
 _PARK_KEYS = ("target", "heading", "pitch")
-_WAYPOINT_KEYS = ("points", "radius")
+_WAYPOINT_KEYS = ("points", "radius", "corners")
 
 # field path of a built mission -> the option that set it (the longest matching prefix wins)
 _OPTION_OF = {
@@ -466,6 +658,7 @@ _OPTION_OF = {
     ("parking", "attitude", 1): "--pitch",
     ("parking", "attitude", 2): "--heading",
     ("waypoints", "radius"): "--radius",
+    ("waypoints", "corners"): "--corners",
 }
 
 
@@ -516,21 +709,18 @@ def _defaults(vehicle: Path | None, gains: Path | None) -> tuple[Path, Path]:
 
 def _read_points(path: Path):
     """The waypoints of a points file (:func:`auvpf.missions.load_points`), or InputError."""
-    from auvpf.config import read_text
     from auvpf.missions import load_points
 
     try:
-        return load_points(path, read_text(path, "waypoints"))
-    except ConfigError as exc:
-        raise InputError(exc.messages) from None
+        return load_points(path)
     except ValueError as exc:
         raise InputError(str(exc).splitlines()) from None
 
 
-def _build(command: str, kind: str, o: dict) -> Mission:
+def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
     """The mission of ``kind`` ('parking' or 'waypoints') built from the options ``o``
     (keys of _BUILD_KEYS; relative files from the current folder), validated, and saved
-    to ``o['save']`` if given."""
+    to ``o['save']`` if given; and the ``where`` that names an option for a field."""
     from auvpf.config import mission_from_mapping
     from auvpf.missions import parking_mission_mapping, waypoints_mission_mapping
 
@@ -560,8 +750,8 @@ def _build(command: str, kind: str, o: dict) -> Mission:
             raise click.UsageError("without a MISSION file, a points file is required (POINTS or --points FILE)")
         pts = _read_points(o["points"])
         mapping = waypoints_mission_mapping(o["start"] or pts.points[0], attitude, pts.points,
-                                            4.0 if o["radius"] is None else o["radius"], vehicle, gains,
-                                            o["duration"], **name)  # fmt: skip
+                                            DEFAULT_CORNER_RADIUS if o["radius"] is None else o["radius"], vehicle,
+                                            gains, o["duration"], corners=o["corners"] or "through", **name)  # fmt: skip
         where = _labeller(command, o["points"], pts.lines)
     try:
         m = mission_from_mapping(mapping, Path("options"), where=where)  # relative files: from the current folder
@@ -572,7 +762,7 @@ def _build(command: str, kind: str, o: dict) -> Mission:
     if o.get("save") is not None:  # its files by absolute path: it may be saved and rerun elsewhere
         _save_mission({**mapping, "vehicle": str(Path(vehicle).absolute()), "gains": str(Path(gains).absolute())},
                       o["save"])  # fmt: skip
-    return m
+    return m, where
 
 
 def _given(o: dict, keys) -> list[str]:
@@ -582,11 +772,11 @@ def _given(o: dict, keys) -> list[str]:
 def _positional(path: Path) -> str:
     """What the positional file of waypoints/check holds, by its content: 'mission' or
     'points'; an InputError when it cannot be told."""
-    from auvpf.config import read_text
+    from auvpf.config import read_text_file
     from auvpf.missions import points_file_kind
 
     try:
-        text = read_text(path, "mission or waypoints")
+        text = read_text_file(path, "mission or waypoints")
     except ConfigError as exc:
         raise InputError(exc.messages) from None
     kind = points_file_kind(text)
@@ -599,10 +789,12 @@ def _positional(path: Path) -> str:
     return "mission" if kind == "mission" else "points"
 
 
-def _mission_or_build(command: str, mission: Path | None, o: dict, kind: str | None) -> Mission:
+def _mission_or_build(command: str, mission: Path | None, o: dict,
+                      kind: str | None) -> tuple[Mission, Callable | None]:  # fmt: skip
     """The mission of a simulating or checking command: the MISSION file (of ``kind``
     if given), or the one built from the options ``o``; for check (kind None) the kind
-    built follows from the options (park's --target, or a points file)."""
+    built follows from the options (park's --target, or a points file). With it, the
+    ``where`` of a built mission (:func:`_build`), None for a file."""
     if mission is not None and kind in (None, "waypoints") and _positional(mission) == "points":
         if o["points"] is not None:
             raise click.UsageError(f"give the waypoints once: {mission} or --points {o['points']}")
@@ -616,7 +808,7 @@ def _mission_or_build(command: str, mission: Path | None, o: dict, kind: str | N
         m = _load(mission)
         if kind is not None and m.kind != kind:
             raise InputError([f"{mission}: kind: is {m.kind!r} (expected {kind!r} for auvpf {command})"])
-        return m
+        return m, None
     if kind is None:
         park, way = _given(o, _PARK_KEYS), _given(o, _WAYPOINT_KEYS)
         if park and way:
@@ -646,22 +838,23 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, duration
     --target (and the other options)."""
     o = _options(target=target, heading=heading, pitch=pitch, start=start, attitude=attitude, duration=duration,
                  name=name, vehicle=vehicle, gains=gains, save=save)  # fmt: skip
-    simulate_and_report(_mission_or_build("park", mission, o, "parking"), outdir, plots, quiet, force)
+    simulate_and_report(_mission_or_build("park", mission, o, "parking")[0], outdir, plots, quiet, force)
 
 
 @main.command()
 @click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
-@_stack(points_option, radius_option, _vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint]."),
-        attitude_option, _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
-def waypoints(mission: Path | None, points, radius, start, attitude, duration, name, vehicle, gains, save, outdir,
-              plots, quiet, force) -> None:  # fmt: skip
+@_stack(points_option, radius_option, corners_option,
+        _vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint]."), attitude_option,
+        _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
+def waypoints(mission: Path | None, points, radius, corners, start, attitude, duration, name, vehicle, gains, save,
+              outdir, plots, quiet, force) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
     build a mission from a POINTS file (a CSV file with the header x,y,z or a YAML list
     of [x, y, z], told apart from a mission by its content; or --points FILE) and the
     other options."""
-    o = _options(points=points, radius=radius, start=start, attitude=attitude, duration=duration, name=name,
-                 vehicle=vehicle, gains=gains, save=save)  # fmt: skip
-    simulate_and_report(_mission_or_build("waypoints", mission, o, "waypoints"), outdir, plots, quiet, force)
+    o = _options(points=points, radius=radius, corners=corners, start=start, attitude=attitude, duration=duration,
+                 name=name, vehicle=vehicle, gains=gains, save=save)  # fmt: skip
+    simulate_and_report(_mission_or_build("waypoints", mission, o, "waypoints")[0], outdir, plots, quiet, force)
 
 
 @main.command()
@@ -671,6 +864,7 @@ def waypoints(mission: Path | None, points, radius, start, attitude, duration, n
 @pitch_option
 @points_option
 @radius_option
+@corners_option
 @_vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0 for parking, the first waypoint for waypoints].")
 @attitude_option
 @click.option("--duration", type=float, default=None,
@@ -680,19 +874,28 @@ def waypoints(mission: Path | None, points, radius, start, attitude, duration, n
 @vehicle_option
 @gains_option
 @save_option
-def check(mission: Path | None, target, heading, pitch, points, radius, start, attitude, duration, name, vehicle,
-          gains, save) -> None:  # fmt: skip
+def check(mission: Path | None, target, heading, pitch, points, radius, corners, start, attitude, duration, name,
+          vehicle, gains, save) -> None:  # fmt: skip
     """Print the start conditions of a mission at t0 (13.40, 13.45, 13.77, 13.93, 13.95 and
     the start rule of section 13.5) and the premise of the projection (13.52), each with
     its value, limit, unit and margin and what a run needs of it (its role), the chosen
-    s(t0), whether the run turns first, and a one-line verdict. The mission is the MISSION file, or one built from the options of auvpf
-    park (--target ...) or auvpf waypoints (a POINTS file or --points ...). Exit code 0
-    either way; 2 for invalid input."""
-    o = _options(target=target, heading=heading, pitch=pitch, points=points, radius=radius, start=start,
-                 attitude=attitude, duration=duration, name=name, vehicle=vehicle, gains=gains, save=save)  # fmt: skip
-    m = _mission_or_build("check", mission, o, None)
+    s(t0), whether the run turns first, and a one-line verdict. The mission is the
+    MISSION file, or one built from the options of auvpf park (--target ...) or auvpf
+    waypoints (a POINTS file or --points ...). Exit code 0
+    whether the conditions hold or not; 2 for invalid input, or a start that the run-time
+    guard would stop at t = 0."""
+    o = _options(target=target, heading=heading, pitch=pitch, points=points, radius=radius, corners=corners,
+                 start=start, attitude=attitude, duration=duration, name=name, vehicle=vehicle, gains=gains,
+                 save=save)  # fmt: skip
+    m, where = _mission_or_build("check", mission, o, None)
     from auvpf import feasibility, simulate  # deferred: numba is slow to import
 
     compile_notice(None)
-    prob, conditions = feasibility.prepare(simulate.build_problem(m), m)
+    try:
+        prob, conditions = feasibility.prepare(simulate.build_problem(m), m)
+    except ConfigError as exc:
+        raise InputError(exc.messages) from None
     click.echo(feasibility.format_conditions(conditions, prob, m))
+    problems = _start_problems(mission, m, prob, where)
+    if problems:
+        raise InputError(problems)

@@ -46,11 +46,11 @@ import numpy as np
 
 from . import controller as C
 from .config import AXES
-from .simulate import G_AE, G_AE0, G_CONE, G_DE, Problem, evaluate, start_ok
+from .simulate import G_AE, G_AE0, G_CONE, G_DE, G_MARGIN, GUARD_REASONS, Problem, _guard, evaluate, start_ok
 from .vehicle import VEHICLE_KEYS
 
 __all__ = ["ROLES", "prepare", "start_conditions", "premise_conditions", "rho_bounds", "choose_s",
-           "format_conditions", "verdict"]
+           "format_conditions", "verdict", "start_failure"]
 
 _TANH_BOUND = 0.2785  # |x| - x tanh(x/eps) <= 0.2785 eps (text after 13.64)
 
@@ -330,3 +330,16 @@ def verdict(conditions: list[dict], prob: Problem) -> str:
     if warnings:
         out.append(f"warning, not met: {names(warnings)}; a run does not need it")
     return "; ".join(out)
+
+
+def start_failure(prob: Problem) -> tuple[int, str] | None:
+    """Whether the run would stop at t0: the run-time guard of :mod:`auvpf.simulate`
+    (13.40, 13.45, 13.2, finite values) on the initial state, in the first phase, after
+    s(t0) is chosen (:func:`prepare`). None if the start is inside the region where the
+    controller is defined; else (guard code, its reason from GUARD_REASONS)."""
+    dx, aux, _ = evaluate(prob, prob.t0, prob.x0)
+    code = int(_guard(prob.x0, dx, aux, prob.gp, prob.phase0))
+    if code == 0:
+        return None
+    gp = prob.gp
+    return code, GUARD_REASONS[code].format(de_star=gp[G_DE], ae_star=gp[G_AE], margin=gp[G_MARGIN])

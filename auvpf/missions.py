@@ -32,6 +32,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import controller as C
+from .config import DEFAULT_CORNER_RADIUS
 from .paths import CHAIN, LINE, chain_from_waypoints, pack_chain, pack_path, path_eval
 
 __all__ = [
@@ -82,7 +83,7 @@ def mission_path(mission) -> MissionPath:
         pp = tuple(float(v) for v in pk.position)
         return MissionPath(LINE, prm, C.U0_PARK, pp, 0.0, (*pp, pk.calm_radius), s0, None)
     wp = mission.waypoints
-    segs, s_wp = chain_from_waypoints(wp.points, wp.radius)
+    segs, s_wp = chain_from_waypoints(wp.points, wp.radius, wp.corners, start=mission.initial.position)
     last = tuple(float(v) for v in wp.points[-1])
     return MissionPath(CHAIN, pack_chain(segs), C.U0_ARRIVE, last, float(s_wp[-1]), (*last, wp.calm_radius), s0, s_wp)
 
@@ -159,32 +160,21 @@ def parking_metrics(result) -> dict:
 
 
 def waypoint_metrics(result) -> dict:
-    """Closest approach of the vehicle to each waypoint (m) and its time (s).
+    """Closest approach of the vehicle to each waypoint (m) and its time (s), over every
+    accepted integration step (kept inside the compiled loop: ``result.peaks``, see
+    :func:`auvpf.simulate.peak_figures`), and the distance to the last waypoint at the
+    last saved sample (the final state).
 
     Waypoint i is looked for while the virtual vessel is between waypoints i-1 and i+1
     (s_{i-1} <= s <= s_{i+1}), so that a route that comes back near an earlier waypoint
     does not count twice; "passed in order" means these times increase."""
     cols = {n: i for i, n in enumerate(result.columns)}
-    tr = result.trajectory
-    mp = mission_path(result.mission)
+    last = result.trajectory[-1]
     pts = np.asarray(result.mission.waypoints.points, dtype=float)
-    s_wp = mp.s_waypoints
-    s = tr[:, cols["s"]]
-    pos = tr[:, [cols["x"], cols["y"], cols["z"]]]
-    out = []
-    for i, p in enumerate(pts):
-        lo = s_wp[i - 1] if i > 0 else -np.inf
-        hi = s_wp[i + 1] if i + 1 < len(pts) else np.inf
-        sel = np.flatnonzero((s >= lo) & (s <= hi))
-        if len(sel) == 0:
-            out.append({"index": i, "closest_approach": None, "t": None})
-            continue
-        d = np.linalg.norm(pos[sel] - p, axis=1)
-        j = int(np.argmin(d))
-        out.append({"index": i, "closest_approach": float(d[j]), "t": float(tr[sel[j], cols["t"]])})
+    out = [dict(w) for w in result.peaks["waypoints"]]
     times = [w["t"] for w in out]
     in_order = all(a is not None and b is not None and a <= b for a, b in zip(times, times[1:]))
-    final = float(np.linalg.norm(pos[-1] - pts[-1]))
+    final = float(np.linalg.norm(last[[cols["x"], cols["y"], cols["z"]]] - pts[-1]))
     return {"waypoints": out, "in_order": in_order, "final_distance_to_last": final}
 
 
@@ -215,23 +205,30 @@ class Points(NamedTuple):
     lines: list[int]  # the line of each point in its file
 
 
+def _first_line(text: str) -> str:
+    return next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
+
+
+def _is_csv(text: str) -> bool:
+    return _first_line(text).replace(" ", "").lower() == "x,y,z"
+
+
 def points_file_kind(text: str) -> str | None:
     """What a file given as waypoints holds, told apart by its content: ``"csv"`` (its
     first line that is not empty is the header ``x,y,z``), ``"yaml"`` (a YAML list),
-    ``"mission"`` (a YAML mapping, or text that is not YAML at all, which the mission
-    loader then reports), or None when it cannot be told (for example numbers without
-    the CSV header)."""
-    first = next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
-    if first.replace(" ", "").lower() == "x,y,z":
-        return "csv"
-    import yaml
+    ``"mission"`` (a YAML mapping, or text that is not YAML or breaks a reading limit,
+    which the mission loader then reports), or None when it cannot be told (for example
+    numbers without the CSV header). Read within the limits of
+    :func:`auvpf.config.parse_yaml`."""
+    from .config import ConfigError, parse_yaml
 
+    if _is_csv(text):
+        return "csv"
+    first = _first_line(text)
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError:
+        data = parse_yaml(text, "points", "waypoints")
+    except ConfigError:
         return None if "," in first and ":" not in first else "mission"
-    except RecursionError:
-        return None
     if isinstance(data, list):
         return "yaml"
     if isinstance(data, dict):
@@ -245,14 +242,23 @@ def _is_number(v) -> bool:
 
 def load_points(path: Path, text: str | None = None) -> Points:
     """Waypoints from a CSV file with the header line ``x,y,z`` or a YAML list of
-    [x, y, z] (m, NED), with the line of each point. Raises ValueError listing every
-    problem, one line each, as ``FILE: line N: what is wrong (what was expected)``."""
-    text = Path(path).read_text(encoding="utf-8") if text is None else text
-    kind = points_file_kind(text)
+    [x, y, z] (m, NED), with the line of each point, read within the limits of
+    :func:`auvpf.config.read_text_file` and :func:`auvpf.config.parse_yaml` (``text``:
+    the file's text, already read). Raises ValueError listing every problem, one line
+    each, as ``FILE: line N: what is wrong (what was expected)``."""
+    from .config import ConfigError, parse_yaml, printable, read_text_file
+
+    shown = printable(str(path))
+    try:
+        if text is None:
+            text = read_text_file(path, "waypoints", "CSV" if Path(path).suffix.lower() == ".csv" else "YAML")
+        data = None if _is_csv(text) else parse_yaml(text, shown, "waypoints")
+    except ConfigError as exc:
+        raise ValueError("\n".join(exc.messages)) from None
     problems: list[str] = []
     points: list[list[float]] = []
     lines: list[int] = []
-    if kind == "csv":
+    if data is None and _is_csv(text):
         rows = text.splitlines()
         start = next(i for i, ln in enumerate(rows) if ln.strip()) + 1  # the header's index, plus one
         for i, ln in enumerate(rows[start:], start=start + 1):
@@ -265,27 +271,24 @@ def load_points(path: Path, text: str | None = None) -> Points:
             except ValueError:
                 vals = []
             if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
-                problems.append(f"{path}: line {i}: expected three finite numbers x,y,z (got {ln!r})")
+                problems.append(f"{shown}: line {i}: expected three finite numbers x,y,z (got {printable(repr(ln))})")
                 continue
             points.append(vals)
             lines.append(i)
-    elif kind == "yaml":
-        import yaml
-
-        node = yaml.compose(text)
-        for item, value in zip(node.value, yaml.safe_load(text)):
-            line = item.start_mark.line + 1
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            line = data.lines[i] if hasattr(data, "lines") else i + 1
             if not (isinstance(value, list) and len(value) == 3 and all(_is_number(v) for v in value)):
-                problems.append(f"{path}: line {line}: expected [x, y, z], three finite numbers (got {value!r})")
+                got = printable(repr(list(value) if isinstance(value, list) else value))
+                problems.append(f"{shown}: line {line}: expected [x, y, z], three finite numbers (got {got})")
                 continue
             points.append([float(v) for v in value])
             lines.append(line)
     else:
-        first = next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
-        problems.append(f"{path}: line 1: not a points file: expected the CSV header 'x,y,z' or a YAML list of "
-                        f"[x, y, z] (got {first[:40]!r})")  # fmt: skip
+        problems.append(f"{shown}: line 1: not a points file: expected the CSV header 'x,y,z' or a YAML list of "
+                        f"[x, y, z] (got {printable(repr(_first_line(text)[:40]))})")  # fmt: skip
     if not problems and len(points) < 2:
-        problems.append(f"{path}: at least two waypoints are needed (got {len(points)})")
+        problems.append(f"{shown}: at least two waypoints are needed (got {len(points)})")
     if problems:
         raise ValueError("\n".join(problems))
     return Points(points, lines)
@@ -312,13 +315,13 @@ def parking_mission_mapping(start, attitude, target, heading, pitch=0.0, vehicle
     return m
 
 
-def waypoints_mission_mapping(start, attitude, points, radius=4.0, vehicle=None, gains=None,
-                              duration=None, name=BUILT_NAMES["waypoints"]) -> dict:  # fmt: skip
+def waypoints_mission_mapping(start, attitude, points, radius=DEFAULT_CORNER_RADIUS, vehicle=None, gains=None,
+                              duration=None, name=BUILT_NAMES["waypoints"], corners="through") -> dict:  # fmt: skip
     """A waypoints mission (section 13.6.2) as a mapping, with defaults from configs/.
     The default duration allows the route at 1.5 m/s plus 120 s."""
     if duration is None:
         pts = np.asarray([start, *points], dtype=float)
         duration = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / 1.5 + 120.0)
     m = _common(name, "waypoints", start, attitude, vehicle, gains, round(duration, 1))
-    m["waypoints"] = {"points": [list(map(float, p)) for p in points], "radius": radius}
+    m["waypoints"] = {"points": [list(map(float, p)) for p in points], "radius": radius, "corners": corners}
     return m

@@ -28,10 +28,13 @@ digits, enough to plot and to compare two runs of the same build, not to restart
 
 Nothing is lost or mixed: :func:`write_outputs` first writes every file into a hidden
 temporary file in the output folder (``.NAME.PID.HEX.tmp``); only when all of them are
-complete are they moved into place with :func:`os.replace`, summary.json last, with
-SIGINT and SIGTERM held back meanwhile. An error or a KeyboardInterrupt before that
-removes the temporary files and leaves the folder as it was, so a reader never sees
-half a file, nor one run's CSV beside another run's summary.
+complete are they moved into place together, summary.json last, with SIGINT and SIGTERM
+held back meanwhile (:func:`auvpf.folders.commit`: a rename that fails puts the old
+files back). An error or a KeyboardInterrupt before or during that removes the
+temporary files and leaves the folder as it was, so a reader never sees half a file,
+nor one run's CSV beside another run's summary. The command line holds the folder's
+lock (:func:`auvpf.folders.claim`) from its check of the folder to the commit, so two
+runs never write into one folder.
 The figures are drawn with matplotlib's object-oriented API on the Agg canvas
 (:class:`matplotlib.figure.Figure`), never through pyplot, so no global figure state is
 kept and nothing needs closing; no display is needed.
@@ -42,9 +45,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import secrets
-import signal
-import threading
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
@@ -52,7 +52,9 @@ from typing import Any, Callable, Iterator, Sequence
 import numpy as np
 import yaml
 
+from auvpf import simulate
 from auvpf.config import resolved_mission_dict
+from auvpf.folders import commit, temporary
 
 __all__ = [
     "write_file_atomic",
@@ -60,6 +62,7 @@ __all__ = [
     "OUTPUT_FILES",
     "PLOT_FILES",
     "STEADY_FRACTION",
+    "CONVERGED_MARGIN",
     "existing_outputs",
     "summarise",
     "write_outputs",
@@ -69,7 +72,7 @@ __all__ = [
 DATA_FILES = ("trajectory.csv", "estimates.csv", "summary.json", "resolved.yaml")
 """Files that :func:`write_outputs` always writes."""
 
-PLOT_FILES = ("path_3d.png", "horizontal_and_error.png", "controls.png", "errors.png")
+PLOT_FILES = ("path_3d.png", "horizontal_and_error.png", "depth_and_speed.png", "controls.png", "errors.png")
 """Figures that :func:`write_outputs` writes unless ``plots`` is False."""
 
 OUTPUT_FILES = DATA_FILES + PLOT_FILES
@@ -78,30 +81,23 @@ OUTPUT_FILES = DATA_FILES + PLOT_FILES
 PHASE_NAMES = ("turn", "follow")
 """Text of the ``phase`` column codes 0 and 1 in trajectory.csv (section 13.5)."""
 
-STEADY_FRACTION = 0.4
+STEADY_FRACTION = simulate.STEADY_FRACTION
 """The steady-state window is the last 40 % of the requested duration."""
+
+CONVERGED_MARGIN = 0.3
+"""m: a run has converged when, over the steady window, the vehicle stays within
+delta_e + CONVERGED_MARGIN of the path and d_e within delta_e + CONVERGED_MARGIN (d_e
+settles near delta_e by design, 13.42): 0.5 m with delta_e = 0.2 m, the tolerance
+within which a waypoint counts as visited."""
 
 _DPI = 110  # dots per inch of every PNG
 
 
 # --------------------------------------------------------------------------- metrics
-def _column(result: Any, name: str) -> np.ndarray:
-    try:
-        return result.trajectory[:, list(result.columns).index(name)]
-    except ValueError:
-        raise ValueError(
-            f"trajectory has no column {name!r} (expected it among {', '.join(result.columns)})"
-        ) from None
-
-
 def _num(x: Any) -> float | None:
     """A JSON-safe float: None for a missing or non-finite value."""
     x = float(x)
     return x if math.isfinite(x) else None
-
-
-def _abs_max(x: np.ndarray) -> float | None:
-    return _num(np.max(np.abs(x))) if x.size else None
 
 
 def _jsonable(x: Any) -> Any:
@@ -134,23 +130,33 @@ def summarise(result: Any) -> dict:
     * ``integration``: ``method`` (``rk4``, ``dopri5`` or ``bs3``), ``steps``,
       ``rejected_steps`` (0 for rk4), ``step_min_s`` and ``step_max_s`` (s, the smallest
       and largest step taken; rk4: the step).
-    * ``steady``: metrics over the samples with ``t >= from_t``, where
-      ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
-      *requested* duration, t0 the time of the first sample (0 if there is none) and
-      ``duration`` the mission's ``simulation.duration``. A failed run may stop before
-      ``from_t``: then every metric below is null. The comparison allows a round-off of
-      1e-9 relative so that the sample at exactly ``from_t`` is included.
+    * ``steady``, ``max_abs_tau``, ``tau_u_peak``, ``peak_times_s``: the running extremes
+      of ``result.peaks`` (:func:`auvpf.simulate.peak_figures`), kept inside the compiled
+      loop over every accepted integration step, not over the saved samples only, so
+      they do not depend on ``output_step``:
 
-      - ``d_e_max``, m: max d_e, the distance to the virtual vessel (13.11);
-      - ``d_e_mean``, m: arithmetic mean of d_e over the window's samples (they are
-        equally spaced, so this is the time average at the output step);
-      - ``gamma1_abs_max``, ``gamma2_abs_max``, rad: max |gamma1|, max |gamma2|, the
-        orientation errors (13.32);
-      - ``phi_abs_max``, rad: max |phi|, the roll angle.
-    * ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
-      N m, over every saved sample of the run (null if there is none).
-    * ``tau_u_peak``: ``value`` (N), the signed tau_u at the sample of max |tau_u| (the
-      first such sample), and ``t`` (s), its time.
+      - ``steady``: over the states with ``t >= from_t``, where
+        ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
+        *requested* duration (a round-off of 1e-9 relative is allowed); a failed run may
+        stop before ``from_t``: then every metric below is null. ``d_e_max``, m: max d_e,
+        the distance to the virtual vessel (13.11); ``d_e_mean``, m: the time average of
+        d_e over the window, by the trapezoidal rule on every step; ``gamma1_abs_max``,
+        ``gamma2_abs_max``, rad: max |gamma1|, |gamma2| (13.32); ``phi_abs_max``, rad:
+        max |phi|, the roll angle. Besides these, over the *saved samples* of the window
+        (:func:`_steady_path_distance`): ``dist_path_max``, ``dist_path_mean``, m, the max
+        and mean of the distance from the vehicle to the nearest point of the path
+        (trajectory column ``dist_path``).
+      - ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
+        N m, over the run (null if no state counted).
+      - ``tau_u_peak``: ``value`` (N), the signed tau_u at max |tau_u| (the first such
+        state), and ``t`` (s), its time.
+      - ``peak_times_s``: the time (s) of each maximum: ``tau_u``, ``tau_p``, ``tau_q``,
+        ``tau_r`` of ``max_abs_tau``, and ``d_e``, ``gamma1``, ``gamma2``, ``phi`` of
+        ``steady``.
+    * ``converged``: true when the run ended ``ok`` and over the steady window
+      ``dist_path_max`` and ``d_e_max`` are both at most ``converged_within_m`` =
+      delta_e + :data:`CONVERGED_MARGIN` (m); false otherwise (also when the run stopped
+      before the window).
     * ``switch_time_s``: when the turn-first manoeuvre of section 13.5 handed over to
       path following (s), null if the run started by following the path (or never
       switched).
@@ -170,27 +176,8 @@ def summarise(result: Any) -> dict:
 
     The last three are read with defaults (null, [], null) from results that lack them.
     """
-    t = _column(result, "t")
-    sim = result.mission.simulation
-    t0 = float(t[0]) if t.size else 0.0
-    from_t = t0 + (1.0 - STEADY_FRACTION) * sim.duration
-    window = t >= from_t - 1e-9 * max(1.0, abs(from_t))
-    d_e = _column(result, "d_e")[window]
-    steady = {
-        "from_t": from_t,
-        "d_e_max": _num(np.max(d_e)) if d_e.size else None,
-        "d_e_mean": _num(np.mean(d_e)) if d_e.size else None,
-        "gamma1_abs_max": _abs_max(_column(result, "gamma1")[window]),
-        "gamma2_abs_max": _abs_max(_column(result, "gamma2")[window]),
-        "phi_abs_max": _abs_max(_column(result, "phi")[window]),
-    }
-    max_abs_tau = {name: _abs_max(_column(result, name)) for name in ("tau_u", "tau_p", "tau_q", "tau_r")}
-    tau_u = _column(result, "tau_u")
-    if tau_u.size:
-        k = int(np.argmax(np.abs(tau_u)))
-        peak = {"value": _num(tau_u[k]), "t": _num(t[k])}
-    else:
-        peak = {"value": None, "t": None}
+    peaks = result.peaks
+    steady = {**_jsonable(peaks["steady"]), **_steady_path_distance(result, peaks["steady"]["from_t"])}
     return {
         "mission": result.mission.name,
         "status": result.status,
@@ -200,13 +187,41 @@ def summarise(result: Any) -> dict:
         "wall_time_s": _num(result.wall_time_s),
         "integration": _jsonable(dict(result.integration)),
         "steady": steady,
-        "max_abs_tau": max_abs_tau,
-        "tau_u_peak": peak,
+        "converged": _converged(result.status, steady, result.mission.gains.delta_e),
+        "converged_within_m": _num(result.mission.gains.delta_e + CONVERGED_MARGIN),
+        "max_abs_tau": _jsonable(peaks["max_abs_tau"]),
+        "tau_u_peak": _jsonable(peaks["tau_u_peak"]),
+        "peak_times_s": _jsonable(peaks["peak_times_s"]),
         "switch_time_s": _num(switch) if (switch := getattr(result, "switch_time", None)) is not None else None,
         "feasibility": _jsonable(list(getattr(result, "feasibility", None) or [])),
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
     }
+
+
+def _column(result: Any, name: str) -> np.ndarray:
+    """The trajectory column ``name`` (a view, no copy)."""
+    return result.trajectory[:, list(result.columns).index(name)]
+
+
+def _steady_path_distance(result: Any, from_t: float) -> dict:
+    """``dist_path_max`` and ``dist_path_mean`` (m) over the saved samples with
+    t >= from_t (a round-off of 1e-9 relative allowed); null when there is none."""
+    t = _column(result, "t")
+    window = t >= from_t - 1e-9 * max(1.0, abs(from_t))
+    dist = _column(result, "dist_path")[window]
+    return {
+        "dist_path_max": _num(np.max(dist)) if dist.size else None,
+        "dist_path_mean": _num(np.mean(dist)) if dist.size else None,
+    }
+
+
+def _converged(status: str, steady: dict, delta_e: float) -> bool:
+    """The run converged: it ended ``ok`` and over the steady window both the distance to
+    the path (dist_path) and d_e stayed within delta_e + :data:`CONVERGED_MARGIN`."""
+    limit = delta_e + CONVERGED_MARGIN
+    values = (steady["dist_path_max"], steady["d_e_max"])
+    return status == "ok" and all(v is not None and v <= limit for v in values)
 
 
 def _kind_metrics(result: Any) -> dict:
@@ -221,14 +236,10 @@ def _kind_metrics(result: Any) -> dict:
 
 
 # --------------------------------------------------------------------------- files
-def _temporary(path: Path) -> Path:
-    return path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
-
-
 @contextmanager
 def _atomic(path: Path) -> Iterator[Any]:
     """Open a binary temporary file beside ``path``; move it onto ``path`` on success."""
-    tmp = _temporary(path)
+    tmp = temporary(path)
     try:
         with open(tmp, "xb") as fh:
             yield fh
@@ -246,33 +257,6 @@ def write_file_atomic(path: Path, data: bytes) -> None:
         fh.write(data)
 
 
-@contextmanager
-def _signals_held() -> Iterator[None]:
-    """Hold back SIGINT and SIGTERM while the block runs, then act on the first one that
-    came as its own handler would have (KeyboardInterrupt for Ctrl-C). Python runs
-    signal handlers in the main thread only; elsewhere this does nothing."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    caught: list[int] = []
-    previous = {}
-    for name in ("SIGINT", "SIGTERM"):
-        sig = getattr(signal, name, None)
-        if sig is not None:
-            previous[sig] = signal.signal(sig, lambda signum, frame: caught.append(signum))
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-        if caught:
-            handler = previous[caught[0]]
-            if callable(handler):
-                handler(caught[0], None)  # e.g. signal.default_int_handler: KeyboardInterrupt
-            elif handler == signal.SIG_DFL:
-                os.kill(os.getpid(), caught[0])
-
-
 class _Staging:
     """Temporary files in ``outdir`` that :meth:`commit` moves into place together."""
 
@@ -282,7 +266,7 @@ class _Staging:
 
     @contextmanager
     def open(self, name: str) -> Iterator[Any]:
-        tmp = _temporary(self.outdir / name)
+        tmp = temporary(self.outdir / name)
         try:
             with open(tmp, "xb") as fh:
                 yield fh
@@ -297,18 +281,13 @@ class _Staging:
         self.done.clear()
 
     def commit(self, remove: Sequence[str] = (), last: str | None = None) -> None:
-        """Remove the files ``remove`` and ``last`` of an earlier run, then move every
-        staged file into place, ``last`` at the end, with SIGINT and SIGTERM held."""
-        with _signals_held():
-            try:
-                for name in (last, *remove):
-                    if name is not None:
-                        (self.outdir / name).unlink(missing_ok=True)
-                order = [n for n in self.done if n != last] + ([last] if last in self.done else [])
-                for name in order:
-                    os.replace(self.done.pop(name), self.outdir / name)
-            finally:
-                self.discard()
+        """Move every staged file into place and remove the files ``remove`` of an
+        earlier run, ``last`` at the end, all or nothing (:func:`auvpf.folders.commit`):
+        if a rename fails the folder is left as it was."""
+        try:
+            commit(self.outdir, dict(self.done), remove=remove, last=last)
+        finally:
+            self.done.clear()
 
 
 def existing_outputs(outdir: Path) -> list[str]:
@@ -426,16 +405,18 @@ def _estimate_groups(names: Sequence[str]) -> dict[str, list[int]]:
     return groups
 
 
-def _relative_estimates(result: Any) -> np.ndarray:
-    """Each estimate divided by its nominal value; where the nominal value is zero (or not
-    finite), by the magnitude of its final value; where that is zero too, by 1."""
-    est = np.asarray(result.estimates, dtype=float)[:, 1:]
+def _estimate_scale(result: Any) -> np.ndarray:
+    """The divisor of each estimate in errors.png: its nominal value; where that is zero (or
+    not finite), the magnitude of its final value; where that is zero too, 1. Only the
+    divisors: the estimates are divided column by column as they are drawn (:func:`_lines`),
+    never as a whole copy of the array."""
+    est = result.estimates
     scale = np.asarray(result.estimate_nominal, dtype=float).copy()
-    final = est[-1] if est.shape[0] else np.ones(est.shape[1])
+    final = np.abs(np.asarray(est[-1, 1:], dtype=float)) if est.shape[0] else np.ones(est.shape[1] - 1)
     bad = ~np.isfinite(scale) | (scale == 0.0)
-    scale[bad] = np.abs(final[bad])
+    scale[bad] = final[bad]
     scale[~np.isfinite(scale) | (scale == 0.0)] = 1.0
-    return est / scale
+    return scale
 
 
 def _cycle_colors() -> list:
@@ -450,39 +431,60 @@ _MAX_POINTS = 1500
 :func:`_lines`; see :func:`_min_max_rows`."""
 
 
-def _min_max_rows(ys: np.ndarray, max_points: int = _MAX_POINTS) -> np.ndarray:
-    """Row indices (one column of them per column of ``ys``) that draw like all the rows:
-    the rows are cut into runs of equal length, each well under a pixel wide, and each
-    run keeps its minimum and its maximum in time order, so every peak stays; the first
-    and the last row are kept too. All rows when there are few, or any is not finite."""
-    n, k = ys.shape
-    if n <= max_points or not np.isfinite(ys).all():
+def _min_max_rows(ys: np.ndarray, max_points: int = _MAX_POINTS, columns: Sequence[int] | None = None) -> np.ndarray:
+    """Row indices (one column of them per column of ``ys``, or per index in ``columns``)
+    that draw like all the rows: the rows are cut into runs of equal length, each well
+    under a pixel wide, and each run keeps its minimum and its maximum in time order, so
+    every peak stays; the first and the last row are kept too. All rows when there are
+    few, or any is not finite. Column by column, so that the memory it takes is a few
+    copies of one column, not of ``ys``."""
+    n = ys.shape[0]
+    columns = list(range(ys.shape[1])) if columns is None else list(columns)
+    k = len(columns)
+    if n <= max_points or not all(np.isfinite(ys[:, j]).all() for j in columns):
         return np.broadcast_to(np.arange(n)[:, None], (n, k))
     length = -(-n // ((max_points - 2) // 2))  # rows per run
-    runs = -(-n // length)
-    padded = np.concatenate([ys, np.repeat(ys[-1:], runs * length - n, axis=0)])
-    blocks = padded.reshape(runs, length, k)
-    first = (np.arange(runs) * length)[:, None]
-    lo, hi = blocks.argmin(axis=1) + first, blocks.argmax(axis=1) + first
-    rows = np.stack([np.minimum(lo, hi), np.maximum(lo, hi)], axis=1).reshape(2 * runs, k)
-    ends = np.array([[0], [n - 1]]).repeat(k, axis=1)
-    return np.minimum(np.concatenate([ends[:1], rows, ends[1:]]), n - 1)
+    runs, full = -(-n // length), n // length  # runs, and runs without the short last one
+    first = np.arange(runs) * length
+    rows = np.empty((2 * runs + 2, k), dtype=np.intp)
+    rows[0], rows[-1] = 0, n - 1
+    for c, j in enumerate(columns):
+        col = ys[:, j]
+        blocks = np.ascontiguousarray(col[: full * length]).reshape(full, length)
+        lo, hi = np.empty(runs, dtype=np.intp), np.empty(runs, dtype=np.intp)
+        lo[:full], hi[:full] = blocks.argmin(axis=1), blocks.argmax(axis=1)
+        if runs > full:
+            tail = col[full * length :]
+            lo[-1], hi[-1] = tail.argmin(), tail.argmax()
+        lo += first
+        hi += first
+        rows[1:-1:2, c] = np.minimum(lo, hi)
+        rows[2:-1:2, c] = np.maximum(lo, hi)
+    return rows
 
 
-def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: float) -> None:
-    """Draw each column of ``ys`` against ``x`` (increasing) as ``axis.plot(x, ys)`` would,
-    one colour of ``colors`` after the other, but as one
+def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: float,
+           columns: Sequence[int] | None = None, scale: np.ndarray | None = None) -> None:  # fmt: skip
+    """Draw each column of ``ys`` (or those of ``columns``), divided by ``scale`` (one
+    divisor per column drawn; default 1), against ``x`` (increasing) as ``axis.plot(x, ys)``
+    would, one colour of ``colors`` after the other, but as one
     :class:`~matplotlib.collections.LineCollection` of min/max-decimated curves
-    (:func:`_min_max_rows`): with 96 estimates, 96 Line2D cost more to make and to draw."""
+    (:func:`_min_max_rows`): with 96 estimates, 96 Line2D cost more to make and to draw.
+    Only the rows kept are copied and scaled."""
     from matplotlib.collections import LineCollection
 
-    ys = np.asarray(ys, dtype=float)
     x = np.asarray(x, dtype=float)
     if ys.ndim != 2 or 0 in ys.shape:
         return
-    rows = _min_max_rows(ys)
-    segments = np.stack([x[rows].T, np.take_along_axis(ys, rows, axis=0).T], axis=-1)
-    colours = [colors[i % len(colors)] for i in range(ys.shape[1])]
+    columns = list(range(ys.shape[1])) if columns is None else list(columns)
+    if not columns:
+        return
+    rows = _min_max_rows(ys, columns=columns)
+    segments = np.empty((len(columns), rows.shape[0], 2))
+    for c, j in enumerate(columns):
+        segments[c, :, 0] = x[rows[:, c]]
+        segments[c, :, 1] = np.asarray(ys[rows[:, c], j], dtype=float) / (1.0 if scale is None else scale[c])
+    colours = [colors[i % len(colors)] for i in range(len(columns))]
     axis.add_collection(LineCollection(segments, colors=colours, linewidths=lw,
                                        capstyle="projecting", joinstyle="round"))  # fmt: skip
     axis.autoscale_view()  # matplotlib < 3.11 does not rescale for a collection
@@ -518,101 +520,218 @@ def _marks(result: Any):
     return None
 
 
+_TITLES = {
+    "path_following": ("Path following in 3-D (figure 13.3)", "Path following (figure 13.4)"),
+    "parking": ("Parking at a pose in 3-D (section 13.6.1)", "Parking (section 13.6.1)"),
+    "waypoints": ("Through waypoints in 3-D (section 13.6.2)", "Through waypoints (section 13.6.2)"),
+}
+"""Titles of path_3d.png and horizontal_and_error.png by mission kind."""
+
+
+def _steady_from(result: Any) -> float:
+    """``from_t`` of :func:`summarise`: the start of the steady window, s."""
+    return float(result.peaks["steady"]["from_t"])
+
+
+def _title_and_legend(axis: Any, title: str, ncol: int = 3, handles: Any = None) -> None:
+    """The title at the left above ``axis`` and its legend at the right on the same line,
+    outside the axes, so that it never covers the data."""
+    axis.set_title(title, loc="left", y=1.0, fontsize="medium")
+    kwargs = {} if handles is None else {"handles": handles}
+    axis.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=ncol, frameon=False, fontsize="small",
+                borderaxespad=0.1, handlelength=1.5, columnspacing=1.0, **kwargs)  # fmt: skip
+
+
+def _number_points(axis: Any, xs: Sequence[float], ys: Sequence[float], zs: Sequence[float] | None = None) -> None:
+    """Write the index of each point beside it (waypoints are numbered from 0)."""
+    for i, (x, y) in enumerate(zip(xs, ys)):
+        if zs is None:
+            axis.annotate(str(i), (x, y), textcoords="offset points", xytext=(5, 5), color="r", fontsize="small")
+        else:
+            axis.text(x, y, zs[i], f" {i}", color="r", fontsize="small")
+
+
+def _virtual_speed(result: Any, c: dict) -> np.ndarray:
+    """u0, the speed of the virtual vessel along the path (m/s), at every sample: (13.44)
+    u0* (1 - chi1 e^(-chi2 (t - t0))) e^(-chi3 d_e), t0 the start of path following;
+    or (13.96) u0* (1 - e^(-chi1 d_ep)) e^(-chi2 d_e), d_ep = |p_d - p_p| (parking) or
+    the path left, s_end - s (waypoints). NaN in the turn of section 13.5, where the
+    virtual vessel waits."""
+    m = result.mission
+    sp = m.speed
+    t, d_e = c["t"], c["d_e"]
+    if sp.law == "13.44":
+        t0 = getattr(result, "switch_time", None) or (float(t[0]) if t.size else 0.0)
+        u0 = sp.u0_star * (1.0 - sp.chi1 * np.exp(-sp.chi2 * (t - t0))) * np.exp(-sp.chi3 * d_e)
+    else:
+        if m.kind == "parking":
+            d_ep = np.sqrt(sum((c[k] - p) ** 2 for k, p in zip(("x_d", "y_d", "z_d"), m.parking.position)))
+        else:
+            from auvpf.missions import mission_path
+
+            d_ep = np.maximum(mission_path(m).s_end - c["s"], 0.0)
+        u0 = sp.u0_star * (1.0 - np.exp(-sp.chi1 * d_ep)) * np.exp(-sp.chi2 * d_e)
+    return np.where(_following(c), u0, np.nan)
+
+
+def _following(c: dict) -> np.ndarray:
+    """Whether each sample is in the FOLLOW phase (all of them without a phase column)."""
+    return c["phase"] == 1 if "phase" in c else np.ones(c["t"].shape, dtype=bool)
+
+
+def _positive(x: np.ndarray) -> np.ndarray:
+    """``x`` with the values <= 0 as NaN (not drawn on a log scale)."""
+    return np.where(x > 0.0, x, np.nan)
+
+
 def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     """Draw the figures of :func:`write_plots`; ``opener(name)`` is a context manager
     giving the binary file to write each one into."""
     c = dict(zip(result.columns, result.trajectory.T, strict=True))
     t = c["t"]
-
-    # Figure 13.3: 3-D, reference dotted; z is down, so the z axis is inverted.
-    fig = _figure((6.4, 5.6), left=0.0, right=0.95, bottom=0.03, top=0.95)
-    ax = fig.add_subplot(projection="3d")
-    ax.plot(c["x"], c["y"], c["z"], "-", lw=1.2, label="vehicle (x, y, z)")
-    ax.plot(c["x_d"], c["y_d"], c["z_d"], ":", lw=1.2, color="k", label="path (x_d, y_d, z_d)")
+    kind = getattr(result.mission, "kind", "path_following")
+    title_3d, title_plane = _TITLES[kind]
     marks = _marks(result)
+    delta_e = result.mission.gains.delta_e
+
+    # Figure 13.3: 3-D, seen from above-south-west: east, north, and z down (inverted).
+    fig = _figure((6.4, 6.0), left=0.0, right=0.95, bottom=0.1, top=0.95)
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(c["y"], c["x"], c["z"], "-", lw=1.2, label="vehicle")
+    ax.plot(c["y_d"], c["x_d"], c["z_d"], ":", lw=1.2, color="k", label=r"virtual vessel $p_d(s)$")
+    ax.plot(c["y"][:1], c["x"][:1], c["z"][:1], "o", color="C0", ms=5, label="start")
     if marks is not None:
         pts, label = marks
-        ax.scatter(pts[:, 0], pts[:, 1], pts[:, 2], marker="x", color="r", s=40, label=label)
+        ax.scatter(pts[:, 1], pts[:, 0], pts[:, 2], marker="x", color="r", s=40, label=label)
+        if kind == "waypoints":
+            _number_points(ax, pts[:, 1], pts[:, 0], pts[:, 2])
     ax.invert_zaxis()
-    ax.set_xlabel("x, north [m]")
-    ax.set_ylabel("y, east [m]")
+    ax.set_xlabel("y, east [m]")
+    ax.set_ylabel("x, north [m]")
     ax.set_zlabel("z, down [m]")
-    ax.set_title("Path following in 3-D (figure 13.3)")
-    ax.legend(loc="upper left")
+    ax.set_title(title_3d)
+    fig.legend(loc="lower center", ncol=4, frameon=False, fontsize="small")
     _save(fig, opener, "path_3d.png")
 
-    # Figure 13.4: a) horizontal plane, b) d_e(t).
-    fig = _figure((10.0, 4.2), bottom=0.12, top=0.9, wspace=0.25)
+    # Figure 13.4: a) horizontal plane from above (east right, north up), b) d_e and the
+    # distance to the path, on a log scale.
+    fig = _figure((11.0, 4.8), left=0.07, bottom=0.12, top=0.84, wspace=0.22)
     a, b = fig.subplots(1, 2)
-    a.plot(c["x"], c["y"], "-", lw=1.2, label="vehicle")
-    a.plot(c["x_d"], c["y_d"], ":", lw=1.2, color="k", label="path")
-    a.set_xlabel("x, north [m]")
-    a.set_ylabel("y, east [m]")
+    a.plot(c["y"], c["x"], "-", lw=1.2, label="vehicle")
+    a.plot(c["y_d"], c["x_d"], ":", lw=1.2, color="k", label="virtual vessel")
+    a.plot(c["y"][:1], c["x"][:1], "o", color="C0", ms=5, label="start")
     if marks is not None:
-        a.plot(marks[0][:, 0], marks[0][:, 1], "x", color="r", ms=7, label=marks[1])
+        a.plot(marks[0][:, 1], marks[0][:, 0], "x", color="r", ms=7, label=marks[1])
+        if kind == "waypoints":
+            _number_points(a, marks[0][:, 1], marks[0][:, 0])
+    a.set_xlabel("y, east [m]")
+    a.set_ylabel("x, north [m]")
     a.set_aspect("equal", adjustable="datalim")
-    _short_title(a, "a) horizontal plane")
-    a.legend()
-    b.plot(t, c["d_e"], lw=1.0)
+    _title_and_legend(a, "a) from above", ncol=2)
+    b.plot(t, _positive(c["d_e"]), lw=1.0, label=r"$d_e$, to $p_d(s)$ (13.11)")
+    if "dist_path" in c:
+        b.plot(t, _positive(c["dist_path"]), lw=1.0, color="C2", label="distance to the path")
+    b.axhline(delta_e, color="0.4", ls=":", lw=0.9, label=rf"$\delta_e$ = {delta_e:g} m")
+    b.set_yscale("log")
     b.set_xlabel("t [s]")
-    b.set_ylabel("d_e [m]")
-    _short_title(b, "b) path-following error d_e")
+    b.set_ylabel("distance [m]")
+    _title_and_legend(b, "b) errors", ncol=1)
     for axis in (a, b):
-        axis.grid(True, alpha=0.3)
+        axis.grid(True, alpha=0.3, which="both")
+    fig.suptitle(title_plane, x=0.07, ha="left")
     _save(fig, opener, "horizontal_and_error.png")
 
-    # Figure 13.5: control inputs, in the chapter's panel order, with the right names.
-    fig = _figure((10.0, 6.4), left=0.1, hspace=0.45, wspace=0.3)
-    ax = fig.subplots(2, 2)
-    panels = (
-        ("tau_u", "a) surge force", "N"),
-        ("tau_r", "b) yaw moment", "N m"),
-        ("tau_q", "c) pitch moment", "N m"),
-        ("tau_p", "d) roll moment", "N m"),
-    )
-    for axis, (name, title, unit) in zip(ax.flat, panels):
-        axis.plot(t, c[name], lw=1.0)
-        _short_title(axis, f"{title} {name} [{unit}]")
-        axis.set_xlabel("t [s]")
-        axis.set_ylabel(f"{name} [{unit}]")
+    # Depth and speed.
+    fig = _figure((11.0, 4.2), left=0.07, bottom=0.13, top=0.84, wspace=0.22)
+    a, b = fig.subplots(1, 2)
+    a.plot(t, c["z"], lw=1.0, label="$z$, vehicle")
+    a.plot(t, c["z_d"], ":", lw=1.2, color="k", label=r"$z_d$, virtual vessel")
+    a.invert_yaxis()
+    a.set_xlabel("t [s]")
+    a.set_ylabel("z, down [m]")
+    _title_and_legend(a, "a) depth", ncol=2)
+    follow = _following(c)
+    b.plot(t, c["u"], lw=1.0, label="$u$, surge")
+    b.plot(t, np.where(follow, c["u_d"], np.nan), lw=1.0, label="$u_d$ (13.42)")
+    u0 = _virtual_speed(result, c)
+    b.plot(t, u0, "--", lw=1.0, color="k", label="$u_0$, virtual vessel")
+    b.set_xlabel("t [s]")
+    b.set_ylabel("speed [m/s]")
+    _title_and_legend(b, "b) speeds", ncol=3)
+    for axis in (a, b):
         axis.grid(True, alpha=0.3)
+    fig.suptitle("Depth and speed", x=0.07, ha="left")
+    _save(fig, opener, "depth_and_speed.png")
+
+    # Figure 13.5: control inputs, in the chapter's panel order, with the right names;
+    # the right column is the steady window (the start-up peak hides it on the left).
+    from_t = _steady_from(result)
+    steady = t >= from_t - 1e-9 * max(1.0, abs(from_t))
+    fig = _figure((11.0, 10.0), left=0.08, right=0.98, bottom=0.05, top=0.93, hspace=0.5, wspace=0.22)
+    ax = fig.subplots(4, 2)
+    panels = (
+        ("tau_u", "surge force", r"\tau_u", "N"),
+        ("tau_r", "yaw moment", r"\tau_r", "N m"),
+        ("tau_q", "pitch moment", r"\tau_q", "N m"),
+        ("tau_p", "roll moment", r"\tau_p", "N m"),
+    )
+    for k, (name, what, sym, unit) in enumerate(panels):
+        left, right = ax[k]
+        left.plot(t, c[name], lw=1.0)
+        _short_title(left, f"{'abcd'[k]}) {what} ${sym}$, whole run")
+        if steady.any():
+            right.plot(t[steady], c[name][steady], lw=1.0)
+        else:
+            right.text(0.5, 0.5, f"the run ended before t = {from_t:g} s", ha="center", va="center",
+                       transform=right.transAxes)  # fmt: skip
+        _short_title(right, f"${sym}$ in the steady window, t $\\geq$ {from_t:g} s")
+        for axis in (left, right):
+            axis.set_ylabel(f"${sym}$ [{unit}]")
+            axis.grid(True, alpha=0.3)
+            if k == 3:
+                axis.set_xlabel("t [s]")
+    fig.suptitle("Control inputs (figure 13.5; $\\tau_p$ is roll, $\\tau_q$ pitch)", x=0.08, ha="left")
     _save(fig, opener, "controls.png")
 
     # Errors and the convergence of the adaptive estimates.
-    fig = _figure((10.0, 9.0), top=0.95, bottom=0.06, hspace=0.45, wspace=0.25)
+    fig = _figure((11.0, 10.0), left=0.08, right=0.98, top=0.93, bottom=0.1, hspace=0.5, wspace=0.22)
     ax = fig.subplots(3, 2)
     axes = list(ax.flat)
-    axes[0].plot(t, c["gamma1"], lw=1.0, label="gamma1")
-    axes[0].plot(t, c["gamma2"], lw=1.0, label="gamma2")
-    axes[0].plot(t, c["phi"], lw=1.0, label="phi")
+    axes[0].plot(t, c["gamma1"], lw=1.0, label=r"$\gamma_1$")
+    axes[0].plot(t, c["gamma2"], lw=1.0, label=r"$\gamma_2$")
+    axes[0].plot(t, c["phi"], lw=1.0, label=r"$\phi$")
     axes[0].set_ylabel("angle [rad]")
-    axes[0].set_title("orientation errors gamma1, gamma2 (13.32) and roll phi")
-    axes[0].legend()
-    axes[1].plot(t, c["u"] - c["u_d"], lw=1.0)
-    axes[1].set_ylabel("u - u_d [m/s]")
-    axes[1].set_title("surge error u~ = u - u_d (13.41)")
-    t_est = np.asarray(result.estimates)[:, 0]
-    rel = _relative_estimates(result)
+    _title_and_legend(axes[0], "a) orientation errors (13.32), roll")
+    axes[1].plot(t, np.where(follow, c["u"] - c["u_d"], np.nan), lw=1.0)
+    axes[1].set_ylabel(r"$\tilde u = u - u_d$ [m/s]")
+    _short_title(axes[1], r"b) surge error $\tilde u = u - u_d$ (13.41)")
+    t_est = result.estimates[:, 0]
+    scale = _estimate_scale(result)
     gains = result.mission.gains
     omega = 1.0 + gains.bound_spread  # omega_M / |nominal| (13.52)
     limit = omega * (1.0 + gains.mu)  # (omega_M + mu_i) / |nominal|: the projection's limit
     groups = list(_estimate_groups(result.estimate_names).items())[:4]
     colors = _cycle_colors()
-    for axis, (group, idx) in zip(axes[2:], groups):
-        _lines(axis, t_est, rel[:, idx], colors, lw=0.9)
-        marks = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
+    handles = []
+    for k, (axis, (group, idx)) in enumerate(zip(axes[2:], groups)):
+        _lines(axis, t_est, result.estimates, colors, lw=0.9, columns=[1 + i for i in idx], scale=scale[idx])
+        handles = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
         for sign in (1.0, -1.0):
             a = axis.axhline(sign * omega, color="0.45", ls="--", lw=0.8,
-                             label=f"+-(1 + spread) = +-{omega:.4g}: omega_M")  # fmt: skip
+                             label=rf"$\pm(1 + $spread$) = \pm${omega:.4g}: $\omega_M$")  # fmt: skip
             b = axis.axhline(sign * limit, color="0.45", ls="-.", lw=0.8,
-                             label=f"+-(1 + spread)(1 + mu) = +-{limit:.4g}: projection limit (13.52)")  # fmt: skip
-        marks += [a, b]
-        axis.legend(handles=marks, loc="lower right", fontsize="x-small")
+                             label=rf"$\pm(1 + $spread$)(1 + \mu) = \pm${limit:.4g}: projection limit (13.52)")  # fmt: skip
+        handles += [a, b]
         axis.set_ylabel("estimate / nominal [-]")
-        _short_title(axis, f"{group} estimates ({len(idx)})")
+        number = group[len("theta"):] if group.startswith("theta") else ""
+        symbol = rf"$\hat\theta_{number}$" if number else group
+        _short_title(axis, f"{'cdef'[k]}) {symbol} estimates ({len(idx)})")
+    if handles:
+        fig.legend(handles=handles, loc="lower center", ncol=3, frameon=False, fontsize="small")
     for axis in axes[2 + len(groups) :]:
         axis.set_axis_off()
     for axis in axes[: 2 + len(groups)]:
         axis.set_xlabel("t [s]")
         axis.grid(True, alpha=0.3)
+    fig.suptitle("Errors and adaptive estimates", x=0.08, ha="left")
     _save(fig, opener, "errors.png")

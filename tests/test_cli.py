@@ -22,7 +22,7 @@ import yaml
 from click.testing import CliRunner
 
 from auvpf import report, simulate
-from auvpf.cli import main
+from auvpf.cli import main, summary_line
 from auvpf.config import ConfigError, Mission, load_mission, resolved_mission_dict
 from auvpf.controller import THETA_NAMES
 from helpers import HELIX, ROOT
@@ -32,9 +32,12 @@ COLUMNS = tuple(
     "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,s,x_d,y_d,z_d,d_e,gamma1,gamma2,u_d,p_d,q_d,r_d,"
     "tau_u,tau_p,tau_q,tau_r,tau_Eu,tau_Ev,tau_Ew,tau_Ep,tau_Eq,tau_Er".split(",")
 )
+FAKE_COLUMNS = COLUMNS + ("dist_path",)
 SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "integration", "steady",
-                "max_abs_tau", "tau_u_peak", "switch_time_s", "feasibility", "guard"}  # fmt: skip
-STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "gamma1_abs_max", "gamma2_abs_max", "phi_abs_max"}
+                "converged", "converged_within_m", "max_abs_tau", "tau_u_peak", "peak_times_s", "switch_time_s",
+                "feasibility", "guard"}  # fmt: skip
+STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "dist_path_max", "dist_path_mean", "gamma1_abs_max",
+               "gamma2_abs_max", "phi_abs_max"}  # fmt: skip
 
 
 def runner() -> CliRunner:
@@ -62,19 +65,21 @@ ESTIMATE_NAMES = ("theta1_a", "theta1_b", "theta2_c", "theta3_d", "theta4_e", "t
 def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimResult:
     """A helix-like run with known signals, sampled at the mission's output step up to
     its duration (or ``t_stop``): d_e = 60 e^(-t/20) + 0.2 + 0.01 sin t, m;
-    tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad."""
+    tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad;
+    dist_path = 0.02 + 30 e^(-t/20) + 0.001 cos t, m."""
     sim = mission.simulation
     t_last = sim.duration if t_stop is None else t_stop
     n = int(round(t_last / sim.output_step)) + 1
     t = np.linspace(0.0, t_last, n)
-    col = {c: i for i, c in enumerate(COLUMNS)}
-    tr = np.zeros((n, len(COLUMNS)))
+    col = {c: i for i, c in enumerate(FAKE_COLUMNS)}
+    tr = np.zeros((n, len(FAKE_COLUMNS)))
     s = 5.0 * t / 90.0
     tr[:, col["t"]] = t
     tr[:, col["s"]] = s
     tr[:, col["x_d"]], tr[:, col["y_d"]], tr[:, col["z_d"]] = -90 * np.cos(s), 90 * np.sin(s), 3 * s
     d_e = 60.0 * np.exp(-t / 20.0) + 0.2 + 0.01 * np.sin(t)
     tr[:, col["d_e"]] = d_e
+    tr[:, col["dist_path"]] = 0.02 + 30.0 * np.exp(-t / 20.0) + 0.001 * np.cos(t)
     tr[:, col["x"]] = tr[:, col["x_d"]] - d_e
     tr[:, col["y"]], tr[:, col["z"]] = tr[:, col["y_d"]], tr[:, col["z_d"]]
     tr[:, col["gamma1"]] = 0.3 * np.exp(-t / 10.0) * np.cos(t)
@@ -88,8 +93,41 @@ def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimRe
     steps = fake_steps(sim, t[-1])
     step = getattr(sim, "step", None)  # rk4: the step; adaptive: none given
     integration = {"method": sim.method, "steps": steps, "rejected_steps": 0, "step_min_s": step, "step_max_s": step}
-    return simulate.SimResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
-                              t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration)  # fmt: skip
+    return simulate.SimResult(mission, FAKE_COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
+                              t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration,
+                              peaks=sample_peaks(tr, sim.duration))  # fmt: skip
+
+
+def sample_peaks(tr: np.ndarray, duration: float) -> dict:
+    """The running extremes the compiled loop keeps (simulate.peak_figures), taken here from
+    the fake's samples (its "steps"): maxima by argmax, d_e_mean as the samples' mean (they
+    are equally spaced: the trapezoidal average up to the end points)."""
+    col = {c: i for i, c in enumerate(COLUMNS)}
+    t = tr[:, 0]
+    from_t = (1.0 - report.STEADY_FRACTION) * duration
+    win = t >= from_t - 1e-9 * max(1.0, from_t)
+
+    def peak(values, window=None):
+        v = values if window is None else values[window]
+        tt = t if window is None else t[window]
+        if not v.size:
+            return None, None
+        k = int(np.argmax(v))
+        return float(v[k]), float(tt[k])
+
+    taus = {n: peak(np.abs(tr[:, col[n]])) for n in ("tau_u", "tau_p", "tau_q", "tau_r")}
+    steady = {n: peak(np.abs(tr[:, col[n]]), win) for n in ("d_e", "gamma1", "gamma2", "phi")}
+    k = int(np.argmax(np.abs(tr[:, col["tau_u"]]))) if len(t) else None
+    return {
+        "max_abs_tau": {n: v for n, (v, _) in taus.items()},
+        "tau_u_peak": {"value": None if k is None else float(tr[k, col["tau_u"]]), "t": taus["tau_u"][1]},
+        "steady": {"from_t": from_t, "d_e_max": steady["d_e"][0],
+                   "d_e_mean": float(np.mean(tr[win, col["d_e"]])) if win.any() else None,
+                   "gamma1_abs_max": steady["gamma1"][0], "gamma2_abs_max": steady["gamma2"][0],
+                   "phi_abs_max": steady["phi"][0]},  # fmt: skip
+        "peak_times_s": {**{n: v for n, (_, v) in taus.items()}, **{n: v for n, (_, v) in steady.items()}},
+        "waypoints": [],
+    }
 
 
 def fake_steps(sim, t_end: float) -> int:
@@ -127,7 +165,7 @@ def header(path: Path) -> list[str]:
 def test_csv_files_have_the_exact_header_and_ten_digit_values(tmp_path, short_mission):
     result = fake_result(load_mission(short_mission))
     report.write_outputs(result, tmp_path / "out", plots=False)
-    assert header(tmp_path / "out" / "trajectory.csv") == list(COLUMNS)
+    assert header(tmp_path / "out" / "trajectory.csv") == list(FAKE_COLUMNS)
     assert header(tmp_path / "out" / "estimates.csv") == ["t", *ESTIMATE_NAMES]
     traj = np.loadtxt(tmp_path / "out" / "trajectory.csv", delimiter=",", skiprows=1)
     est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
@@ -149,7 +187,7 @@ def test_summary_metrics_on_known_signals(tmp_path):
     t = result.trajectory[:, 0]
     window = t >= 240.0
     assert window.sum() == 1601, "samples 240.0, 240.1, ..., 400.0"
-    c = {name: result.trajectory[window, i] for i, name in enumerate(COLUMNS)}
+    c = {name: result.trajectory[window, i] for i, name in enumerate(FAKE_COLUMNS)}
     st = summary["steady"]
     assert st["from_t"] == 240.0
     assert st["d_e_max"] == np.max(c["d_e"]) and st["d_e_mean"] == pytest.approx(np.mean(c["d_e"]), rel=1e-15)
@@ -157,17 +195,28 @@ def test_summary_metrics_on_known_signals(tmp_path):
     assert st["gamma1_abs_max"] == np.max(np.abs(c["gamma1"]))
     assert st["gamma2_abs_max"] == pytest.approx(0.2 * np.exp(-24.0), rel=1e-12)
     assert st["phi_abs_max"] == np.max(np.abs(c["phi"]))
+    assert st["dist_path_max"] == np.max(c["dist_path"]) and st["dist_path_mean"] == pytest.approx(
+        np.mean(c["dist_path"]), rel=1e-15)
+    assert 0.019 < st["dist_path_mean"] < st["dist_path_max"] < 0.022
+    # both within delta_e + 0.3 m = 0.5 m over the window: converged
+    assert summary["converged"] is True and summary["converged_within_m"] == pytest.approx(0.5)
     tau_r = result.trajectory[:, COLUMNS.index("tau_r")]
     assert summary["max_abs_tau"] == {"tau_u": 250.0, "tau_p": 1.5, "tau_q": 2.5, "tau_r": np.max(np.abs(tau_r))}
     assert summary["tau_u_peak"] == {"value": -250.0, "t": 0.0}, "signed value at max |tau_u|"
 
 
-def test_steady_window_includes_the_sample_at_from_t_despite_round_off(tmp_path):
-    result = fake_result(load_mission(HELIX))
-    i = np.searchsorted(result.trajectory[:, 0], 240.0)
-    result.trajectory[i, 0] = 240.0 - 1e-12  # as t0 + n dt may land
-    result.trajectory[i, COLUMNS.index("d_e")] = 7.0
-    assert report.summarise(result)["steady"]["d_e_max"] == 7.0
+def test_steady_window_includes_the_state_at_from_t_despite_round_off():
+    """The compiled extremes count a state at t0 + n dt = from_t - 1e-12 (round-off) in the
+    steady window, and not one a microsecond earlier."""
+    mission = load_mission(HELIX)  # 400 s: from_t = 240 s
+    prob = simulate.build_problem(mission)
+    *_, pk, wpk, work = simulate._buffers(prob, 1, 4)
+    aux, x = np.zeros(simulate.NAUX), prob.x0.copy()
+    for t, d_e in ((240.0 - 1e-6, 9.0), (240.0 - 1e-12, 7.0), (240.1, 5.0)):
+        aux[simulate.C.ADE] = d_e
+        simulate._peaks(t, x, aux, pk, wpk)
+    assert pk[simulate.P_STEADY] == 7.0 and pk[simulate.P_STEADY_T] == 240.0 - 1e-12
+    assert pk[simulate.P_DE_INT] == pytest.approx(0.5 * (7.0 + 5.0) * (0.1 + 1e-12), rel=1e-12)
 
 
 def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):
@@ -175,8 +224,10 @@ def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):
                      reason="d_e fell below d_e* = 0.01 m (13.40) at t = 10 s")  # fmt: skip
     summary = report.write_outputs(result, tmp_path, plots=True)
     assert summary["status"] == "failed" and summary["reason"].startswith("d_e fell below")
-    assert summary["steady"] == {"from_t": 240.0, "d_e_max": None, "d_e_mean": None,
-                                 "gamma1_abs_max": None, "gamma2_abs_max": None, "phi_abs_max": None}  # fmt: skip
+    assert summary["steady"] == {"from_t": 240.0, "d_e_max": None, "d_e_mean": None, "dist_path_max": None,
+                                 "dist_path_mean": None, "gamma1_abs_max": None, "gamma2_abs_max": None,
+                                 "phi_abs_max": None}  # fmt: skip
+    assert summary["converged"] is False
     assert summary["max_abs_tau"]["tau_u"] == 250.0
     assert json.loads((tmp_path / "summary.json").read_text())["steady"]["d_e_max"] is None
 
@@ -563,9 +614,10 @@ def test_estimate_panels_draw_the_projection_bounds(short_mission, monkeypatch):
     panel = figures["errors.png"].axes[2]
     flat = sorted({round(float(line.get_ydata()[0]), 6) for line in panel.lines if len(line.get_ydata()) == 2})
     assert flat == [-1.2075, -1.15, 1.0, 1.15, 1.2075]
-    labels = [t.get_text() for t in panel.get_legend().get_texts()]
-    assert labels == ["nominal", "+-(1 + spread) = +-1.15: omega_M",
-                      f"+-(1 + spread)(1 + mu) = +-{1.15 * 1.05:.4g}: projection limit (13.52)"]  # fmt: skip
+    (legend,) = figures["errors.png"].legends  # one legend for the four estimate panels, below them
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels == ["nominal", r"$\pm(1 + $spread$) = \pm$1.15: $\omega_M$",
+                      rf"$\pm(1 + $spread$)(1 + \mu) = \pm${1.15 * 1.05:.4g}: projection limit (13.52)"]  # fmt: skip
 
 
 def test_schema_mission_is_json_with_the_mission_sections():
@@ -724,9 +776,9 @@ def test_waypoints_from_csv(tmp_path):
     assert res.exit_code == 0, res.output
     summary = json.loads((tmp_path / "w" / "summary.json").read_text())
     assert summary["waypoints"]["in_order"]
-    assert all(w["closest_approach"] < 2.0 for w in summary["waypoints"]["waypoints"])
+    assert all(w["closest_approach"] < 0.5 for w in summary["waypoints"]["waypoints"])  # delta_e + 0.3 m
     header = (tmp_path / "w" / "trajectory.csv").read_text().splitlines()[0].split(",")
-    assert header[-2:] == ["phase", "segment"]
+    assert header[-3:] == ["phase", "segment", "dist_path"]
 
 
 @pytest.mark.parametrize(
@@ -768,8 +820,42 @@ def test_forced_guard_trip_exits_1_with_a_complete_partial_trajectory(tmp_path):
     width = len(lines[0].split(","))
     rows = [ln.split(",") for ln in lines[1:]]
     assert len(rows) >= 2 and all(len(r) == width for r in rows)
-    numbers = np.array([[float(v) for v in r[:-2]] for r in rows])
+    numbers = np.array([[float(v) for v in r[:-3] + r[-1:]] for r in rows])  # all but phase and segment
     assert np.all(np.isfinite(numbers))
     assert float(rows[-1][0]) == pytest.approx(summary["t_end"])
     est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
     assert est.shape[0] == len(rows) and np.all(np.isfinite(est))
+
+
+def test_summary_line_of_a_path_following_run_is_exact():
+    summary = report.summarise(fake_result(load_mission(HELIX)))
+    assert summary_line(summary, Path("OUT")) == (
+        "helix: ok, t_end 400 s, 12000 steps in 0.5 s; converged (distance to the path and d_e within 0.5 m); "
+        "steady (t >= 240 s): distance to the path max 0.02114 m, mean 0.02001 m; d_e max 0.2104 m, "
+        "mean 0.2001 m; |gamma1| max 9.410e-12 rad, |gamma2| max 7.550e-12 rad; max |tau_u| 250 N -> OUT"
+    )
+
+
+def _summary(**extra) -> dict:
+    steady = {"from_t": 180.0, "d_e_max": 0.2000021, "d_e_mean": 0.2, "dist_path_max": 3.3e-5,
+              "dist_path_mean": 2.5e-5, "gamma1_abs_max": 1e-8, "gamma2_abs_max": 2e-9, "phi_abs_max": 0.0}  # fmt: skip
+    return {"mission": "m", "status": "ok", "t_end": 300.0, "steps": 10, "wall_time_s": 1.0, "converged": True,
+            "converged_within_m": 0.5, "steady": steady, "max_abs_tau": {"tau_u": 2292.4}, **extra}  # fmt: skip
+
+
+def test_summary_line_fits_the_mission_kind_and_tells_close_numbers_apart():
+    parking = _summary(parking={"final_position_error": 0.2, "final_heading_error": -1.163e-4})
+    assert summary_line(parking, Path("OUT")) == (
+        "m: ok, t_end 300 s, 10 steps in 1 s; converged (distance to the path and d_e within 0.5 m); "
+        "steady (t >= 180 s): distance to the path max 3.300e-05 m, mean 2.500e-05 m; "
+        "d_e max 0.200002 m, mean 0.200000 m; |gamma1| max 1.000e-08 rad, |gamma2| max 2.000e-09 rad; "
+        "final position error 0.2000 m, heading error -0.0001163 rad; max |tau_u| 2292 N -> OUT"
+    )
+    wps = [{"index": 0, "closest_approach": 0.49, "t": 5.8}, {"index": 1, "closest_approach": 0.07, "t": 90.0},
+           {"index": 2, "closest_approach": None, "t": None}]  # fmt: skip
+    waypoints = _summary(waypoints={"waypoints": wps, "in_order": False, "final_distance_to_last": 3.0},
+                         converged=False)  # fmt: skip
+    line = summary_line(waypoints, Path("OUT"))
+    assert "; NOT converged (distance to the path and d_e within 0.5 m); " in line
+    assert line.endswith("; waypoints NOT in order, worst closest approach 0.4900 m (waypoint 0), "
+                         "1 not reached; max |tau_u| 2292 N -> OUT")  # fmt: skip
