@@ -15,17 +15,31 @@ def _own_current_folder(tmp_path_factory, monkeypatch):
     monkeypatch.chdir(tmp_path_factory.mktemp("cwd"))
 
 
+_WARM_UP = """
+from auvpf import simulate
+from auvpf.config import Simulation, load_mission
+from auvpf.shipped import data_root
+
+helix = load_mission(data_root() / "missions" / "helix.yaml")
+short = {"duration": 0.2, "output_step": 0.1}
+for method, sim in (("bs3", helix.simulation.model_copy(update=short)), ("rk4", Simulation(step=0.01, **short))):
+    if not simulate.compiled(method):
+        simulate.run(helix.model_copy(update={"simulation": sim}))
+"""
+
+
 @pytest.fixture(scope="session", autouse=True)
-def _compiled_core():
+def _compiled_core(tmp_path_factory):
     """Compile the simulation core first, once (numba caches it beside the sources), so
     that no test's output depends on whether an earlier test happened to compile it: a
     command run on a cold cache says so on stderr (auvpf.cli.compile_notice), which tests
-    of exact stderr would otherwise see in a fresh clone only. Tests of the notice use
-    their own cache (NUMBA_CACHE_DIR) or replace auvpf.simulate.compiled."""
-    from auvpf import simulate
-    from helpers import helix_mission
+    of exact stderr would otherwise see in a fresh clone only. Both for the auvpf that
+    the tests import and for the one that a subprocess started in another folder
+    imports (in a clone with auvpf installed, the installed copy, with its own cache).
+    Tests of the notice use their own cache (NUMBA_CACHE_DIR) or replace
+    auvpf.simulate.compiled."""
+    import subprocess
 
-    for method, mission in (("bs3", lambda: helix_mission(duration=0.2)),
-                            ("rk4", lambda: helix_mission(step=0.01, duration=0.2))):  # fmt: skip
-        if not simulate.compiled(method):
-            simulate.run(mission())
+    exec(_WARM_UP, {})  # noqa: S102 - our own code, above
+    subprocess.run([sys.executable, "-c", _WARM_UP], cwd=tmp_path_factory.mktemp("warm"), check=True,
+                   capture_output=True)  # fmt: skip
