@@ -394,6 +394,7 @@ def _save(fig: Any, opener: Callable[[str], Any], name: str) -> None:
     # larger, compressed in about a third less time.
     with opener(name) as fh:
         fig.savefig(fh, format="png", pil_kwargs={"compress_level": 1})
+    fig.clear()  # drop the artists and their data now: a figure's reference cycles outlive it
 
 
 def _estimate_groups(names: Sequence[str]) -> dict[str, list[int]]:
