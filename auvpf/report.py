@@ -15,11 +15,15 @@ summary.json               status and the metrics of :func:`summarise`
 resolved.yaml              the mission with every default filled in and every file inlined
                            (:func:`auvpf.config.resolved_mission_dict`); running it again
                            reproduces trajectory.csv bit for bit
-path_3d.png                figure 13.3: vehicle and reference path in 3-D (z down)
-horizontal_and_error.png   figure 13.4: a) the horizontal plane, b) d_e(t)
-controls.png               figure 13.5: tau_u, tau_r (yaw), tau_q (pitch), tau_p (roll)
+path_3d.png                figure 13.3: vehicle and reference path in 3-D (east, north,
+                           z down)
+horizontal_and_error.png   figure 13.4: a) the horizontal plane from above (east right,
+                           north up), b) d_e(t) and the distance to the path, log scale
+depth_and_speed.png        a) z and z_d, b) u, u_d and u0 against t
+controls.png               figure 13.5: tau_u, tau_r (yaw), tau_q (pitch), tau_p (roll),
+                           whole run and steady window
 errors.png                 gamma1, gamma2, phi, u~ = u - u_d (13.41), and the adaptive
-                           estimates theta1..theta4 relative to their nominal values
+                           estimates theta1..theta4 divided by their projection bounds
 =========================  ==============================================================
 
 The column layout of trajectory.csv is the one of ``SimResult.columns`` (defined in
@@ -407,12 +411,14 @@ def _estimate_groups(names: Sequence[str]) -> dict[str, list[int]]:
 
 
 def _estimate_scale(result: Any) -> np.ndarray:
-    """The divisor of each estimate in errors.png: its nominal value; where that is zero (or
-    not finite), the magnitude of its final value; where that is zero too, 1. Only the
-    divisors: the estimates are divided column by column as they are drawn (:func:`_lines`),
-    never as a whole copy of the array."""
+    """The divisor of each estimate in errors.png: its projection bound omega_M (13.52,
+    ``result.estimate_bound``), so that +-1 is omega_M and +-(1 + mu) the projection's
+    limit omega_M + mu_i for every estimate; where omega_M is zero (or not finite), the
+    magnitude of its final value; where that is zero too, 1. Only the divisors: the
+    estimates are divided column by column as they are drawn (:func:`_lines`), never as a
+    whole copy of the array."""
     est = result.estimates
-    scale = np.asarray(result.estimate_nominal, dtype=float).copy()
+    scale = np.asarray(result.estimate_bound, dtype=float).copy()
     final = np.abs(np.asarray(est[-1, 1:], dtype=float)) if est.shape[0] else np.ones(est.shape[1] - 1)
     bad = ~np.isfinite(scale) | (scale == 0.0)
     scale[bad] = final[bad]
@@ -492,16 +498,18 @@ def _lines(axis: Any, x: np.ndarray, ys: np.ndarray, colors: Sequence[Any], lw: 
 
 
 def write_plots(result: Any, outdir: Path) -> None:
-    """Draw the four figures of :data:`PLOT_FILES` into ``outdir``, each atomically.
+    """Draw the five figures of :data:`PLOT_FILES` into ``outdir``, each atomically.
 
     Figures 13.3-13.5 of the chapter, plus errors.png. Figure 13.5's caption swaps two
     names; here tau_p is the roll moment and tau_q the pitch moment, as in (13.8).
-    In errors.png each estimate is drawn divided by its nominal value (an estimate whose
-    nominal value is zero: by its final value), with a dotted line at 1 and the bounds
-    of the projection (13.52), which is symmetric: |estimate| <= omega_M + mu_i with
-    omega_M = (1 + bound_spread)|nominal| and mu_i = mu omega_M, so dashed lines at
-    +-(1 + bound_spread) and dash-dotted lines at +-(1 + bound_spread)(1 + mu), with
-    bound_spread and mu from the mission's gains. The estimates are drawn from at most
+    In errors.png each estimate is drawn divided by its projection bound omega_M (13.52;
+    an estimate whose bound is zero: by its final value), with the bounds of the
+    projection, which is symmetric: |estimate| <= omega_M + mu_i with mu_i = mu omega_M,
+    so dashed lines at +-1 and dash-dotted lines at +-(1 + mu), mu from the mission's
+    gains. omega_M is the largest |theta| over the box of the plant's parameters
+    (nominal x [1 -+ bound_spread]), not (1 + bound_spread)|nominal| for a product or a
+    ratio of parameters, so one scale per estimate is the only one under which a single
+    line shows every estimate's limit. The estimates are drawn from at most
     :data:`_MAX_POINTS` samples each, the minimum and maximum of each run of samples
     under a pixel wide (:func:`_min_max_rows`): the same picture, drawn faster.
     """
@@ -708,22 +716,19 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     _short_title(axes[1], r"b) surge error $\tilde u = u - u_d$ (13.41)")
     t_est = result.estimates[:, 0]
     scale = _estimate_scale(result)
-    gains = result.mission.gains
-    omega = 1.0 + gains.bound_spread  # omega_M / |nominal| (13.52)
-    limit = omega * (1.0 + gains.mu)  # (omega_M + mu_i) / |nominal|: the projection's limit
+    limit = 1.0 + result.mission.gains.mu  # (omega_M + mu_i) / omega_M: the projection's limit (13.52)
     groups = list(_estimate_groups(result.estimate_names).items())[:4]
     colors = _cycle_colors()
     handles = []
     for k, (axis, (group, idx)) in enumerate(zip(axes[2:], groups)):
         _lines(axis, t_est, result.estimates, colors, lw=0.9, columns=[1 + i for i in idx], scale=scale[idx])
-        handles = [axis.axhline(1.0, color="k", ls=":", lw=0.8, label="nominal")]
+        handles = [axis.axhline(0.0, color="k", ls=":", lw=0.8, label="0")]
         for sign in (1.0, -1.0):
-            a = axis.axhline(sign * omega, color="0.45", ls="--", lw=0.8,
-                             label=rf"$\pm(1 + $spread$) = \pm${omega:.4g}: $\omega_M$")  # fmt: skip
+            a = axis.axhline(sign, color="0.45", ls="--", lw=0.8, label=r"$\pm\omega_M$, the bound (13.52)")
             b = axis.axhline(sign * limit, color="0.45", ls="-.", lw=0.8,
-                             label=rf"$\pm(1 + $spread$)(1 + \mu) = \pm${limit:.4g}: projection limit (13.52)")  # fmt: skip
+                             label=rf"$\pm(\omega_M + \mu_i) = \pm${limit:.4g} $\omega_M$: projection limit")  # fmt: skip
         handles += [a, b]
-        axis.set_ylabel("estimate / nominal [-]")
+        axis.set_ylabel(r"estimate / $\omega_M$ [-]")
         number = group[len("theta"):] if group.startswith("theta") else ""
         symbol = rf"$\hat\theta_{number}$" if number else group
         _short_title(axis, f"{'cdef'[k]}) {symbol} estimates ({len(idx)})")

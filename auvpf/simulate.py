@@ -744,6 +744,7 @@ class SimResult:
     compile_time_s: float = 0.0
     integration: dict = field(default_factory=dict)  # method, steps, rejected_steps, step_min_s, step_max_s
     peaks: dict = field(default_factory=dict)  # extremes over every accepted step (peak_figures)
+    estimate_bound: np.ndarray | None = None  # omega_M of each estimate (13.52), as estimate_nominal
 
 
 def new_work(nx: int = NX, stages: int = 4):
@@ -970,6 +971,7 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         trajectory=traj,
         estimate_names=THETA_NAMES,
         estimate_nominal=prob.nominal,
+        estimate_bound=prob.bound,
         estimates=res.est,
         status=status,
         reason=reason,

@@ -83,7 +83,7 @@ def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimRe
     integration = {"method": sim.method, "steps": steps, "rejected_steps": 0, "step_min_s": step, "step_max_s": step}
     return simulate.SimResult(mission, FAKE_COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
                               t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration,
-                              peaks=sample_peaks(tr, sim.duration))  # fmt: skip
+                              peaks=sample_peaks(tr, sim.duration), estimate_bound=1.3 * np.abs(nominal))  # fmt: skip
 
 
 def sample_peaks(tr: np.ndarray, duration: float) -> dict:
@@ -556,13 +556,22 @@ def test_estimate_panels_draw_the_projection_bounds(short_mission, monkeypatch):
     monkeypatch.setattr(report, "_save", lambda fig, opener, name: figures.setdefault(name, fig))
     mission = load_mission(short_mission)  # bound_spread 0.15, mu 0.05
     report._draw_plots(fake_result(mission), opener=None)
+    result = fake_result(mission)  # omega_M = 1.3 |nominal| (the theta4_zero estimate: 0)
     panel = figures["errors.png"].axes[2]
     flat = sorted({round(float(line.get_ydata()[0]), 6) for line in panel.lines if len(line.get_ydata()) == 2})
-    assert flat == [-1.2075, -1.15, 1.0, 1.15, 1.2075]
+    assert flat == [-1.05, -1.0, 0.0, 1.0, 1.05], "omega_M and omega_M + mu_i, mu = 0.05, for every estimate"
     (legend,) = figures["errors.png"].legends  # one legend for the four estimate panels, below them
     labels = [t.get_text() for t in legend.get_texts()]
-    assert labels == ["nominal", r"$\pm(1 + $spread$) = \pm$1.15: $\omega_M$",
-                      rf"$\pm(1 + $spread$)(1 + \mu) = \pm${1.15 * 1.05:.4g}: projection limit (13.52)"]  # fmt: skip
+    assert labels == ["0", r"$\pm\omega_M$, the bound (13.52)",
+                      r"$\pm(\omega_M + \mu_i) = \pm$1.05 $\omega_M$: projection limit"]  # fmt: skip
+    # each curve is the estimate divided by its own bound; the zero bound by the final value
+    (theta1,) = panel.collections
+    est, bound = result.estimates, result.estimate_bound
+    for c, seg in enumerate(theta1.get_segments()):
+        np.testing.assert_allclose(seg[:, 1], np.interp(seg[:, 0], est[:, 0], est[:, 1 + c]) / bound[c], rtol=1e-9)
+    (theta4,) = figures["errors.png"].axes[5].collections
+    assert bound[-1] == 0.0 and est[-1, -1] == 0.0  # no bound, final value 0: divided by 1
+    np.testing.assert_array_equal(theta4.get_segments()[1][:, 1], 0.0)
 
 
 def test_schema_mission_is_json_with_the_mission_sections():
