@@ -117,13 +117,19 @@ def test_a_plant_outside_the_box_is_a_warning_row_not_a_refusal(tmp_path):
     res = CliRunner().invoke(main, ["check", str(_outside(tmp_path))])
     assert res.exit_code == 0, res.output
     rows = [ln for ln in res.output.splitlines() if ln.startswith("13.52, premise")]
-    assert len(rows) == 2 and all(ln.rstrip().endswith("no") for ln in rows), res.output
-    assert rows[0].split()[-4:] == ["0.3", "0.15", "-0.15", "no"] and "(worst: m22)" in rows[0]  # |1.3 - 1|
+    # columns: value, limit, unit, margin, holds, role
+    assert rows[0].split()[-6:] == ["0.3", "0.15", "1", "-0.15", "no", "warning"] and "(worst: m22)" in rows[0]
     # theta1_1 = m22 has the smallest bound relative to m22: 1.15 m22_nominal; 1.3/1.15 = 1.13043
-    assert rows[1].split()[-4:] == ["1.13043", "1", "-0.130435", "no"] and "(worst: theta1_1 = m22)" in rows[1]
+    assert rows[1].split()[-6:] == ["1.13043", "1", "1", "-0.130435", "no", "warning"]
+    assert "(worst: theta1_1 = m22)" in rows[1] and len(rows) == 2
+    assert res.output.splitlines()[-1].endswith(
+        "; warning, not met: plant and disturbance bounds within nominal +-0.15 (worst: m22) (13.52, premise), "
+        "|theta_i| <= omega_M,i for every true theta_i (worst: theta1_1 = m22) (13.52, premise); a run does not "
+        "need it")  # fmt: skip
     res = CliRunner().invoke(main, ["check", str(_outside(tmp_path, 1.1))])
     rows = [ln for ln in res.output.splitlines() if ln.startswith("13.52, premise")]
-    assert all(ln.rstrip().endswith("yes") for ln in rows), res.output
+    assert len(rows) == 2 and all(ln.split()[-2:] == ["yes", "warning"] for ln in rows), res.output
+    assert "warning, not met" not in res.output
 
 
 def test_rho_is_the_worst_case_over_the_projection_set():
