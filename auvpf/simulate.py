@@ -39,7 +39,7 @@ from .errors import RJ as E_RJ
 from .errors import SF as E_SF
 from .errors import ST as E_ST
 from .layout import TRAJECTORY_COLUMNS
-from .paths import path_segment
+from .paths import path_distance, path_segment
 from .vehicle import disturbance, pack_vehicle, plant_rhs_trig
 
 __all__ = [
@@ -54,6 +54,8 @@ __all__ = [
     "TRAJECTORY_COLUMNS",
     "build_problem",
     "closed_loop_rhs",
+    "compiled",
+    "COLD_COMPILE_S",
     "integrate",
     "integrate_adaptive",
     "run",
@@ -744,6 +746,7 @@ class SimResult:
     compile_time_s: float = 0.0
     integration: dict = field(default_factory=dict)  # method, steps, rejected_steps, step_min_s, step_max_s
     peaks: dict = field(default_factory=dict)  # extremes over every accepted step (peak_figures)
+    estimate_bound: np.ndarray | None = None  # omega_M of each estimate (13.52), as estimate_nominal
 
 
 def new_work(nx: int = NX, stages: int = 4):
@@ -762,6 +765,29 @@ def evaluate(prob: Problem, t: float, x: np.ndarray, phase: int | None = None):
                     prob.bound, prob.mu, prob.db, prob.da, prob.dw, prob.dph, prob.calm,
                     e, ed, F, G, aux, tau_e, dx)  # fmt: skip
     return dx, aux, e
+
+
+COLD_COMPILE_S = 10
+"""How long compiling the core takes on a cold cache, s (rounded): 10.5 s on 2 shared
+cores, measured as the wall time of ``NUMBA_CACHE_DIR=$(mktemp -d) auvpf run
+missions/helix.yaml --no-plots -q`` (13.1 s) minus that of the same run on the then warm
+cache (2.5 s)."""
+
+
+def compiled(method: str | None) -> bool:
+    """Whether numba's cache holds, fresh for the current sources, the compiled code that
+    a run with integration ``method`` ('rk4', 'bs3', 'dopri5') calls from Python, or
+    (``method`` None) what evaluating the start conditions calls (auvpf check). Read
+    from each entry point's cache index, the file numba itself consults (an index
+    written for other sources or another numba version counts as absent). If the cache
+    cannot be inspected, True: nothing is announced that may not happen."""
+    entries = [closed_loop_rhs, start_ok]
+    if method is not None:
+        entries.append(integrate if method == "rk4" else integrate_adaptive)
+    try:
+        return all(bool(d._cache._cache_file._load_index()) for d in entries)
+    except Exception:  # noqa: BLE001 - numba internals: a cache we cannot read
+        return True
 
 
 class Integration(NamedTuple):
@@ -929,6 +955,7 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
     prob, conditions = prepare(build_problem(mission), mission)
     res = simulate_problem(prob, progress=progress)
     traj = res.traj
+    path_distance(prob.pkind, prob.pprm, traj[:, 1:4], traj[:, 13], traj[:, NCOL - 1])  # in place
     t_end = float(traj[-1, 0]) if len(traj) else prob.t0
     guard: dict = {}
     if res.code == 0:
@@ -969,6 +996,7 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         trajectory=traj,
         estimate_names=THETA_NAMES,
         estimate_nominal=prob.nominal,
+        estimate_bound=prob.bound,
         estimates=res.est,
         status=status,
         reason=reason,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import inspect
 import json
+import os
 import subprocess
 import sys
 import warnings
@@ -21,7 +22,7 @@ import yaml
 from click.testing import CliRunner
 
 from auvpf import report, simulate
-from auvpf.cli import main
+from auvpf.cli import main, summary_line
 from auvpf.config import ConfigError, Mission, load_mission, resolved_mission_dict
 from auvpf.controller import THETA_NAMES
 from helpers import HELIX, ROOT
@@ -31,9 +32,12 @@ COLUMNS = tuple(
     "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,s,x_d,y_d,z_d,d_e,gamma1,gamma2,u_d,p_d,q_d,r_d,"
     "tau_u,tau_p,tau_q,tau_r,tau_Eu,tau_Ev,tau_Ew,tau_Ep,tau_Eq,tau_Er".split(",")
 )
+FAKE_COLUMNS = COLUMNS + ("dist_path",)
 SUMMARY_KEYS = {"mission", "status", "reason", "t_end", "steps", "wall_time_s", "integration", "steady",
-                "max_abs_tau", "tau_u_peak", "peak_times_s", "switch_time_s", "feasibility", "guard"}  # fmt: skip
-STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "gamma1_abs_max", "gamma2_abs_max", "phi_abs_max"}
+                "converged", "converged_within_m", "max_abs_tau", "tau_u_peak", "peak_times_s", "switch_time_s",
+                "feasibility", "guard"}  # fmt: skip
+STEADY_KEYS = {"from_t", "d_e_max", "d_e_mean", "dist_path_max", "dist_path_mean", "gamma1_abs_max",
+               "gamma2_abs_max", "phi_abs_max"}  # fmt: skip
 
 
 def runner() -> CliRunner:
@@ -43,6 +47,17 @@ def runner() -> CliRunner:
     return CliRunner()
 
 
+NOTICE = (f"auvpf: compiling the simulation core, about {simulate.COLD_COMPILE_S} s, once (later runs load it "
+          "from numba's cache)\n")  # fmt: skip
+
+
+@pytest.fixture(autouse=True)
+def _warm_core(monkeypatch):
+    """The fake core compiles nothing: the compile notice is left out here (its own
+    tests, in test_notice_*, switch it back on)."""
+    monkeypatch.setattr(simulate, "compiled", lambda method: True)
+
+
 # --------------------------------------------------------------------------- a fake core
 ESTIMATE_NAMES = ("theta1_a", "theta1_b", "theta2_c", "theta3_d", "theta4_e", "theta4_zero")
 
@@ -50,19 +65,21 @@ ESTIMATE_NAMES = ("theta1_a", "theta1_b", "theta2_c", "theta3_d", "theta4_e", "t
 def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimResult:
     """A helix-like run with known signals, sampled at the mission's output step up to
     its duration (or ``t_stop``): d_e = 60 e^(-t/20) + 0.2 + 0.01 sin t, m;
-    tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad."""
+    tau_u = 50 - 300 e^(-t) N (peak -250 N at t = 0); gamma1 = 0.3 e^(-t/10) cos t rad;
+    dist_path = 0.02 + 30 e^(-t/20) + 0.001 cos t, m."""
     sim = mission.simulation
     t_last = sim.duration if t_stop is None else t_stop
     n = int(round(t_last / sim.output_step)) + 1
     t = np.linspace(0.0, t_last, n)
-    col = {c: i for i, c in enumerate(COLUMNS)}
-    tr = np.zeros((n, len(COLUMNS)))
+    col = {c: i for i, c in enumerate(FAKE_COLUMNS)}
+    tr = np.zeros((n, len(FAKE_COLUMNS)))
     s = 5.0 * t / 90.0
     tr[:, col["t"]] = t
     tr[:, col["s"]] = s
     tr[:, col["x_d"]], tr[:, col["y_d"]], tr[:, col["z_d"]] = -90 * np.cos(s), 90 * np.sin(s), 3 * s
     d_e = 60.0 * np.exp(-t / 20.0) + 0.2 + 0.01 * np.sin(t)
     tr[:, col["d_e"]] = d_e
+    tr[:, col["dist_path"]] = 0.02 + 30.0 * np.exp(-t / 20.0) + 0.001 * np.cos(t)
     tr[:, col["x"]] = tr[:, col["x_d"]] - d_e
     tr[:, col["y"]], tr[:, col["z"]] = tr[:, col["y_d"]], tr[:, col["z_d"]]
     tr[:, col["gamma1"]] = 0.3 * np.exp(-t / 10.0) * np.cos(t)
@@ -76,9 +93,9 @@ def fake_result(mission: Mission, t_stop: float | None = None) -> simulate.SimRe
     steps = fake_steps(sim, t[-1])
     step = getattr(sim, "step", None)  # rk4: the step; adaptive: none given
     integration = {"method": sim.method, "steps": steps, "rejected_steps": 0, "step_min_s": step, "step_max_s": step}
-    return simulate.SimResult(mission, COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
+    return simulate.SimResult(mission, FAKE_COLUMNS, tr, ESTIMATE_NAMES, nominal, est, status="ok", reason="",
                               t_end=float(t[-1]), steps=steps, wall_time_s=0.5, integration=integration,
-                              peaks=sample_peaks(tr, sim.duration))  # fmt: skip
+                              peaks=sample_peaks(tr, sim.duration), estimate_bound=1.3 * np.abs(nominal))  # fmt: skip
 
 
 def sample_peaks(tr: np.ndarray, duration: float) -> dict:
@@ -148,7 +165,7 @@ def header(path: Path) -> list[str]:
 def test_csv_files_have_the_exact_header_and_ten_digit_values(tmp_path, short_mission):
     result = fake_result(load_mission(short_mission))
     report.write_outputs(result, tmp_path / "out", plots=False)
-    assert header(tmp_path / "out" / "trajectory.csv") == list(COLUMNS)
+    assert header(tmp_path / "out" / "trajectory.csv") == list(FAKE_COLUMNS)
     assert header(tmp_path / "out" / "estimates.csv") == ["t", *ESTIMATE_NAMES]
     traj = np.loadtxt(tmp_path / "out" / "trajectory.csv", delimiter=",", skiprows=1)
     est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
@@ -170,7 +187,7 @@ def test_summary_metrics_on_known_signals(tmp_path):
     t = result.trajectory[:, 0]
     window = t >= 240.0
     assert window.sum() == 1601, "samples 240.0, 240.1, ..., 400.0"
-    c = {name: result.trajectory[window, i] for i, name in enumerate(COLUMNS)}
+    c = {name: result.trajectory[window, i] for i, name in enumerate(FAKE_COLUMNS)}
     st = summary["steady"]
     assert st["from_t"] == 240.0
     assert st["d_e_max"] == np.max(c["d_e"]) and st["d_e_mean"] == pytest.approx(np.mean(c["d_e"]), rel=1e-15)
@@ -178,6 +195,11 @@ def test_summary_metrics_on_known_signals(tmp_path):
     assert st["gamma1_abs_max"] == np.max(np.abs(c["gamma1"]))
     assert st["gamma2_abs_max"] == pytest.approx(0.2 * np.exp(-24.0), rel=1e-12)
     assert st["phi_abs_max"] == np.max(np.abs(c["phi"]))
+    assert st["dist_path_max"] == np.max(c["dist_path"]) and st["dist_path_mean"] == pytest.approx(
+        np.mean(c["dist_path"]), rel=1e-15)
+    assert 0.019 < st["dist_path_mean"] < st["dist_path_max"] < 0.022
+    # both within delta_e + 0.3 m = 0.5 m over the window: converged
+    assert summary["converged"] is True and summary["converged_within_m"] == pytest.approx(0.5)
     tau_r = result.trajectory[:, COLUMNS.index("tau_r")]
     assert summary["max_abs_tau"] == {"tau_u": 250.0, "tau_p": 1.5, "tau_q": 2.5, "tau_r": np.max(np.abs(tau_r))}
     assert summary["tau_u_peak"] == {"value": -250.0, "t": 0.0}, "signed value at max |tau_u|"
@@ -202,8 +224,10 @@ def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):
                      reason="d_e fell below d_e* = 0.01 m (13.40) at t = 10 s")  # fmt: skip
     summary = report.write_outputs(result, tmp_path, plots=True)
     assert summary["status"] == "failed" and summary["reason"].startswith("d_e fell below")
-    assert summary["steady"] == {"from_t": 240.0, "d_e_max": None, "d_e_mean": None,
-                                 "gamma1_abs_max": None, "gamma2_abs_max": None, "phi_abs_max": None}  # fmt: skip
+    assert summary["steady"] == {"from_t": 240.0, "d_e_max": None, "d_e_mean": None, "dist_path_max": None,
+                                 "dist_path_mean": None, "gamma1_abs_max": None, "gamma2_abs_max": None,
+                                 "phi_abs_max": None}  # fmt: skip
+    assert summary["converged"] is False
     assert summary["max_abs_tau"]["tau_u"] == 250.0
     assert json.loads((tmp_path / "summary.json").read_text())["steady"]["d_e_max"] is None
 
@@ -283,6 +307,35 @@ def test_progress_bar_follows_the_core_callbacks_on_a_terminal(tmp_path, short_m
     assert seen[1] is None, "--quiet: no progress bar"
 
 
+def test_notice_on_a_cold_cache_comes_first_on_stderr_without_a_terminal(tmp_path, short_mission, fake_core,
+                                                                         monkeypatch):  # fmt: skip
+    """CliRunner's stderr is not a terminal: the notice is printed all the same, before
+    the core runs; --quiet leaves it out."""
+    asked = []
+    monkeypatch.setattr(simulate, "compiled", lambda method: asked.append(method) or False)
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    assert res.stderr == NOTICE and asked == ["bs3"] and len(fake_core) == 1
+    res = runner().invoke(main, ["run", str(short_mission), "-o", str(tmp_path / "out"), "--no-plots", "-q", "--force"])
+    assert (res.exit_code, res.stderr) == (0, "")
+    monkeypatch.setattr(simulate, "compiled", lambda method: method is None)  # check needs no integrator
+    res = runner().invoke(main, ["check", str(short_mission)])
+    assert (res.exit_code, res.stderr) == (0, "")
+
+
+def test_compiled_reads_the_numba_cache_of_the_core(tmp_path):
+    """On an empty NUMBA_CACHE_DIR nothing is compiled; after auvpf check there, what check
+    calls is, and the integrators are still not (the notice of a run is still due)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    code = "from auvpf import simulate as S; print(S.compiled(None), S.compiled('rk4'), S.compiled('bs3'))"
+    ask = [sys.executable, "-c", code]
+    assert subprocess.run(ask, env=env, cwd=tmp_path, capture_output=True, text=True).stdout == "False False False\n"
+    res = subprocess.run([sys.executable, "-m", "auvpf", "check", str(HELIX)], env=env, cwd=tmp_path,
+                         capture_output=True, text=True)  # fmt: skip
+    assert res.returncode == 0 and res.stderr == NOTICE, res.stderr
+    assert subprocess.run(ask, env=env, cwd=tmp_path, capture_output=True, text=True).stdout == "True False False\n"
+
+
 def test_run_defaults_to_runs_name_under_the_current_directory(tmp_path, short_mission, fake_core, monkeypatch):
     monkeypatch.chdir(tmp_path)
     res = runner().invoke(main, ["run", str(short_mission), "--no-plots", "--quiet"])
@@ -342,15 +395,29 @@ def test_validate_reports_ok_and_every_error(tmp_path, short_mission):
     assert res.stderr == f"{bad}: path.colour: unknown key (not part of the schema) (line {n})\n"
 
 
-def test_validate_takes_vehicle_and_gains_files_and_says_which_kind(monkeypatch):
-    monkeypatch.chdir(ROOT)
-    files = ["missions/helix.yaml", "configs/vehicles/stand-in.yaml", "configs/gains/section-13.7.yaml"]
+def test_validate_takes_vehicle_gains_and_suite_files_and_says_which_kind():
+    """In the files that auvpf init writes into the (empty) current folder."""
+    assert runner().invoke(main, ["init", "."]).exit_code == 0
+    files = ["missions/helix.yaml", "configs/vehicles/stand-in.yaml", "configs/gains/section-13.7.yaml",
+             "suites/ci.yaml"]  # fmt: skip
     res = runner().invoke(main, ["validate", *files])
     assert (res.exit_code, res.stderr) == (0, "")
     assert res.stdout.splitlines() == [
         "missions/helix.yaml: OK (mission)",
         "configs/vehicles/stand-in.yaml: OK (vehicle)",
         "configs/gains/section-13.7.yaml: OK (gains)",
+        "suites/ci.yaml: OK (suite)",
+    ]
+
+
+def test_validate_reports_the_problems_of_a_suite(tmp_path):
+    suite = tmp_path / "s.yaml"
+    suite.write_text(f"scenarios:\n  - name: a\n    mision: {HELIX}\n")
+    res = runner().invoke(main, ["validate", str(suite)])
+    assert res.exit_code == 2 and res.stdout == ""
+    assert res.stderr.splitlines() == [
+        f"{suite}: scenarios.0.mission: missing required field (line 2)",
+        f"{suite}: scenarios.0.mision: unknown key (did you mean 'mission'?) (line 3)",
     ]
 
 
@@ -544,12 +611,22 @@ def test_estimate_panels_draw_the_projection_bounds(short_mission, monkeypatch):
     monkeypatch.setattr(report, "_save", lambda fig, opener, name: figures.setdefault(name, fig))
     mission = load_mission(short_mission)  # bound_spread 0.15, mu 0.05
     report._draw_plots(fake_result(mission), opener=None)
+    result = fake_result(mission)  # omega_M = 1.3 |nominal| (the theta4_zero estimate: 0)
     panel = figures["errors.png"].axes[2]
     flat = sorted({round(float(line.get_ydata()[0]), 6) for line in panel.lines if len(line.get_ydata()) == 2})
-    assert flat == [-1.2075, -1.15, 1.0, 1.15, 1.2075]
-    labels = [t.get_text() for t in panel.get_legend().get_texts()]
-    assert labels == ["nominal", "+-(1 + spread) = +-1.15: omega_M",
-                      f"+-(1 + spread)(1 + mu) = +-{1.15 * 1.05:.4g}: projection limit (13.52)"]  # fmt: skip
+    assert flat == [-1.05, -1.0, 0.0, 1.0, 1.05], "omega_M and omega_M + mu_i, mu = 0.05, for every estimate"
+    (legend,) = figures["errors.png"].legends  # one legend for the four estimate panels, below them
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert labels == ["0", r"$\pm\omega_M$, the bound (13.52)",
+                      r"$\pm(\omega_M + \mu_i) = \pm$1.05 $\omega_M$: projection limit"]  # fmt: skip
+    # each curve is the estimate divided by its own bound; the zero bound by the final value
+    (theta1,) = panel.collections
+    est, bound = result.estimates, result.estimate_bound
+    for c, seg in enumerate(theta1.get_segments()):
+        np.testing.assert_allclose(seg[:, 1], np.interp(seg[:, 0], est[:, 0], est[:, 1 + c]) / bound[c], rtol=1e-9)
+    (theta4,) = figures["errors.png"].axes[5].collections
+    assert bound[-1] == 0.0 and est[-1, -1] == 0.0  # no bound, final value 0: divided by 1
+    np.testing.assert_array_equal(theta4.get_segments()[1][:, 1], 0.0)
 
 
 def test_schema_mission_is_json_with_the_mission_sections():
@@ -635,84 +712,99 @@ def test_real_run_with_no_plots_writes_no_png(real_runs):
 
 # --------------------------------------------------------------------------- check, park, waypoints
 def test_check_prints_every_condition_and_the_turn(tmp_path):
-    res = CliRunner().invoke(main, ["check", str(ROOT / "missions" / "helix-turn-first.yaml")])
+    res = runner().invoke(main, ["check", str(ROOT / "missions" / "helix-turn-first.yaml")])
     assert res.exit_code == 0, res.output
-    lines = res.output.splitlines()
-    assert lines[0].split() == ["equation", "condition", "value", "limit", "margin", "holds"]
-    assert any(ln.startswith("13.45") and ln.rstrip().endswith("no") for ln in lines)
+    lines = res.stdout.splitlines()
+    assert lines[0].split() == ["equation", "condition", "value", "limit", "unit", "margin", "holds", "role"]
+    assert any(ln.startswith("13.45") and ln.split()[-2:] == ["no", "start"] for ln in lines)
     assert any(ln.startswith("13.77") for ln in lines) and any(ln.startswith("13.95") for ln in lines)
-    assert lines[-1].startswith("s(t0) = ") and lines[-1].endswith("first phase: turn (section 13.5: turn first, surge off)")
+    assert lines[-2].startswith("s(t0) = ") and lines[-2].endswith("first phase: turn (section 13.5: turn first, surge off)")
+    assert lines[-1].startswith("verdict: the run can start, turning first (section 13.5; start rule, not met: ")
+
+
+def test_check_rows_have_a_unit_a_role_and_no_verdict_without_a_limit():
+    from auvpf.feasibility import ROLES
+
+    res = runner().invoke(main, ["check", str(ROOT / "missions" / "helix-turn-first.yaml")])
+    lines = res.stdout.splitlines()
+    rows = [ln.split() for ln in lines[1:] if ln[:2] in ("13", "se")]
+    assert len(rows) >= 12
+    for r in rows:
+        limit, unit, margin, holds, role = r[-5:]
+        assert role in ROLES and unit in ("m", "rad", "1/s", "1"), r
+        assert holds == ("-" if limit == "-" else ("yes" if float(margin) > 0 else "no")), r
+    assert any(r[-5] == "-" for r in rows), "the case has a row that cannot be evaluated"
+    assert [ln.split(":")[0] for ln in lines if ln.split(":")[0] in ROLES] == list(ROLES)
 
 
 def test_check_of_a_feasible_start_follows_at_once():
-    res = CliRunner().invoke(main, ["check", str(ROOT / "missions" / "helix.yaml")])
+    res = runner().invoke(main, ["check", str(ROOT / "missions" / "helix.yaml")])
     assert res.exit_code == 0
-    assert res.output.splitlines()[-1] == "s(t0) = 0 (given); first phase: follow (path following from t0)"
+    assert res.stdout.splitlines()[-2] == "s(t0) = 0 (given); first phase: follow (path following from t0)"
+    assert res.stdout.splitlines()[-1].startswith("verdict: the run can start, following the path from t0; proof: ")
 
 
-def test_park_from_options_saves_a_mission_that_reruns(tmp_path, monkeypatch):
-    monkeypatch.chdir(ROOT)
+def test_park_from_options_saves_a_mission_that_reruns(tmp_path):
     save = tmp_path / "p.yaml"
     args = ["park", "--start", "-40", "-8", "5", "--attitude", "0", "0", "0.2", "--target", "0", "0", "10",
             "--heading", "0", "--save-mission", str(save), "-o", str(tmp_path / "a"), "--no-plots", "--quiet"]
-    res = CliRunner().invoke(main, args)
+    res = runner().invoke(main, args)
     assert res.exit_code == 0, res.output
     summary = json.loads((tmp_path / "a" / "summary.json").read_text())
     assert summary["parking"]["final_position_error"] <= 0.7
-    res = CliRunner().invoke(main, ["run", str(save), "-o", str(tmp_path / "b"), "--no-plots", "--quiet"])
+    res = runner().invoke(main, ["run", str(save), "-o", str(tmp_path / "b"), "--no-plots", "--quiet"])
     assert res.exit_code == 0, res.output
     assert (tmp_path / "a" / "trajectory.csv").read_bytes() == (tmp_path / "b" / "trajectory.csv").read_bytes()
 
 
-def test_park_needs_target_and_heading_or_a_file(tmp_path):
-    res = CliRunner().invoke(main, ["park", "--target", "0", "0", "10"])
+def test_park_needs_target_or_a_file(tmp_path):
+    res = runner().invoke(main, ["park", "--heading", "0"])
     assert res.exit_code == 2
-    assert "without a MISSION file, --target and --heading are required" in res.output
-    res = CliRunner().invoke(main, ["park", str(ROOT / "missions" / "parking.yaml"), "--heading", "0"])
+    assert "without a MISSION file, --target is required" in res.stderr
+    res = runner().invoke(main, ["park", str(ROOT / "missions" / "parking.yaml"), "--heading", "0"])
     assert res.exit_code == 2
-    assert "give a parking MISSION file or the options that build one, not both (--heading)" in res.output
-    res = CliRunner().invoke(main, ["park", str(ROOT / "missions" / "helix.yaml")])
+    assert "give a parking MISSION file or the options that build one, not both (--heading)" in res.stderr
+    res = runner().invoke(main, ["park", str(ROOT / "missions" / "helix.yaml")])
     assert res.exit_code == 2
-    assert "kind: is 'path_following' (expected 'parking' for auvpf park)" in res.output
+    assert res.stderr == (f"{ROOT / 'missions' / 'helix.yaml'}: kind: is 'path_following' "
+                          "(expected 'parking' for auvpf park)\n")  # fmt: skip
 
 
-def test_park_refuses_a_parking_roll_and_vertical_pitch(tmp_path, monkeypatch):
-    monkeypatch.chdir(ROOT)
-    res = CliRunner().invoke(main, ["park", "--target", "0", "0", "10", "--heading", "0", "--pitch", "1.6"])
+def test_park_refuses_a_parking_roll_and_vertical_pitch(tmp_path):
+    res = runner().invoke(main, ["park", "--target", "0", "0", "10", "--heading", "0", "--pitch", "1.6"])
     assert res.exit_code == 2
-    assert "parking.attitude: parking pitch |theta_p| must be < pi/2 - 0.05 (got 1.6)" in res.output
-    assert "Traceback" not in res.output
+    assert res.stderr == ("--pitch: parking pitch |theta_p| must be < pi/2 - 0.05 (got 1.6): a vertical approach "
+                          "line breaks Assumption 13.1\n")  # fmt: skip
 
 
-def test_waypoints_from_csv(tmp_path, monkeypatch):
-    monkeypatch.chdir(ROOT)
+def test_waypoints_from_csv(tmp_path):
     pts = tmp_path / "pts.csv"
     pts.write_text("x,y,z\n0,0,0\n40,0,5\n40,40,10\n")
-    res = CliRunner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w"), "--no-plots",
-                                    "--quiet"])  # the start defaults to the first point  # fmt: skip
+    res = runner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w"), "--no-plots",
+                                 "--quiet"])  # the start defaults to the first point  # fmt: skip
     assert res.exit_code == 0, res.output
     summary = json.loads((tmp_path / "w" / "summary.json").read_text())
     assert summary["waypoints"]["in_order"]
-    assert all(w["closest_approach"] < 2.0 for w in summary["waypoints"]["waypoints"])
+    assert all(w["closest_approach"] < 0.5 for w in summary["waypoints"]["waypoints"])  # delta_e + 0.3 m
     header = (tmp_path / "w" / "trajectory.csv").read_text().splitlines()[0].split(",")
-    assert header[-2:] == ["phase", "segment"]
+    assert header[-3:] == ["phase", "segment", "dist_path"]
 
 
 @pytest.mark.parametrize(
     "text,message",
     [
-        ("x,y\n0,0\n", "line 1: header must be 'x,y,z' (got 'x,y')"),
-        ("x,y,z\n0,0,0\n1,a,2\n", "line 3: expected three numbers x,y,z (got '1,a,2')"),
-        ("x,y,z\n0,0,0\n0,0,40\n", "waypoints: the leg from waypoint 0 to waypoint 1 is vertical"),
+        ("x,y\n0,0\n", "line 1: not a points file: expected the CSV header 'x,y,z' or a YAML list of [x, y, z] "
+                        "(got 'x,y')"),
+        ("x,y,z\n0,0,0\n1,a,2\n", "line 3: expected three finite numbers x,y,z (got '1,a,2')"),
+        ("x,y,z\n0,0,0\n0,0,40\n", "line 2: the leg from waypoint 0 to waypoint 1 is vertical"),
     ],
 )
-def test_waypoints_bad_points_exit_2(tmp_path, monkeypatch, text, message):
-    monkeypatch.chdir(ROOT)
+def test_waypoints_bad_points_exit_2(tmp_path, text, message):
     pts = tmp_path / "pts.csv"
     pts.write_text(text)
-    res = CliRunner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w")])
+    res = runner().invoke(main, ["waypoints", "--points", str(pts), "-o", str(tmp_path / "w")])
     assert res.exit_code == 2, res.output
-    assert message in res.output and "Traceback" not in res.output
+    assert res.stderr.startswith(f"{pts}: {message}") and res.stderr.count("\n") == 1
     assert not (tmp_path / "w").exists()
 
 
@@ -737,8 +829,42 @@ def test_forced_guard_trip_exits_1_with_a_complete_partial_trajectory(tmp_path):
     width = len(lines[0].split(","))
     rows = [ln.split(",") for ln in lines[1:]]
     assert len(rows) >= 2 and all(len(r) == width for r in rows)
-    numbers = np.array([[float(v) for v in r[:-2]] for r in rows])
+    numbers = np.array([[float(v) for v in r[:-3] + r[-1:]] for r in rows])  # all but phase and segment
     assert np.all(np.isfinite(numbers))
     assert float(rows[-1][0]) == pytest.approx(summary["t_end"])
     est = np.loadtxt(tmp_path / "out" / "estimates.csv", delimiter=",", skiprows=1)
     assert est.shape[0] == len(rows) and np.all(np.isfinite(est))
+
+
+def test_summary_line_of_a_path_following_run_is_exact():
+    summary = report.summarise(fake_result(load_mission(HELIX)))
+    assert summary_line(summary, Path("OUT")) == (
+        "helix: ok, t_end 400 s, 12000 steps in 0.5 s; converged (distance to the path and d_e within 0.5 m); "
+        "steady (t >= 240 s): distance to the path max 0.02114 m, mean 0.02001 m; d_e max 0.2104 m, "
+        "mean 0.2001 m; |gamma1| max 9.410e-12 rad, |gamma2| max 7.550e-12 rad; max |tau_u| 250 N -> OUT"
+    )
+
+
+def _summary(**extra) -> dict:
+    steady = {"from_t": 180.0, "d_e_max": 0.2000021, "d_e_mean": 0.2, "dist_path_max": 3.3e-5,
+              "dist_path_mean": 2.5e-5, "gamma1_abs_max": 1e-8, "gamma2_abs_max": 2e-9, "phi_abs_max": 0.0}  # fmt: skip
+    return {"mission": "m", "status": "ok", "t_end": 300.0, "steps": 10, "wall_time_s": 1.0, "converged": True,
+            "converged_within_m": 0.5, "steady": steady, "max_abs_tau": {"tau_u": 2292.4}, **extra}  # fmt: skip
+
+
+def test_summary_line_fits_the_mission_kind_and_tells_close_numbers_apart():
+    parking = _summary(parking={"final_position_error": 0.2, "final_heading_error": -1.163e-4})
+    assert summary_line(parking, Path("OUT")) == (
+        "m: ok, t_end 300 s, 10 steps in 1 s; converged (distance to the path and d_e within 0.5 m); "
+        "steady (t >= 180 s): distance to the path max 3.300e-05 m, mean 2.500e-05 m; "
+        "d_e max 0.200002 m, mean 0.200000 m; |gamma1| max 1.000e-08 rad, |gamma2| max 2.000e-09 rad; "
+        "final position error 0.2000 m, heading error -0.0001163 rad; max |tau_u| 2292 N -> OUT"
+    )
+    wps = [{"index": 0, "closest_approach": 0.49, "t": 5.8}, {"index": 1, "closest_approach": 0.07, "t": 90.0},
+           {"index": 2, "closest_approach": None, "t": None}]  # fmt: skip
+    waypoints = _summary(waypoints={"waypoints": wps, "in_order": False, "final_distance_to_last": 3.0},
+                         converged=False)  # fmt: skip
+    line = summary_line(waypoints, Path("OUT"))
+    assert "; NOT converged (distance to the path and d_e within 0.5 m); " in line
+    assert line.endswith("; waypoints NOT in order, worst closest approach 0.4900 m (waypoint 0), "
+                         "1 not reached; max |tau_u| 2292 N -> OUT")  # fmt: skip

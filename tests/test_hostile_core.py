@@ -22,7 +22,7 @@ import pytest
 import yaml
 
 from auvpf import batch as B
-from auvpf import report
+from auvpf import config, report
 from auvpf import simulate as S
 from auvpf.config import ConfigError, load_mission
 from helpers import ROOT, helix_mission
@@ -32,7 +32,10 @@ COL = {c: i for i, c in enumerate(S.TRAJECTORY_COLUMNS)}
 
 def _peaks_of(result) -> dict:
     s = report.summarise(result)
-    return {k: s[k] for k in ("steady", "max_abs_tau", "tau_u_peak", "peak_times_s")}
+    out = {k: s[k] for k in ("steady", "max_abs_tau", "tau_u_peak", "peak_times_s")}
+    # dist_path_max and dist_path_mean are over the saved samples (README), not every step
+    out["steady"] = {k: v for k, v in out["steady"].items() if not k.startswith("dist_path")}
+    return out
 
 
 # --------------------------------------------------------------------------- exact peaks
@@ -159,14 +162,18 @@ def test_drawing_the_figures_takes_a_fraction_of_the_saved_arrays(tmp_path):
 
 
 # --------------------------------------------------------------------------- divergence
-def test_a_diverging_run_stops_while_the_state_is_still_near_the_vehicle(tmp_path):
-    """Waypoints (0,0,0), (50,0,0), (0,0,0) at radius 0: the path reverses, the loop diverges
-    at the reversal. The run stops on the rate limit (code 11) with the vehicle still near
-    the waypoints, instead of running on to x = -6e6 m."""
+def test_a_diverging_run_stops_while_the_state_is_still_near_the_vehicle(tmp_path, monkeypatch):
+    """Waypoints (0,0,0), (50,0,0) and back at 170 degrees, a sharp corner (radius 0): the
+    loop diverges at the corner. The run stops on the speed or rate limit (code 10 or 11)
+    with the vehicle still near the waypoints, instead of running on to x = -6e6 m (the
+    issue's case, (0,0,0), (50,0,0), (0,0,0), is now refused before the run as a reversal,
+    and validation refuses sharp turns above 45 degrees: lifted here to reach the guard)."""
+    monkeypatch.setattr(config, "SHARP_TURN_MAX", math.pi)
     data = yaml.safe_load((ROOT / "missions" / "waypoints.yaml").read_text())
     data["vehicle"] = str(ROOT / "configs" / "vehicles" / "stand-in.yaml")
     data["gains"] = str(ROOT / "configs" / "gains" / "stand-in.yaml")
-    data["waypoints"].update(points=[[0, 0, 0], [50, 0, 0], [0, 0, 0]], radius=0.0)
+    back = [50.0 + 50.0 * math.cos(math.radians(170.0)), 50.0 * math.sin(math.radians(170.0)), 0.0]
+    data["waypoints"].update(points=[[0, 0, 0], [50, 0, 0], back], radius=0.0)
     data["initial"]["position"] = [-5.0, -1.0, -1.0]
     data["simulation"]["duration"] = 60.0
     path = tmp_path / "rev.yaml"
