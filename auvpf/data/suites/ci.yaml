@@ -25,10 +25,10 @@ scenarios:
       - steady.gamma1_abs_max <= 0.1     # rad; 0.0026
       - steady.gamma2_abs_max <= 0.1     # rad; 0.0030
       - steady.phi_abs_max <= 0.1        # rad; 0.073
-      - max_abs_tau.tau_u <= 4.0e5       # N; 3.1e5, the start-up peak at t = 0.2 s
-      - max_abs_tau.tau_p <= 3000        # N m; 2037
+      - max_abs_tau.tau_u <= 4.0e5       # N; 3.58e5, the start-up peak at t = 0.207 s (over every step)
+      - max_abs_tau.tau_p <= 3000        # N m; 2788
       - max_abs_tau.tau_q <= 3000        # N m; 1479
-      - max_abs_tau.tau_r <= 3000        # N m; 1941
+      - max_abs_tau.tau_r <= 3000        # N m; 2141
 
   - name: helix-monte-carlo
     mission: ../missions/helix.yaml
