@@ -25,6 +25,8 @@ from auvpf.cli import main
 from helpers import HELIX, ROOT
 from mission_files import helix_text, line_of, write_mission
 
+COMPILING = "auvpf: compiling the simulation core, about "  # the cold-cache notice (cli.run)
+
 pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX files, locks and signals")
 
 LONG = "x" * 300  # a path component longer than NAME_MAX (255): OSError 36
@@ -325,9 +327,13 @@ def test_stdout_on_a_full_disk(tmp_path):
 
 # --------------------------------------------------------------------------- signals
 def _one_line(proc: subprocess.Popen, timeout: float = 60) -> str:
+    """The one line a signalled run prints, apart from the compile notice that a run on a cold
+    numba cache (a fresh install, as in CI) prints before it."""
     out, err = proc.communicate(timeout=timeout)
-    assert "Traceback" not in err and err.count("\n") == 1, err
-    return err
+    assert "Traceback" not in err, err
+    lines = [line for line in err.splitlines(keepends=True) if not line.startswith(COMPILING)]
+    assert len(lines) == 1, err
+    return lines[0]
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
