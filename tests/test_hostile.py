@@ -336,10 +336,26 @@ def _one_line(proc: subprocess.Popen, timeout: float = 60) -> str:
     return lines[0]
 
 
+def _until_sigterm_is_caught(proc: subprocess.Popen, timeout: float = 30.0) -> None:
+    """Wait until ``proc`` catches SIGTERM (bit 15 of SigCgt in /proc/PID/status): the first
+    thing auvpf.__main__.main does, before it imports the command line. Python catches SIGINT
+    from its own start, where a signal still ends in a traceback, so a fixed sleep is not enough
+    on a loaded machine."""
+    mask = 1 << (signal.SIGTERM - 1)
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        with open(f"/proc/{proc.pid}/status") as fh:
+            caught = next(int(line.split()[1], 16) for line in fh if line.startswith("SigCgt:"))
+        if caught & mask:
+            return
+        time.sleep(0.001)
+    raise AssertionError(f"the program did not catch SIGTERM within {timeout} s")
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_during_the_import_is_exit_130(tmp_path, sig):
     proc = program(["run", str(short_mission(tmp_path)), "-o", "out"], tmp_path)
-    time.sleep(0.08)  # the interpreter is up; auvpf's libraries are still being imported (about 0.3 s)
+    _until_sigterm_is_caught(proc)  # auvpf.__main__ is up; its libraries are still being imported (0.3 s or more)
     proc.send_signal(sig)
     assert _one_line(proc) == "auvpf: interrupted\n"
     assert proc.returncode == 130
