@@ -455,6 +455,19 @@ delta_e, and a curve much tighter than that jumps past it (measured: a 179 degre
 fails at 0.2 m and passes at 0.5 m; section 6.3)."""
 
 
+SHARP_CLIMB_MAX = math.radians(20.0)
+"""rad: the largest change of flight-path angle at a sharp corner (radius 0). Measured on
+the stand-in vehicle and gains (docs/controller.md section 6.3): a sharp corner from a
+level leg into a climb or dive of 25 degrees passes (|theta| up to 1.15 rad), of 30
+degrees and more the run diverges at the corner."""
+
+
+def _chain_message(exc: ValueError, where: str = "") -> str:
+    """``waypoints.FIELD: text``, FIELD the key that the error of the chain is about
+    (:class:`auvpf.paths.ChainError`), for :func:`_field_of_text` to file it there."""
+    return f"waypoints.{getattr(exc, 'field', 'points')}: {exc}{where}"
+
+
 class Waypoints(_Strict):
     """Point-to-point navigation of section 13.6.2 through ``points`` in order."""
 
@@ -489,7 +502,10 @@ class Waypoints(_Strict):
     def _legs(self) -> "Waypoints":
         from .paths import chain_from_waypoints
 
-        chain_from_waypoints(self.points, self.radius, self.corners)  # raises ValueError naming the waypoint
+        try:
+            chain_from_waypoints(self.points, self.radius, self.corners)
+        except ValueError as exc:  # naming the waypoint
+            raise ValueError(_chain_message(exc)) from None
         return self
 
 
@@ -758,17 +774,24 @@ class Mission(_Strict):
             try:  # with the lead-in leg from the start to waypoint 0
                 segs, _ = chain_from_waypoints(wp.points, wp.radius, wp.corners, start=start)
             except ValueError as exc:
-                raise ValueError(f"waypoints: {exc} (with the lead-in leg from initial.position)") from None
+                raise ValueError(_chain_message(exc, " (with the lead-in leg from initial.position)")) from None
             r_min = CORNER_RADIUS_PER_DELTA * self.gains.delta_e
-            for i, a, radius in waypoint_turns(wp.points, wp.radius, wp.corners, start):
+            for i, a, radius, climb in waypoint_turns(wp.points, wp.radius, wp.corners, start):
+                lead = (f" (the lead-in from initial.position, {radius:.3g} m at its end, is too short: "
+                        "start farther from waypoint 0, or within 0.5 m of it)") if radius < wp.radius else ""
                 if a > SHARP_TURN_MAX and radius < r_min:
-                    lead = (f" (the lead-in from initial.position, {radius:.3g} m at its end, is too short: "
-                            "start farther from waypoint 0, or within 0.5 m of it)") if radius < wp.radius else ""
                     raise ValueError(
-                        f"waypoints: waypoint {i}: a turn of {math.degrees(a):.1f} degrees cannot be taken at "
-                        f"radius {radius:g} m (expected waypoints.radius >= {r_min:.3g} m = "
+                        f"waypoints.radius: waypoint {i}: a turn of {math.degrees(a):.1f} degrees cannot be taken "
+                        f"at radius {radius:g} m (expected a radius >= {r_min:.3g} m = "
                         f"{CORNER_RADIUS_PER_DELTA:g} delta_e, or turns of at most "
                         f"{math.degrees(SHARP_TURN_MAX):.0f} degrees; docs/controller.md section 6.3){lead}"
+                    )
+                if climb > SHARP_CLIMB_MAX and radius < r_min:
+                    raise ValueError(
+                        f"waypoints.radius: waypoint {i}: a change of climb of {math.degrees(climb):.1f} degrees "
+                        f"cannot be taken at radius {radius:g} m (expected a radius >= {r_min:.3g} m = "
+                        f"{CORNER_RADIUS_PER_DELTA:g} delta_e, or changes of climb of at most "
+                        f"{math.degrees(SHARP_CLIMB_MAX):.0f} degrees; docs/controller.md section 6.3){lead}"
                     )
             if self.initial.s != "auto" and not 0.0 <= self.initial.s <= segs[-1].s1:
                 raise ValueError(
@@ -1375,6 +1398,21 @@ def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: 
     return out
 
 
+_FIELDS_OF_TEXT = ("waypoints.points", "waypoints.radius", "initial.s", "speed.law")
+"""Field paths that a model-level validator names at the start of its message (``initial.s:
+...``): the message is filed under that field (its line, its option)."""
+
+
+def _field_of_text(loc: tuple, text: str) -> tuple[tuple, str]:
+    """(loc, text) of a validator's message that begins with a field path of
+    :data:`_FIELDS_OF_TEXT` below ``loc``: that path and the rest of the text."""
+    for path in _FIELDS_OF_TEXT:
+        full = tuple(path.split("."))
+        if full[: len(loc)] == tuple(loc) and text.startswith(path + ": "):
+            return full, text[len(path) + 2 :]
+    return loc, text
+
+
 def _problems(exc: ValidationError, data: Any, skip: Any = None,
               model: type[BaseModel] | None = None) -> list[tuple[tuple, int | None, str]]:  # fmt: skip
     """(loc, line, text) of every error of ``exc`` (raised by validating ``model``);
@@ -1384,7 +1422,10 @@ def _problems(exc: ValidationError, data: Any, skip: Any = None,
         if skip is not None and err.get("input") is skip:
             continue
         loc, union = _error_loc(err, data)
-        found.append((loc, union, err, _describe(err, loc, model)))
+        text = _describe(err, loc, model)
+        if err["type"] == "value_error":
+            loc, text = _field_of_text(loc, text)
+        found.append((loc, union, err, text))
     lines = {  # a key that is not text: the line of that key
         id(err): _line_of(data, loc + (err["input"],)) for loc, _, err, _ in found if err["type"] == "invalid_key"
     }

@@ -33,7 +33,7 @@ import numpy as np
 
 from . import controller as C
 from .config import DEFAULT_CORNER_RADIUS
-from .paths import CHAIN, LINE, chain_from_waypoints, pack_chain, pack_path, path_eval
+from .paths import CHAIN, LINE, chain_from_waypoints, chain_points, pack_chain, pack_path, path_eval
 
 __all__ = [
     "MissionPath",
@@ -90,7 +90,10 @@ def mission_path(mission) -> MissionPath:
 
 def _nearest_s(kind: int, prm: np.ndarray, point: np.ndarray, lo: float, hi: float) -> float:
     grid = np.linspace(lo, hi, 4001)
-    pts = np.array([path_eval(kind, prm, s)[:3] for s in grid])
+    if kind == CHAIN:
+        pts = chain_points(prm, grid)
+    else:
+        pts = np.array([path_eval(kind, prm, s)[:3] for s in grid])
     i = int(np.argmin(np.linalg.norm(pts - point, axis=1)))
     return float(grid[i])
 

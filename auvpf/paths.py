@@ -34,7 +34,8 @@ from numba import njit
 __all__ = [
     "HELIX", "LINE", "CHAIN", "SEG_STRIDE", "pack_path", "path_eval", "path_segment",
     "regularity", "path_distance", "chain_from_waypoints", "pack_chain", "Segment",
-    "CORNER_MODES", "START_AT_FIRST", "corner_turn", "corner_reach", "waypoint_turns",
+    "CORNER_MODES", "START_AT_FIRST", "MAX_PATH_CLIMB", "ChainError", "chain_slopes", "chain_points",
+    "corner_turn", "corner_reach", "waypoint_turns",
 ]  # fmt: skip
 
 HELIX = 0
@@ -204,7 +205,7 @@ def path_distance(kind, prm, pos, s, out):
 def regularity(kind: int, prm: np.ndarray) -> dict:
     """The constants of Assumption 13.1 (13.14): a3 = |p_d'| and a2 = |(x_d', y_d')|,
     their minimum and maximum over s (constant for a helix and a line; for a chain, over
-    every segment, sampled densely on arcs)."""
+    every segment, exact: :func:`chain_slopes`)."""
     if kind == HELIX:
         a3 = math.hypot(prm[3], prm[4])
         a2 = abs(prm[3])
@@ -212,13 +213,54 @@ def regularity(kind: int, prm: np.ndarray) -> dict:
     if kind == LINE:
         a2 = math.hypot(prm[3], prm[4])
         return {"a3_min": 1.0, "a3_max": 1.0, "a2_min": a2, "a2_max": a2}
-    a2s = []
-    for k in range(int(prm[0])):
-        o = 1 + SEG_STRIDE * k
-        for s in np.linspace(prm[o + 1], prm[o + 2], 65 if prm[o] == SEG_ARC else 2):
-            P = path_eval(kind, prm, min(s, prm[o + 2] - 1e-12) if k < int(prm[0]) - 1 else s)
-            a2s.append(math.hypot(P[3], P[4]))
-    return {"a3_min": 1.0, "a3_max": 1.0, "a2_min": min(a2s), "a2_max": max(a2s)}
+    tz_min, tz_max = chain_slopes(prm)
+    return {"a3_min": 1.0, "a3_max": 1.0, "a2_min": float(np.sqrt(1.0 - tz_max.max() ** 2)),
+            "a2_max": float(np.sqrt(1.0 - tz_min.min() ** 2))}  # fmt: skip
+
+
+def chain_slopes(prm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The least and the greatest |z_d'| over each segment of a CHAIN (unit tangent, so
+    the flight-path angle of the path is asin |z_d'| and the horizontal part of p_d' of
+    13.14 is sqrt(1 - z_d'^2)): exact, not sampled, in one vectorized pass (linear in
+    the number of segments). A line has z_d' = e_z; on an arc z_d'(g) = b_z cos g -
+    a_z sin g = K cos(g + psi), K = hypot(a_z, b_z), psi = atan2(a_z, b_z), g in
+    [0, G], G = (s1 - s0)/R: |z_d'| reaches K where g + psi is a multiple of pi and 0
+    where it is an odd multiple of pi/2, else its extremes are at the ends."""
+    n = int(prm[0])
+    seg = np.asarray(prm[1 : 1 + SEG_STRIDE * n], dtype=float).reshape(n, SEG_STRIDE)
+    arc = seg[:, 0] == SEG_ARC
+    R = np.where(arc, seg[:, 6], 1.0)
+    G = np.where(arc, (seg[:, 2] - seg[:, 1]) / R, 0.0)
+    az, bz = seg[:, 9], seg[:, 12]
+    ends = np.abs(np.stack([bz, bz * np.cos(G) - az * np.sin(G)]))  # |z_d'| at g = 0 and g = G
+    K = np.hypot(az, bz)
+    psi = np.arctan2(az, bz)
+
+    def reaches(phase):  # is there g in [0, G] with g + psi = phase + k pi?
+        k = np.ceil((psi - phase) / math.pi - 1e-12)  # the first g = phase + k pi - psi >= 0
+        return phase + k * math.pi - psi <= G
+
+    tz_max = np.where(arc, np.where(reaches(0.0), K, ends.max(axis=0)), np.abs(seg[:, 8]))
+    tz_min = np.where(arc, np.where(reaches(0.5 * math.pi), 0.0, ends.min(axis=0)), np.abs(seg[:, 8]))
+    return np.minimum(tz_min, 1.0), np.minimum(tz_max, 1.0)
+
+
+def chain_points(prm: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """p_d(s) (m, N x 3) of a CHAIN at every s of the array ``s``, vectorized: the segment
+    of each s by the rule of :func:`path_segment` (the first with s < s1), found by
+    binary search, so that evaluating a grid is linear in its size and the chain's."""
+    n = int(prm[0])
+    seg = np.asarray(prm[1 : 1 + SEG_STRIDE * n], dtype=float).reshape(n, SEG_STRIDE)
+    s = np.asarray(s, dtype=float)
+    k = np.minimum(np.searchsorted(seg[:, 2], s, side="right"), n - 1)
+    g = seg[k]
+    ds = s - g[:, 1]
+    arc = g[:, 0] == SEG_ARC
+    R = np.where(arc, g[:, 6], 1.0)
+    cg, sg = np.cos(ds / R)[:, None], np.sin(ds / R)[:, None]
+    on_arc = g[:, 3:6] + R[:, None] * (cg * g[:, 7:10] + sg * g[:, 10:13])
+    on_line = g[:, 3:6] + ds[:, None] * g[:, 6:9]
+    return np.where(arc[:, None], on_arc, on_line)
 
 
 class Segment(NamedTuple):
@@ -231,21 +273,35 @@ class Segment(NamedTuple):
 
 
 def pack_chain(segments: list[Segment]) -> np.ndarray:
-    prm = np.zeros(1 + SEG_STRIDE * len(segments))
-    prm[0] = len(segments)
-    for k, sg in enumerate(segments):
-        o = 1 + SEG_STRIDE * k
-        prm[o], prm[o + 1], prm[o + 2] = sg.type, sg.s0, sg.s1
-        prm[o + 3 : o + 13] = sg.params
-    return prm
+    """The CHAIN parameter array (n, seg_0, ..., seg_{n-1}) of ``segments``."""
+    rows = np.array([(sg.type, sg.s0, sg.s1, *sg.params) for sg in segments], dtype=np.float64)
+    return np.concatenate([[float(len(segments))], rows.reshape(-1)])
 
 
 CORNER_MODES = ("through", "cut")
 """``through``: the corner curve passes through the waypoint; ``cut``: one arc tangent to
 both legs, which cuts inside the waypoint by R (1/cos(a/2) - 1)."""
 
+MAX_PATH_CLIMB = math.radians(45.0)
+"""rad: the largest flight-path angle asin |z_d'| of a waypoint chain, on its legs and its
+corner curves alike. Assumption 13.1 (13.14) needs only |(x_d', y_d')| > 0, but the
+vehicle pitches well beyond the path (theta reached 1.15 rad on a 25 degree sharp climb
+and 1.50 rad on corner curves up to 61 degrees; the run stops at |theta| = pi/2 - 0.01,
+simulate.GUARD_MARGIN): measured on the stand-in vehicle and gains (docs/controller.md
+section 6.3), curves up to 45 degrees pass at every radius from 0.5 to 8 m, steeper ones
+fail at some (54 degrees at 1 and 2 m). So |(x_d', y_d')| >= cos(45 degrees) = 0.707."""
+
 START_AT_FIRST = 0.5
 """m: a start closer than this to waypoint 0 is at it (no lead-in leg)."""
+
+
+class ChainError(ValueError):
+    """A waypoint list that gives no valid chain; ``field`` is the key of the waypoints
+    mapping to change: ``points`` or ``radius``."""
+
+    def __init__(self, text: str, field: str = "points"):
+        super().__init__(text)
+        self.field = field
 
 
 def corner_turn(d_in, d_out) -> float:
@@ -267,14 +323,11 @@ def corner_reach(a: float, corners: str) -> float:
     return 2.0 * math.sin(through_phi(a)) + math.sin(0.5 * a)
 
 
-def _arc(s: float, x: np.ndarray, t: np.ndarray, m: np.ndarray, R: float, ang: float):
-    """The arc of radius R from x, tangent t, turning by ang towards the unit normal m:
-    (segment, end point, end tangent). In the form of CHAIN: centre c = x + R m,
-    a = -m, b = t."""
-    c = x + R * m
-    seg = Segment(SEG_ARC, s, s + R * ang, (*c, R, *(-m), *t))
-    cg, sg = math.cos(ang), math.sin(ang)
-    return seg, c + R * (-cg * m + sg * t), sg * m + cg * t
+def _corner_reach_array(a: np.ndarray, corners: str) -> np.ndarray:
+    """:func:`corner_reach` of every turn of the array ``a`` (rad), m per m of radius."""
+    if corners == "cut":
+        return np.tan(0.5 * a)
+    return 2.0 * np.sin(np.arccos(0.5 * (1.0 + np.cos(0.5 * a)))) + np.sin(0.5 * a)
 
 
 def _route(points, start, min_horizontal: float = 1e-3):
@@ -295,14 +348,17 @@ def _route(points, start, min_horizontal: float = 1e-3):
 
     legs = np.diff(P, axis=0)
     lengths = np.linalg.norm(legs, axis=1)
-    for i, (leg, length) in enumerate(zip(legs, lengths)):
-        if length == 0.0:
-            raise ValueError(f"{name(i + 1)} repeats {name(i)} (expected distinct consecutive points)")
-        if math.hypot(leg[0], leg[1]) / length < min_horizontal:
-            raise ValueError(
-                f"the leg from {name(i)} to {name(i + 1)} is vertical, which breaks "
-                "Assumption 13.1 (13.14) (expected a horizontal component)"
-            )
+    repeats = lengths == 0.0
+    vertical = ~repeats & (np.hypot(legs[:, 0], legs[:, 1]) < min_horizontal * lengths)
+    bad = np.flatnonzero(repeats | vertical)
+    if len(bad):
+        i = int(bad[0])
+        if repeats[i]:
+            raise ChainError(f"{name(i + 1)} repeats {name(i)} (expected distinct consecutive points)")
+        raise ChainError(
+            f"the leg from {name(i)} to {name(i + 1)} is vertical, which breaks "
+            "Assumption 13.1 (13.14) (expected a horizontal component)"
+        )
     return P, off, legs / lengths[:, None], lengths, name
 
 
@@ -319,45 +375,57 @@ def _corners(points, radius: float, corners: str, start, min_horizontal: float =
     n = len(P)
     turn = np.zeros(n)
     reach = np.zeros(n)  # tangent length T of the corner at P[j], m
-    for j in range(1, n - 1):
-        a = corner_turn(d[j - 1], d[j])
-        turn[j] = a
-        if a > math.pi - 1e-3:
-            raise ValueError(
-                f"{name(j)}: the path reverses there (a turn of {math.degrees(a):.2f} degrees; "
+    if n < 3:
+        return P, off, d, lengths, name, turn, reach
+    J = np.arange(1, n - 1)  # the corners, all at once
+    a = np.arccos(np.clip(np.einsum("ij,ij->i", d[:-1], d[1:]), -1.0, 1.0))
+    turn[1:-1] = a
+    per_m = _corner_reach_array(a, corners)
+    want = np.where((radius > 0.0) & (a > 1e-9), radius * per_m, 0.0)
+    room = np.minimum(np.where(J == 1, lengths[J - 1], 0.5 * lengths[J - 1]),
+                      np.where(J == n - 2, lengths[J], 0.5 * lengths[J]))  # fmt: skip
+    lead = (J == 1) & (off == 1)
+    reverses = a > math.pi - 1e-3
+    too_big = ~lead & (want > room * (1.0 + 1e-12))
+    bad = np.flatnonzero(reverses | too_big)
+    if len(bad):
+        k = int(bad[0])
+        j, ak = k + 1, float(a[k])
+        if reverses[k]:
+            raise ChainError(
+                f"{name(j)}: the path reverses there (a turn of {math.degrees(ak):.2f} degrees; "
                 "expected a turn of less than 180 degrees: add a waypoint to the side)"
             )
-        if radius <= 0.0 or a <= 1e-9:
-            continue
-        reach[j] = radius * corner_reach(a, corners)
-        room_in = lengths[j - 1] if j == 1 else 0.5 * lengths[j - 1]
-        room_out = lengths[j] if j == n - 2 else 0.5 * lengths[j]
-        room = min(room_in, room_out)
-        if j == off == 1:
-            reach[j] = min(reach[j], room)
-        elif reach[j] > room * (1.0 + 1e-12):
-            fit = room / corner_reach(a, corners)
-            raise ValueError(
-                f"{name(j)}: a corner radius of {radius:g} m does not fit its legs: the {corners} corner "
-                f"turn of {math.degrees(a):.1f} degrees takes {reach[j]:.4g} m of each leg, and the "
-                f"legs allow {room:.4g} m (expected a radius of at most {fit:.4g} m, or longer legs)"
-            )
+        fit = room[k] / per_m[k]
+        raise ChainError(
+            f"{name(j)}: a corner radius of {radius:g} m does not fit its legs: the {corners} corner "
+            f"turn of {math.degrees(ak):.1f} degrees takes {want[k]:.4g} m of each leg, and the "
+            f"legs allow {room[k]:.4g} m (expected a radius of at most {fit:.4g} m, or longer legs)",
+            "radius",
+        )
+    reach[1:-1] = np.where(lead, np.minimum(want, room), want)
     return P, off, d, lengths, name, turn, reach
 
 
-def waypoint_turns(points, radius: float, corners: str = "through", start=None) -> list[tuple[int, float, float]]:
-    """(waypoint index, turn angle in rad, corner radius in m) of every corner of the
-    route of :func:`chain_from_waypoints` (waypoint 0 too when the route has a lead-in
-    leg; its radius may be smaller than ``radius``, see :func:`_corners`)."""
-    P, off, _, _, _, turn, reach = _corners(points, radius, corners, start)
+def waypoint_turns(points, radius: float, corners: str = "through",
+                   start=None) -> list[tuple[int, float, float, float]]:  # fmt: skip
+    """(waypoint index, turn angle in rad, corner radius in m, change of flight-path
+    angle in rad) of every corner of the route of :func:`chain_from_waypoints`
+    (waypoint 0 too when the route has a lead-in leg; its radius may be smaller than
+    ``radius``, see :func:`_corners`). The flight-path angle of a leg of unit direction
+    d is asin(-d_z) (NED, z down: positive climbing)."""
+    P, off, d, _, _, turn, reach = _corners(points, radius, corners, start)
+    climb = np.arcsin(np.clip(-d[:, 2], -1.0, 1.0))
     return [
-        (j - off, float(turn[j]), float(reach[j] / corner_reach(turn[j], corners)) if reach[j] > 0.0 else 0.0)
+        (j - off, float(turn[j]), float(reach[j] / corner_reach(turn[j], corners)) if reach[j] > 0.0 else 0.0,
+         float(abs(climb[j] - climb[j - 1])))
         for j in range(1, len(P) - 1)
-    ]
+    ]  # fmt: skip
 
 
 def chain_from_waypoints(points, radius: float, corners: str = "through",
-                         start=None, min_horizontal: float = 1e-3):  # fmt: skip
+                         start=None, min_horizontal: float = 1e-3,
+                         max_climb: float = MAX_PATH_CLIMB):  # fmt: skip
     """The path of a waypoints mission (section 13.6.2): straight legs through ``points``
     (N x 3, NED, m) in order, with a regular corner curve of radius ``radius`` (m) at
     every interior waypoint (none when radius is 0: a sharp corner), s the arc length.
@@ -384,52 +452,108 @@ def chain_from_waypoints(points, radius: float, corners: str = "through",
     the lead-in (its radius shrinks to fit: :func:`_corners`). Returns (segments, s_at_waypoint).
     Raises ValueError naming the waypoint: a vertical leg or a repeated point, a path
     that reverses (a turn of 180 degrees, at any radius), a radius too big for its legs
-    (with the largest that fits), a curve that turns through the vertical (Assumption
-    13.1)."""
+    (with the largest that fits), a leg or a corner curve steeper than ``max_climb``
+    (rad, :data:`MAX_PATH_CLIMB`: Assumption 13.1, 13.14, with a margin; a curve through
+    the vertical among them), checked on every segment exactly (:func:`chain_slopes`)."""
     P, off, d, lengths, name, turn, reach = _corners(points, radius, corners, start, min_horizontal)
     n = len(P)
-    segs: list[Segment] = []
-    s = 0.0
-    s_pt = [0.0]  # s of P[j]
-    for i in range(n - 1):
-        p0 = P[i] + reach[i] * d[i]
-        seg_len = lengths[i] - reach[i] - reach[i + 1]
-        segs.append(Segment(SEG_LINE, s, s + seg_len, (*p0, *d[i], 0.0, 0.0, 0.0, 0.0)))
-        s += seg_len
-        j = i + 1
-        if j == n - 1 or reach[j] == 0.0:
-            s_pt.append(s)
-            continue
-        a = turn[j]
-        R = reach[j] / corner_reach(a, corners)
-        n_in = d[j] - (d[j] @ d[j - 1]) * d[j - 1]
-        n_in /= np.linalg.norm(n_in)
-        x = P[j] - reach[j] * d[j - 1]
-        if corners == "cut":
-            seg, _, _ = _arc(s, x, d[j - 1], n_in, R, a)
-            segs.append(seg)
-            s_pt.append(s + 0.5 * R * a)
-            s = seg.s1
-            continue
-        phi = through_phi(a)
-        t = d[j - 1]
-        m = n_in  # inward normal, perpendicular to t in the plane of the corner
-        for k, (sense, ang) in enumerate(((-1.0, phi), (1.0, phi + 0.5 * a), (1.0, phi + 0.5 * a), (-1.0, phi))):
-            seg, x, t_new = _arc(s, x, t, sense * m, R, ang)
-            m = sense * (math.cos(ang) * (sense * m) - math.sin(ang) * t)  # still inward
-            t = t_new
-            segs.append(seg)
-            s = seg.s1
-            if k == 1:
-                s_pt.append(s)
-    prm = pack_chain(segs)
-    reg = regularity(CHAIN, prm)
-    if reg["a2_min"] < min_horizontal:
-        for k, sg in enumerate(segs):
-            if sg.type == SEG_ARC and regularity(CHAIN, pack_chain([sg]))["a2_min"] < min_horizontal:
-                j = int(np.searchsorted(np.asarray(s_pt), 0.5 * (sg.s0 + sg.s1)))
-                raise ValueError(
-                    f"{name(min(max(j, 1), n - 2))}: the corner curve turns through the vertical, which breaks "
-                    "Assumption 13.1 (13.14) (expected a smaller radius or a gentler climb)"
-                )
-    return segs, np.array(s_pt[off:])
+    rows, owner, s_pt = _chain_rows(P, d, lengths, turn, reach, corners)
+    _check_climb(rows, owner, name, max_climb)
+    segs = [Segment(int(r[0]), r[1], r[2], tuple(r[3:])) for r in rows.tolist()]
+    return segs, s_pt[off:]
+
+
+def _chain_rows(P, d, lengths, turn, reach, corners: str):
+    """The segments of :func:`chain_from_waypoints` as rows (type, s0, s1, ten
+    parameters) of the CHAIN layout, every corner at once (vectorized: linear in the
+    number of waypoints), in order leg 0, the curve at P[1], leg 1, ...; with owner
+    (kind, index) per row (kind 0: the leg from P[i], 1: the corner curve at P[j]) and
+    the s of every point P[j].
+
+    A corner curve is built as in :func:`_arc`: an arc of radius R from x, tangent t,
+    turning by ang towards the unit normal m has centre c = x + R m, a = -m, b = t,
+    and ends at c + R (sin(ang) t - cos(ang) m) with tangent sin(ang) m + cos(ang) t."""
+    n = len(P)
+    J = np.flatnonzero(reach[1 : n - 1] > 0.0) + 1  # corners with a curve
+    a = turn[J]
+    R = reach[J] / _corner_reach_array(a, corners)
+    d_in, d_out = d[J - 1], d[J]
+    n_in = d_out - np.einsum("ij,ij->i", d_out, d_in)[:, None] * d_in
+    n_in /= np.linalg.norm(n_in, axis=1)[:, None]
+    if corners == "cut":
+        arcs = [(n_in, d_in, a)]
+    else:
+        phi = np.arccos(0.5 * (1.0 + np.cos(0.5 * a)))  # through_phi
+        arcs, t, m = [], d_in, n_in  # m: inward normal, perpendicular to t in the corner's plane
+        for sense, ang in ((-1.0, phi), (1.0, phi + 0.5 * a), (1.0, phi + 0.5 * a), (-1.0, phi)):
+            mm = sense * m
+            arcs.append((mm, t, ang))
+            cg, sg = np.cos(ang)[:, None], np.sin(ang)[:, None]
+            m, t = sense * (cg * mm - sg * t), sg * mm + cg * t
+    n_arc = len(arcs)
+    k = np.zeros(n, dtype=int)  # arcs after leg i: those of the corner at P[i + 1]
+    k[J - 1] = n_arc
+    first = np.concatenate([[0], np.cumsum(1 + k[: n - 1])])  # row of each leg
+    rows = np.zeros((int(first[-1]), SEG_STRIDE))
+    owner = np.zeros((len(rows), 2), dtype=int)
+    legs = first[:-1]
+    length = np.zeros(len(rows))
+    rows[legs, 0] = SEG_LINE
+    rows[legs, 3:6] = P[: n - 1] + reach[: n - 1, None] * d
+    rows[legs, 6:9] = d
+    length[legs] = lengths - reach[: n - 1] - reach[1:]
+    owner[legs] = np.column_stack([np.zeros(n - 1, dtype=int), np.arange(n - 1)])
+    x = P[J] - reach[J][:, None] * d_in
+    for q, (mm, t, ang) in enumerate(arcs):
+        r = first[J - 1] + 1 + q
+        rows[r, 0] = SEG_ARC
+        rows[r, 3:6] = x + R[:, None] * mm
+        rows[r, 6] = R
+        rows[r, 7:10] = -mm
+        rows[r, 10:13] = t
+        length[r] = R * ang
+        owner[r] = np.column_stack([np.ones(len(J), dtype=int), J])
+        cg, sg = np.cos(ang)[:, None], np.sin(ang)[:, None]
+        x = x + R[:, None] * (mm - cg * mm + sg * t)
+    rows[:, 2] = np.cumsum(length)  # sequential, as s += length
+    rows[1:, 1] = rows[:-1, 2]
+    s_pt = np.zeros(n)
+    s_pt[1:] = rows[legs, 2]  # the end of the leg into P[j] (a sharp corner, the last point)
+    if corners == "cut":
+        s_pt[J] = rows[first[J - 1] + 1, 1] + 0.5 * R * a
+    else:
+        s_pt[J] = rows[first[J - 1] + 2, 2]  # the end of the second arc
+    return rows, owner, s_pt
+
+
+def _check_climb(rows, owner, name, max_climb: float) -> None:
+    """Refuse a chain (rows of :func:`_chain_rows`) whose flight-path angle exceeds
+    ``max_climb`` (rad) anywhere (:data:`MAX_PATH_CLIMB`, Assumption 13.1 with its
+    margin), naming the first leg that does, else the first corner curve: owner[k] = (0, i) for the leg from P[i]
+    to P[i+1], (1, j) for the curve at P[j]."""
+    prm = np.concatenate([[len(rows)], rows.ravel()])
+    _, tz_max = chain_slopes(prm)
+    bad = np.flatnonzero(tz_max > math.sin(min(max_climb, 0.5 * math.pi)) + 1e-12)
+    if not len(bad):
+        return
+    legs_bad = bad[owner[bad, 0] == 0]
+    k = int(legs_bad[0] if len(legs_bad) else bad[0])  # a steep leg first: no curve can mend it
+    what, j = int(owner[k, 0]), int(owner[k, 1])
+    same = (owner[:, 0] == what) & (owner[:, 1] == j)
+    worst = float(tz_max[same].max())  # over the whole corner curve
+    deg, lim = math.degrees(math.asin(worst)), math.degrees(max_climb)
+    limit = (f"more than the {lim:.0f} degrees the vehicle can follow (Assumption 13.1, 13.14, with the margin "
+             "of docs/controller.md section 6.3)")  # fmt: skip
+    if what == 0:
+        sense = "climbs" if rows[k, 8] < 0.0 else "dives"
+        raise ChainError(
+            f"the leg from {name(j)} to {name(j + 1)} {sense} at {deg:.1f} degrees, {limit} (expected legs "
+            f"within {lim:.0f} degrees of horizontal: spread the depth change over a longer leg)"
+        )
+    legs = [math.degrees(math.asin(abs(rows[i, 8]))) for i in np.flatnonzero((owner[:, 0] == 0) & np.isin(owner[:, 1], (j - 1, j)))]
+    raise ChainError(
+        f"{name(j)}: the corner curve reaches a flight-path angle of {deg:.1f} degrees (its legs "
+        f"{legs[0]:.1f} and {legs[-1]:.1f} degrees), {limit} (expected a smaller change of climb at this "
+        "waypoint: add a waypoint between the legs' depths, or cut corners (waypoints.corners: cut; "
+        "auvpf waypoints --corners cut), whose arc stays between the legs' angles)"
+    )

@@ -266,3 +266,44 @@ def test_park_with_the_default_heading_parks(d, dz, bearing, psi0):
     r = simulate.run(_park(_target(d, dz, bearing), psi0))
     assert r.status == "ok", r.reason
     assert parking_metrics(r)["final_position_error"] < 0.5
+
+
+# --------------------------------------------------------------------------- mission-level messages (issue 9/11 trial)
+def test_a_built_mission_names_the_option_of_a_mission_level_problem(tmp_path):
+    """A corner that cannot be taken names --radius (before: 'auvpf waypoints: : waypoints:
+    ...', an empty field and the mission key); a steep corner curve names the points file
+    and the line of its waypoint, and says what would work."""
+    (tmp_path / "route.csv").write_text("x,y,z\n0,0,0\n20,0,0\n20,20,0\n")
+    res = runner().invoke(main, ["waypoints", str(tmp_path / "route.csv"), "--radius", "0", "-o", str(tmp_path / "o")])
+    assert res.exit_code == 2
+    assert res.stderr == ("--radius: waypoint 1: a turn of 90.0 degrees cannot be taken at radius 0 m (expected a "
+                          "radius >= 0.5 m = 2.5 delta_e, or turns of at most 45 degrees; docs/controller.md "
+                          "section 6.3)\n")  # fmt: skip
+    (tmp_path / "r6.csv").write_text("x,y,z\n0,0,0\n20,0,0\n0,0,0.1\n")
+    res = runner().invoke(main, ["check", str(tmp_path / "r6.csv")])
+    assert res.exit_code == 2 and not (tmp_path / "o").exists()
+    assert res.stderr.startswith(f"{tmp_path / 'r6.csv'}: line 3: waypoint 1: the corner curve reaches a "
+                                 "flight-path angle of 90.0 degrees (its legs 0.0 and 0.3 degrees), more than the 45 "
+                                 "degrees")  # fmt: skip
+    assert "--corners cut" in res.stderr and res.stderr.count("\n") == 1
+
+
+def test_a_mission_file_files_mission_level_problems_under_their_field_and_line(tmp_path):
+    """Before: 'FILE: (top level): waypoints: ...' with no line number."""
+    text = (f"name: w\nkind: waypoints\nvehicle: {ROOT / 'configs/vehicles/stand-in.yaml'}\n"
+            f"gains: {ROOT / 'configs/gains/stand-in.yaml'}\nwaypoints:\n  points: [[0, 0, 0], [50, 0, 0], [50, 50, 0]]\n"
+            "  radius: 0\ninitial: {position: [0, 0, 0], attitude: [0, 0, 0]}\n"
+            "speed: {law: '13.96', u0_star: 2.0, chi1: 0.1, chi2: 0.5}\n"
+            "simulation: {step: 0.002, output_step: 0.1, duration: 100}\n")  # fmt: skip
+    path = tmp_path / "w.yaml"
+    path.write_text(text)
+    res = runner().invoke(main, ["validate", str(path)])
+    assert res.exit_code == 2
+    assert res.stderr == (f"{path}: waypoints.radius: waypoint 1: a turn of 90.0 degrees cannot be taken at radius "
+                          "0 m (expected a radius >= 0.5 m = 2.5 delta_e, or turns of at most 45 degrees; "
+                          "docs/controller.md section 6.3) (line 7)\n")  # fmt: skip
+    path.write_text(text.replace("radius: 0", "radius: 4").replace("attitude: [0, 0, 0]}", "attitude: [0, 0, 0], s: 5000}"))
+    res = runner().invoke(main, ["validate", str(path)])
+    assert res.exit_code == 2
+    assert res.stderr.startswith(f"{path}: initial.s: 5000 m is outside the waypoint chain (expected 0 <= s <= ")
+    assert res.stderr.endswith(" (line 8)\n")

@@ -172,8 +172,8 @@ def test_corner_sweep_is_refused_before_the_run_or_taken(tmp_path, radius):
             if deg == 180:
                 assert "waypoint 1: the path reverses there" in text
             else:
-                assert re.search(rf"waypoint 1: a turn of {deg}\.0 degrees cannot be taken at radius 0 m "
-                                 r"\(expected waypoints\.radius >= 0\.5 m", text), text  # fmt: skip
+                assert re.search(rf"waypoints\.radius: waypoint 1: a turn of {deg}\.0 degrees cannot be taken at "
+                                 r"radius 0 m \(expected a radius >= 0\.5 m", text), text  # fmt: skip
             refused.append(deg)
             continue
         r = S.run(mission)
@@ -186,6 +186,41 @@ def test_corner_sweep_is_refused_before_the_run_or_taken(tmp_path, radius):
         assert taken == [30, 45] and refused == list(range(60, 181, 15))
     else:
         assert taken == list(range(30, 166, 15)) and refused == [180]
+
+
+@pytest.mark.parametrize("radius", [0.0, DEFAULT_CORNER_RADIUS])
+def test_vertical_corner_sweep_is_refused_before_the_run_or_taken(tmp_path, radius):
+    """Corners in the vertical plane (a level leg, then a climb or a dive of 10 to 90
+    degrees) on the shipped vehicle and gains: each list is refused before the run
+    (a sharp change of climb above config.SHARP_CLIMB_MAX, or a piece steeper than
+    paths.MAX_PATH_CLIMB: Assumption 13.1 with its margin), or run to the end, finite,
+    with |theta| well inside pi/2 (before: a curve through the vertical passed validation
+    and the run diverged)."""
+    taken, refused = [], []
+    for deg in range(10, 91, 10):
+        for sign in (1.0, -1.0):
+            a = math.radians(deg)
+            pts = [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0], [40.0 + 40.0 * math.cos(a), 0.0, sign * 40.0 * math.sin(a)]]
+            m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], pts, radius, VEHICLE, GAINS)
+            try:
+                mission = mission_from_mapping(m, tmp_path / f"v{deg}.yaml")
+            except ConfigError as exc:
+                text = " ".join(exc.messages)
+                assert re.search(r"waypoints\.(radius: waypoint 1: a change of climb of|points: the leg from "
+                                 r"waypoint 1 to waypoint 2 (climbs|dives|is vertical)|points: waypoint 1: the corner curve "
+                                 r"reaches a flight-path angle of)", text), text  # fmt: skip
+                refused.append(deg)
+                continue
+            r = S.run(mission)
+            assert r.status == "ok", (deg, sign, r.reason)
+            assert np.isfinite(r.trajectory).all() and r.t_end == mission.simulation.duration
+            assert np.abs(_col(r, "theta")).max() < 0.5 * math.pi - 0.2, (deg, sign)
+            taken.append(deg)
+    if radius == 0.0:  # a sharp change of climb of at most 20 degrees
+        assert taken == [10, 10, 20, 20] and refused == [d for d in range(30, 91, 10) for _ in (0, 1)]
+    else:  # the through curve swings out: 30 degree legs reach 40.6 degrees, 40 degree legs 54
+        assert taken == [d for d in (10, 20, 30) for _ in (0, 1)] and refused == [
+            d for d in range(40, 91, 10) for _ in (0, 1)]
 
 
 def test_a_start_far_outside_the_path_range_is_refused(tmp_path):

@@ -197,3 +197,71 @@ def test_distance_to_a_chain_and_a_line():
     line = np.array([0.0, 0.0, 0.0, 0.6, 0.8, 0.0])
     path_distance(LINE, line, np.array([[3.0, 4.0, 12.0], [-4.0, 3.0, 0.0]]), np.zeros(2), out[:2])
     np.testing.assert_allclose(out[:2], [12.0, 5.0], rtol=1e-15)
+
+
+# ---------------------------------------------------------------- the flight-path angle of every piece
+CLIMBING = [[0, 0, 0], [40, 0, 0], [70, 5, -10], [90, 30, -12], [60, 60, 0], [30, 40, 8]]
+
+
+@pytest.mark.parametrize("radius,corners", [(4.0, "through"), (2.0, "cut"), (0.0, "through")])
+def test_chain_slopes_are_exact_against_dense_sampling(radius, corners):
+    """chain_slopes: the least and greatest |z_d'| over each segment, against 20001
+    samples of p_d' (path_eval) per segment (the sampled extremes lie inside the exact
+    ones, within the sampling's quadratic error); regularity's a2 follows from them."""
+    from auvpf.paths import chain_slopes
+
+    segs, _ = chain_from_waypoints(CLIMBING, radius, corners, max_climb=0.5 * math.pi)
+    prm = pack_chain(segs)
+    lo, hi = chain_slopes(prm)
+    a2 = []
+    for k, sg in enumerate(segs):
+        tz = np.array([abs(path_eval(CHAIN, prm, s)[5]) for s in np.linspace(sg.s0, sg.s1 - 1e-12, 20001)])
+        assert lo[k] - 1e-12 <= tz.min() <= lo[k] + 1e-4 and hi[k] - 1e-4 <= tz.max() <= hi[k] + 1e-12, k
+        a2.append(np.sqrt(1.0 - tz**2))
+    reg = regularity(CHAIN, prm)
+    assert reg["a2_min"] <= np.concatenate(a2).min() <= reg["a2_min"] + 1e-4
+
+
+def test_chain_points_match_path_eval():
+    from auvpf.paths import chain_points
+
+    segs, _ = chain_from_waypoints(CLIMBING, 4.0, "through")
+    prm = pack_chain(segs)
+    s = np.linspace(-10.0, segs[-1].s1 + 10.0, 2001)
+    ref = np.array([path_eval(CHAIN, prm, v)[:3] for v in s])
+    np.testing.assert_allclose(chain_points(prm, s), ref, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "last,corners,message",
+    [  # the issue's lists: level leg, then back up or down in the same vertical plane
+        ([0, 0, 0.1], "through", r"waypoint 1: the corner curve reaches a flight-path angle of 90\.0 degrees"),
+        ([0, 0, 5], "through", r"waypoint 1: the corner curve reaches a flight-path angle of 90\.0 degrees"),
+        ([10, 0, 10], "through", r"waypoint 1: the corner curve reaches a flight-path angle of 90\.0 degrees"),
+        ([15, 0, 10], "cut", r"the leg from waypoint 1 to waypoint 2 dives at 63\.4 degrees, more than the 45 "),
+        ([40, 0, -15], "through", r"waypoint 1: the corner curve reaches a flight-path angle of 49\.9 degrees "
+                                  r"\(its legs 0\.0 and 36\.9 degrees\)"),
+    ],
+)  # fmt: skip
+def test_a_chain_steeper_than_the_limit_anywhere_is_refused(last, corners, message):
+    """Assumption 13.1 (13.14) with the margin of paths.MAX_PATH_CLIMB, on every piece:
+    corner curves included (before, a curve through the vertical passed when its samples
+    missed it, and the run diverged)."""
+    from auvpf.paths import ChainError
+
+    with pytest.raises(ChainError, match=message) as exc:
+        chain_from_waypoints([[0, 0, 0], [20, 0, 0], last], 4.0, corners)
+    assert exc.value.field == "points"
+    assert "expected" in str(exc.value)
+
+
+def test_a_long_chain_has_every_corner_curve():
+    """The vectorized chain (its speed: benchmarks/bench_waypoint_validation.py): four
+    arcs per corner, one leg per pair of points, continuous in s, through every point."""
+    pts = [[20.0 * i, 8.0 * (i % 2), 0.5 * math.sin(i)] for i in range(300)]
+    segs, s_wp = chain_from_waypoints(pts, 2.0)
+    assert len(s_wp) == 300 and len(segs) == 299 + 4 * 298
+    assert all(a.s1 == b.s0 for a, b in zip(segs, segs[1:]))
+    prm = pack_chain(segs)
+    got = np.array([path_eval(CHAIN, prm, s)[:3] for s in s_wp])
+    np.testing.assert_allclose(got, pts, rtol=0, atol=1e-9)
