@@ -110,7 +110,29 @@ def _load(path: Path) -> Mission:
     try:
         return load_mission(path)
     except ConfigError as exc:
-        raise InputError(exc.messages) from None
+        raise InputError(_other_kind(path, "mission") or exc.messages) from None
+
+
+_USE = {"suite": "auvpf batch {}", "mission": "auvpf run {}", "points": "auvpf waypoints {}",
+        "vehicle": "it with --vehicle, or in a mission's vehicle key", "gains": "it with --gains, or in a mission's gains key"}  # fmt: skip
+
+
+def _other_kind(path: Path, expected: str) -> list[str] | None:
+    """One line when the file that failed to load as ``expected`` ('mission' or 'suite')
+    is clearly of another kind (a suite given to run, a mission to batch, a points file
+    to either): which kind it is and the command that takes it; None otherwise (its own
+    problems are reported). Asked only after the load failed."""
+    from auvpf.config import read_text_file
+    from auvpf.missions import points_file_kind
+
+    try:
+        kind = "points" if points_file_kind(read_text_file(path, expected)) in ("csv", "yaml") else file_kind_of(path)
+    except ConfigError:
+        return None
+    if kind is None or kind == expected or (expected == "mission" and kind in ("vehicle", "gains")):
+        return None  # (load_mission names a vehicle or gains file itself)
+    return [f"{os.path.normpath(path)}: (top level): this is a {kind} file, not a {expected}: use "
+            f"{_USE[kind].format(os.path.normpath(path))}"]  # fmt: skip
 
 
 # --------------------------------------------------------------------------- shared options
@@ -205,10 +227,17 @@ def _kind_part(summary: dict) -> str:
     if "waypoints" in summary:
         wp = summary["waypoints"]
         known = [(w["closest_approach"], w["index"]) for w in wp["waypoints"] if w["closest_approach"] is not None]
-        missed = len(wp["waypoints"]) - len(known)
         worst = f"worst closest approach {_fmt(max(known)[0], 'm')} (waypoint {max(known)[1]})" if known else ""
         order = "in order" if wp["in_order"] else "NOT in order"
-        return f"; waypoints {order}" + (f", {worst}" if worst else "") + (f", {missed} not reached" if missed else "")
+        missed = wp.get("not_reached", [])
+        gone = ""
+        if missed:
+            near = {w["index"]: w["closest_approach"] for w in wp["waypoints"]}
+            within = wp["reached_within_m"]
+            each = ", ".join(f"{i} ({_fmt(near[i], 'm')} > {_plain(within[i], 'm')})" if near[i] is not None
+                             else f"{i} (never near)" for i in missed)  # fmt: skip
+            gone = f"; not reached: waypoint{'s' if len(missed) > 1 else ''} {each}"
+        return f"; waypoints {order}" + (f", {worst}" if worst else "") + gone
     return ""
 
 
@@ -498,7 +527,7 @@ def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | No
                                            connect_timeout=connect_timeout, worker_timeout=worker_timeout,
                                            resume=resume, force=force, plots=plots, progress=progress)
         except ConfigError as exc:
-            raise InputError(exc.messages) from None
+            raise InputError(_other_kind(suite, "suite") or exc.messages) from None
         except batch_.BatchError as exc:
             raise RunFailed(str(exc)) from None
         except KeyboardInterrupt:
@@ -573,8 +602,9 @@ def _start_problems(file: Path | None, mission: Mission, prob=None, where=None) 
 def _save_mission(mapping: dict, path: Path) -> None:
     """Write the built mission to ``path`` (through a temporary file and a rename).
     An existing path that is not a regular file (a device such as /dev/full, a FIFO) is
-    refused, exit code 2; a file that cannot be written (a name too long, /proc, a full
-    disk) is :class:`RunFailed`, exit code 1."""
+    refused, exit code 2, and so is a path whose folder does not exist (it is not
+    created); a file that cannot be written (a name too long, /proc, a full disk) is
+    :class:`RunFailed`, exit code 1. Says on stderr where the mission was saved."""
     import stat
 
     import yaml
@@ -591,10 +621,16 @@ def _save_mission(mapping: dict, path: Path) -> None:
         raise InputError(
             [f"auvpf: --save-mission {path}: is not a regular file (expected a new file or a regular file)"]
         )
+    parent = Path(path).parent
+    if st is None and not parent.is_dir():  # (is_dir: False for a missing folder and for a file)
+        what = "is not a folder" if parent.exists() else "does not exist"
+        raise InputError([f"auvpf: --save-mission {path}: the folder {parent} {what} (expected a file in an "
+                          "existing folder; nothing written)"])  # fmt: skip
     try:
         write_file_atomic(path, yaml.safe_dump(mapping, sort_keys=False).encode("utf-8"))
     except OSError as exc:
         raise RunFailed(f"--save-mission {path}: cannot write it: {exc.strerror or exc}") from None
+    click.echo(f"auvpf: mission saved to {path} (rerun it with auvpf run {path})", err=True)
 
 
 def _vec(name: str, metavar: str, help_: str):
@@ -666,13 +702,37 @@ def _option_name(key: str) -> str:
     return "--" + key.replace("_", "-")
 
 
+def _xyz(v) -> str:
+    return "(" + ", ".join(f"{float(c):g}" for c in v) + ")"
+
+
+def _built_text(text: str) -> str | None:
+    """``text`` with a mission's advice on its simulation keys in the options the user of a
+    built mission has (no --step or --output-step), or None when there is none."""
+    from auvpf.missions import DEFAULT_SIMULATION  # imported already: the mission was built
+
+    step, out = DEFAULT_SIMULATION["step"], DEFAULT_SIMULATION["output_step"]
+    for mission_text, option_text in (
+        ("raise step or shorten duration", f"a shorter --duration: a mission built from options steps at {step:g} s"),
+        ("raise output_step or shorten duration",
+         f"a shorter --duration: a mission built from options saves every {out:g} s"),
+    ):  # fmt: skip
+        if mission_text in text:
+            return text.replace(mission_text, option_text)
+    return None
+
+
 def _labeller(command: str, points_file: Path | None = None, lines: list[int] | None = None):
     """The ``where`` of :func:`auvpf.config.mission_from_mapping` for a mission built
     from the options of ``command``: a problem names its option (``--pitch``), or the
     points file and the line of the waypoint it is about."""
     import re
 
-    def where(loc: tuple, text: str) -> str:
+    def where(loc: tuple, text: str) -> str | tuple[str, str]:
+        reworded = _built_text(text)
+        return label(loc, text) if reworded is None else (label(loc, text), reworded)
+
+    def label(loc: tuple, text: str) -> str:
         if loc[:2] == ("waypoints", "points") or loc == ("waypoints",):
             if points_file is None:
                 return f"auvpf {command}: waypoints"
@@ -737,7 +797,11 @@ def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
             dx, dy = o["target"][0] - start[0], o["target"][1] - start[1]
             if math.hypot(dx, dy) > 1e-9:
                 heading = math.atan2(dy, dx)
-            else:  # reported with the other problems
+            elif math.dist(o["target"], start) <= 1e-9:  # reported with the other problems
+                problems.append(f"--start: the start {_xyz(start)} is the parking position --target (expected a "
+                                "start away from the target: the vehicle parks there from a path that leads to it)")  # fmt: skip
+                heading = 0.0
+            else:
                 problems.append("--heading: required when --target is straight above or below the start "
                                 "(no horizontal bearing to default to)")  # fmt: skip
                 heading = 0.0

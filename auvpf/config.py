@@ -1210,14 +1210,33 @@ def known_keys(model: type[BaseModel], loc: tuple) -> list[str]:
     return keys
 
 
+_LOOKALIKE = str.maketrans("lio", "110")
+"""Letters typed for the digits they look like (m1l for m11, m5O for m50), after case folding."""
+
+
+def close_key(key: str, keys: list[str]) -> str | None:
+    """The known key that ``key`` is a near-typo of, or None: difflib's closest match
+    (ratio >= 0.7), else the closest after case folding and reading l, i as 1 and o as 0
+    (the chapter's names are short, letters and digits: 'm1l' is one character from
+    'm11', a ratio of 0.67)."""
+    close = difflib.get_close_matches(key, keys, n=1, cutoff=0.7)
+    if close:
+        return close[0]
+    folded = {}
+    for k in keys:
+        folded.setdefault(k.lower().translate(_LOOKALIKE), k)
+    close = difflib.get_close_matches(key.lower().translate(_LOOKALIKE), list(folded), n=1, cutoff=0.7)
+    return folded[close[0]] if close else None
+
+
 def _unknown_key(err: dict, model: type[BaseModel] | None) -> str:
     """``unknown key (did you mean 'duration'?)`` when a known key of that mapping is
     close to the given one (difflib), else ``unknown key (not part of the schema)``."""
     key = err["loc"][-1] if err["loc"] else None
     if model is not None and isinstance(key, str):
-        close = difflib.get_close_matches(key, known_keys(model, tuple(err["loc"][:-1])), n=1, cutoff=0.7)
+        close = close_key(key, known_keys(model, tuple(err["loc"][:-1])))
         if close:
-            return f"unknown key (did you mean {close[0]!r}?)"
+            return f"unknown key (did you mean {close!r}?)"
     return "unknown key (not part of the schema)"
 
 
@@ -1379,7 +1398,7 @@ def _merge_unions(found: list[tuple[tuple, tuple | None, dict, str]]) -> list[tu
 Where = Callable[[tuple, str], str]
 """For a mission built from command-line options: ``where(field_path, text)`` is what a
 message says in place of ``FILE: field.path`` (for example ``--pitch``, or a points file
-and its line)."""
+and its line), or that and the text reworded in the options' terms."""
 
 
 def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: tuple = (),
@@ -1390,7 +1409,10 @@ def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: 
     out = []
     for loc, line, text in sorted(problems, key=lambda p: (p[1] is None, p[1] or 0)):
         if where is not None:
-            out.append(f"{where(tuple(loc), text)}: {text}")
+            label = where(tuple(loc), text)
+            if isinstance(label, tuple):  # the field's name and the text in the caller's terms
+                label, text = label
+            out.append(f"{label}: {text}")
             continue
         field = ".".join(_key_text(p) for p in prefix + tuple(loc)) or "(top level)"
         at = f" (line {line})" if line else ""

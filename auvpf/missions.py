@@ -33,7 +33,7 @@ import numpy as np
 
 from . import controller as C
 from .config import DEFAULT_CORNER_RADIUS
-from .paths import CHAIN, LINE, chain_from_waypoints, chain_points, pack_chain, pack_path, path_eval
+from .paths import CHAIN, LINE, chain_from_waypoints, chain_points, pack_chain, pack_path, path_eval, waypoint_turns
 
 __all__ = [
     "MissionPath",
@@ -42,6 +42,7 @@ __all__ = [
     "search_window",
     "parking_metrics",
     "waypoint_metrics",
+    "REACH_MARGIN",
     "default_config",
     "BUILT_NAMES",
     "Points",
@@ -162,6 +163,12 @@ def parking_metrics(result) -> dict:
     }
 
 
+REACH_MARGIN = 0.3
+"""m: a waypoint is reached when the vehicle's closest approach to it is at most
+delta_e + REACH_MARGIN (the look-ahead distance d_e settles at delta_e by design, and the
+through corner curves pass each waypoint within it; issue 9, item 4)."""
+
+
 def waypoint_metrics(result) -> dict:
     """Closest approach of the vehicle to each waypoint (m) and its time (s), over every
     accepted integration step (kept inside the compiled loop: ``result.peaks``, see
@@ -170,15 +177,27 @@ def waypoint_metrics(result) -> dict:
 
     Waypoint i is looked for while the virtual vessel is between waypoints i-1 and i+1
     (s_{i-1} <= s <= s_{i+1}), so that a route that comes back near an earlier waypoint
-    does not count twice; "passed in order" means these times increase."""
+    does not count twice. It is reached when its closest approach is at most its
+    ``reached_within_m`` (a list, per waypoint): delta_e + :data:`REACH_MARGIN`, plus,
+    with ``corners: cut``, the depth R (1/cos(a/2) - 1) by which the arc of its corner
+    passes inside it by design; ``not_reached`` lists the
+    indices of the others, and ``in_order`` means every waypoint reached, at increasing
+    times."""
     cols = {n: i for i, n in enumerate(result.columns)}
     last = result.trajectory[-1]
     pts = np.asarray(result.mission.waypoints.points, dtype=float)
     out = [dict(w) for w in result.peaks["waypoints"]]
+    wp, base = result.mission.waypoints, float(result.mission.gains.delta_e + REACH_MARGIN)
+    within = [base] * len(out)
+    if wp.corners == "cut":  # the arc passes inside the waypoint by R (1/cos(a/2) - 1) by design
+        for i, a, radius, _ in waypoint_turns(wp.points, wp.radius, wp.corners, result.mission.initial.position):
+            within[i] = base + radius * (1.0 / math.cos(0.5 * a) - 1.0)
+    missed = [w["index"] for w, lim in zip(out, within) if w["closest_approach"] is None or not w["closest_approach"] <= lim]
     times = [w["t"] for w in out]
-    in_order = all(a is not None and b is not None and a <= b for a, b in zip(times, times[1:]))
+    in_order = not missed and all(a <= b for a, b in zip(times, times[1:]))
     final = float(np.linalg.norm(last[[cols["x"], cols["y"], cols["z"]]] - pts[-1]))
-    return {"waypoints": out, "in_order": in_order, "final_distance_to_last": final}
+    return {"waypoints": out, "reached_within_m": within, "not_reached": missed, "in_order": in_order,
+            "final_distance_to_last": final}  # fmt: skip
 
 
 # --------------------------------------------------------------------------- building missions

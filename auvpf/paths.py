@@ -454,11 +454,16 @@ def chain_from_waypoints(points, radius: float, corners: str = "through",
     that reverses (a turn of 180 degrees, at any radius), a radius too big for its legs
     (with the largest that fits), a leg or a corner curve steeper than ``max_climb``
     (rad, :data:`MAX_PATH_CLIMB`: Assumption 13.1, 13.14, with a margin; a curve through
-    the vertical among them), checked on every segment exactly (:func:`chain_slopes`)."""
+    the vertical among them), checked on every segment exactly (:func:`chain_slopes`),
+    except the lead-in leg from ``start`` and the curve at its end, which the user did not
+    draw (vertical, they are refused all the same)."""
     P, off, d, lengths, name, turn, reach = _corners(points, radius, corners, start, min_horizontal)
     n = len(P)
     rows, owner, s_pt = _chain_rows(P, d, lengths, turn, reach, corners)
-    _check_climb(rows, owner, name, max_climb)
+    # the lead-in leg from the start and the curve at its end are not the user's route
+    # (a start off the path is the business of the start rule and the turn, section 13.5)
+    drawn = ~((owner[:, 0] == 0) & (owner[:, 1] < off)) & ~((owner[:, 0] == 1) & (owner[:, 1] <= off))
+    _check_climb(rows, owner, name, max_climb, drawn)
     segs = [Segment(int(r[0]), r[1], r[2], tuple(r[3:])) for r in rows.tolist()]
     return segs, s_pt[off:]
 
@@ -526,14 +531,14 @@ def _chain_rows(P, d, lengths, turn, reach, corners: str):
     return rows, owner, s_pt
 
 
-def _check_climb(rows, owner, name, max_climb: float) -> None:
+def _check_climb(rows, owner, name, max_climb: float, drawn: np.ndarray) -> None:
     """Refuse a chain (rows of :func:`_chain_rows`) whose flight-path angle exceeds
     ``max_climb`` (rad) anywhere (:data:`MAX_PATH_CLIMB`, Assumption 13.1 with its
     margin), naming the first leg that does, else the first corner curve: owner[k] = (0, i) for the leg from P[i]
     to P[i+1], (1, j) for the curve at P[j]."""
     prm = np.concatenate([[len(rows)], rows.ravel()])
     _, tz_max = chain_slopes(prm)
-    bad = np.flatnonzero(tz_max > math.sin(min(max_climb, 0.5 * math.pi)) + 1e-12)
+    bad = np.flatnonzero(drawn & (tz_max > math.sin(min(max_climb, 0.5 * math.pi)) + 1e-12))
     if not len(bad):
         return
     legs_bad = bad[owner[bad, 0] == 0]

@@ -307,3 +307,62 @@ def test_a_mission_file_files_mission_level_problems_under_their_field_and_line(
     assert res.exit_code == 2
     assert res.stderr.startswith(f"{path}: initial.s: 5000 m is outside the waypoint chain (expected 0 <= s <= ")
     assert res.stderr.endswith(" (line 8)\n")
+
+
+def test_a_file_of_another_kind_is_named_in_one_line(tmp_path):
+    """A mission given to batch, a suite or a points file given to run: one line that says
+    what the file is and which command takes it (before: 9 'unknown key' lines, 7 'missing
+    required field' lines, 'must be a mapping of keys')."""
+    (tmp_path / "route.csv").write_text("x,y,z\n0,0,0\n20,0,0\n")
+    mission, suite, points = ROOT / "missions/helix.yaml", ROOT / "suites/ci.yaml", tmp_path / "route.csv"
+    cases = [
+        (["batch", str(mission), "-o", str(tmp_path / "b")], f"{mission}: (top level): this is a mission file, not a "
+                                                            f"suite: use auvpf run {mission}"),
+        (["run", str(suite)], f"{suite}: (top level): this is a suite file, not a mission: use auvpf batch {suite}"),
+        (["run", str(points)], f"{points}: (top level): this is a points file, not a mission: use auvpf waypoints "
+                               f"{points}"),
+    ]  # fmt: skip
+    for args, line in cases:
+        res = runner().invoke(main, args)
+        assert res.exit_code == 2 and res.stderr == line + "\n", res.output
+    assert not (tmp_path / "b").exists()
+
+
+def test_near_typos_of_the_chapters_names_get_a_hint(tmp_path):
+    from auvpf.config import close_key
+
+    keys = ["m11", "m22", "m33", "d11", "k1", "duration"]
+    assert close_key("m1l", keys) == "m11" and close_key("M11", keys) == "m11" and close_key("dll", keys) == "d11"
+    assert close_key("m2", keys) == "m22" and close_key("duraton", keys) == "duration"
+    assert close_key("zeta", keys) is None
+    text = (ROOT / "configs/vehicles/stand-in.yaml").read_text().replace("\nm11:", "\nm1l:")
+    (tmp_path / "v.yaml").write_text(text)
+    res = runner().invoke(main, ["check", "--target", "50", "20", "10", "--vehicle", str(tmp_path / "v.yaml")])
+    assert res.exit_code == 2
+    assert "v.yaml: m1l: unknown key (did you mean 'm11'?)" in res.stderr
+
+
+def test_park_and_waypoints_messages_name_what_the_user_can_change(tmp_path):
+    res = runner().invoke(main, ["park", "--target", "50", "20", "10", "--start", "50", "20", "10"])
+    assert res.exit_code == 2
+    assert res.stderr == ("--start: the start (50, 20, 10) is the parking position --target (expected a start away "
+                          "from the target: the vehicle parks there from a path that leads to it)\n")  # fmt: skip
+    (tmp_path / "route.csv").write_text("x,y,z\n0,0,0\n20,0,0\n")
+    for args in (["park", "--target", "50", "20", "10"], ["waypoints", str(tmp_path / "route.csv")]):
+        res = runner().invoke(main, [*args, "--duration", "1e12"])
+        assert res.exit_code == 2
+        assert res.stderr == ("--duration: duration/step = 5e+14 RK4 steps is too many (expected at most 2e+08: a "
+                              "shorter --duration: a mission built from options steps at 0.002 s)\n")  # fmt: skip
+
+
+def test_save_mission_refuses_a_missing_folder_and_says_where_it_saved(tmp_path):
+    target = tmp_path / "missing" / "x.yaml"
+    res = runner().invoke(main, ["check", "--target", "50", "20", "10", "--save-mission", str(target)])
+    assert res.exit_code == 2
+    assert res.stderr == (f"auvpf: --save-mission {target}: the folder {target.parent} does not exist (expected a "
+                          "file in an existing folder; nothing written)\n")  # fmt: skip
+    assert not target.parent.exists()
+    saved = tmp_path / "x.yaml"
+    res = runner().invoke(main, ["check", "--target", "50", "20", "10", "--save-mission", str(saved)])
+    assert res.exit_code == 0 and saved.is_file()
+    assert res.stderr.endswith(f"auvpf: mission saved to {saved} (rerun it with auvpf run {saved})\n")

@@ -862,9 +862,11 @@ def test_summary_line_fits_the_mission_kind_and_tells_close_numbers_apart():
     )
     wps = [{"index": 0, "closest_approach": 0.49, "t": 5.8}, {"index": 1, "closest_approach": 0.07, "t": 90.0},
            {"index": 2, "closest_approach": None, "t": None}]  # fmt: skip
-    waypoints = _summary(waypoints={"waypoints": wps, "in_order": False, "final_distance_to_last": 3.0},
+    wps.append({"index": 3, "closest_approach": 18.23, "t": 60.0})
+    waypoints = _summary(waypoints={"waypoints": wps, "in_order": False, "final_distance_to_last": 18.23,
+                                    "reached_within_m": [0.5, 0.5, 0.5, 0.5], "not_reached": [2, 3]},
                          converged=False)  # fmt: skip
     line = summary_line(waypoints, Path("OUT"))
     assert "; NOT converged (distance to the path and d_e within 0.5 m); " in line
-    assert line.endswith("; waypoints NOT in order, worst closest approach 0.4900 m (waypoint 0), "
-                         "1 not reached; max |tau_u| 2292 N -> OUT")  # fmt: skip
+    assert line.endswith("; waypoints NOT in order, worst closest approach 18.23 m (waypoint 3); not reached: "
+                         "waypoints 2 (never near), 3 (18.23 m > 0.5 m); max |tau_u| 2292 N -> OUT")  # fmt: skip

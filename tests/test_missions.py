@@ -112,6 +112,22 @@ def test_waypoints_are_passed_in_order_and_the_run_ends_at_the_last(waypoints):
     assert out["final_distance_to_last"] < 2.0
 
 
+def test_in_order_means_every_waypoint_reached_in_order(waypoints, tmp_path):
+    """A waypoint is reached within delta_e + 0.3 m (missions.REACH_MARGIN); a run that
+    stops before the last one is not 'in order' (before: 'in order' with the last
+    waypoint 18 m away)."""
+    out = M.waypoint_metrics(waypoints)
+    assert out["not_reached"] == [] and out["reached_within_m"] == [0.2 + M.REACH_MARGIN] * 6
+    pts = [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0], [40.0, 40.0, 2.0]]
+    m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], pts, 4.0, VEHICLE, GAINS, duration=40.0)
+    r = S.run(mission_from_mapping(m, tmp_path / "short.yaml"))
+    assert r.status == "ok", r.reason
+    out = M.waypoint_metrics(r)
+    times = [w["t"] for w in out["waypoints"]]
+    assert times == sorted(times)  # increasing times alone are not enough
+    assert out["waypoints"][2]["closest_approach"] > 5.0 and out["not_reached"] == [2] and not out["in_order"]
+
+
 def test_switching_rule_segments_advance_and_states_carry_over(waypoints):
     r = waypoints
     seg = _col(r, "segment")
