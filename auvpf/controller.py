@@ -26,8 +26,8 @@ parameter (the "known" parts of u_d' and v2d') are propagated by the chain rule
 the parts through v' and w' (surge loop) and v1' (attitude loop) enter the regressors
 through du_d/dv = -a2/a1, du_d/dw = -a3/a1 and dv2d/dv1 = J2^-1 W J1.
 
-Packed inputs (built only in :func:`auvpf.simulate.build_problem`):
-    cp      controller constants, indices C*,
+Inputs (built only in :func:`auvpf.simulate.build_problem`):
+    gains   the design constants, :class:`Gains`; speed the speed law, :class:`SpeedLaw`,
     bound   omega_M of every estimate (13.52), mu the projection widths,
     x       closed-loop state: eta1, eta2, v1, v2, s, theta1^, theta2^, theta3^, theta4^.
 """
@@ -37,44 +37,57 @@ from __future__ import annotations
 import itertools
 import math
 import re
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from . import errors as E
 from .errors import error_coordinates, error_rates
-from .layout import ESTIMATE_GROUPS
-from .vehicle import VEHICLE_KEYS
+from .layout import ESTIMATE_GROUPS, N_G_ROW, N_ROW, N_SHARED, NX, THETA_EXPR, THETA_NAMES, VEHICLE_KEYS, X_S, X_TH
 
 __all__ = [
-    "N1", "N2", "N3", "N4", "NTH", "X_TH", "NX", "NCP", "NAUX",
+    "N1", "N2", "N3", "N4", "NTH", "X_S", "X_TH", "NX", "NAUX", "Gains", "SpeedLaw",
     "THETA_NAMES", "THETA_EXPR", "THETA_MONOMIALS", "TAU_MAX_KEYS", "BOX_KEYS", "theta_nominal",
     "theta_bounds", "proj", "u0_law", "control",
     "U0_PATH", "U0_PARK", "U0_ARRIVE", "TURN", "FOLLOW",
 ]  # fmt: skip
 
-# --- sizes and offsets of the estimates in the closed-loop state x
+# --- sizes and offsets of the estimates in the closed-loop state x (auvpf.layout)
 N1, N2, N3, N4 = ESTIMATE_GROUPS
-NSH = 17  # theta3 entries shared by the three rows of M2; then a block of 16 per row
 NTH = N1 + N2 + N3 + N4
-X_S = 12  # path parameter s
-X_TH = 13  # first estimate
 O1, O2, O3, O4 = X_TH, X_TH + N1, X_TH + N1 + N2, X_TH + N1 + N2 + N3
-NX = X_TH + NTH
 
-# --- controller constants cp
-CK1, CDELTA, CC1 = 0, 1, 2
-CK2 = 3  # 3 entries
-CK3 = 6  # 3 entries
-CE2 = 9  # epsilon_21..23
-CE4 = 12  # epsilon_41..43
-CG1, CG2, CG3, CG4 = 15, 16, 17, 18  # adaptation gains
-CU0, CCHI1, CCHI2, CCHI3, CT0 = 19, 20, 21, 22, 23
-CROB = 24  # 1.0: robust terms on; 0.0: off (used by the certainty-equivalence tests)
-CU0KIND = 25  # speed law: U0_PATH (13.44), U0_PARK (13.96), U0_ARRIVE (13.96 along the path)
-CPP = 26  # 3 entries: parking point p_p (U0_PARK), m
-CSEND = 29  # path parameter of the final point (U0_ARRIVE)
-NCP = 30
+
+class Gains(NamedTuple):
+    """The controller's design constants with the chapter's names (the ``gains`` block
+    of a mission file); floats, or tuples of three floats for the diagonal matrices."""
+
+    k1: float  # 1/s, surge virtual control gain (13.42)
+    delta_e: float  # m, the distance d_e is driven to (13.42)
+    c1: float  # kg/s, surge input gain (13.48)
+    K2: tuple[float, float, float]  # 1/s, diagonal of K2 (13.55)
+    K3: tuple[float, float, float]  # kg m^2/s, diagonal of K3 (13.59)
+    epsilon_2: tuple[float, float, float]  # epsilon_21..23 of the robust terms (13.48)
+    epsilon_4: tuple[float, float, float]  # epsilon_41..43 of the robust terms (13.59)
+    gamma_theta1: float  # adaptation gain of theta1 (13.49)
+    gamma_theta2: float  # adaptation gain of theta2 (13.49)
+    gamma_theta3: float  # adaptation gain of theta3 (13.60)
+    gamma_theta4: float  # adaptation gain of theta4 (13.60)
+    robust: float = 1.0  # 1.0: robust terms on; 0.0: off (the certainty-equivalence tests)
+
+
+class SpeedLaw(NamedTuple):
+    """The speed law of the virtual vessel (see U0_PATH) and its constants."""
+
+    kind: int  # U0_PATH (13.44), U0_PARK (13.96) or U0_ARRIVE (13.96 along the path)
+    u0_star: float  # m/s, cruise speed u0*
+    chi1: float  # 13.44: dimensionless; 13.96: 1/m
+    chi2: float  # 13.44: 1/s; 13.96: 1/m
+    chi3: float  # 13.44: 1/m; 13.96: unused (0)
+    p_p: tuple[float, float, float]  # m, parking point (U0_PARK)
+    s_end: float  # path parameter of the final point (U0_ARRIVE)
+
 
 U0_PATH, U0_PARK, U0_ARRIVE = 0, 1, 2
 """Speed laws of the virtual vessel:
@@ -93,34 +106,6 @@ AV2DK = 24  # 3 entries: known part of v2d'
 AB = 27  # 9 entries: dv2d/dv1, row-major
 NAUX = 36
 
-# --- the parameter tables ---------------------------------------------------------
-_ROWS = ("m44", "m55", "m66")
-THETA_EXPR = (
-    # theta1 (13.51)
-    ["m22", "m33", "d11", "d_u2", "d_u3", "m11", "m11*m33/m22", "m11^2/m22", "m11*d22/m22",
-     "m11*d_v2/m22", "m11*d_v3/m22", "m11^2/m33", "m11*m22/m33", "m11*d33/m33",
-     "m11*d_w2/m33", "m11*d_w3/m33"]
-    # theta2 (13.51)
-    + ["tau_Eu_max", "m11/m22*tau_Ev_max", "m11/m33*tau_Ew_max"]
-    # theta3 (derived from 13.58): shared entries, then one block of 16 per row of M2
-    + ["m11", "m22", "m33", "m44", "m55", "m66", "d44", "d_p2", "d_p3", "d55", "d_q2", "d_q3",
-       "d66", "d_r2", "d_r3", "restoring_roll", "restoring_pitch"]
-    + [f"{mj}{tail}" for mj in _ROWS for tail in (
-        "/m11", "*m22/m11", "*m33/m11", "*d11/m11", "*d_u2/m11", "*d_u3/m11",
-        "*m33/m22", "*m11/m22", "*d22/m22", "*d_v2/m22", "*d_v3/m22",
-        "*m11/m33", "*m22/m33", "*d33/m33", "*d_w2/m33", "*d_w3/m33")]
-    # theta4 (derived from 13.58): per row j of M2: tau_E,j+3 max, then m_jj/m_kk tau_Ek max
-    + [f"{t}" for mj, own in zip(_ROWS, ("tau_Ep_max", "tau_Eq_max", "tau_Er_max"))
-       for t in (own, f"{mj}/m11*tau_Eu_max", f"{mj}/m22*tau_Ev_max", f"{mj}/m33*tau_Ew_max")]
-)  # fmt: skip
-"""What each estimate estimates, in the order of x[X_TH:]."""
-THETA_NAMES = tuple(
-    [f"theta1_{i + 1}" for i in range(N1)]
-    + [f"theta2_{i + 1}" for i in range(N2)]
-    + [f"theta3_{i + 1}" for i in range(N3)]
-    + [f"theta4_{i + 1}" for i in range(N4)]
-)
-assert len(THETA_EXPR) == NTH
 
 
 TAU_MAX_KEYS = ("tau_Eu_max", "tau_Ev_max", "tau_Ew_max", "tau_Ep_max", "tau_Eq_max", "tau_Er_max")
@@ -212,50 +197,57 @@ def proj(varpi, est, omega_m, mu):
 
 
 @njit(cache=True, error_model="numpy")
-def u0_law(t, de, dep, cp):
+def u0_law(t, t0, de, dep, sl):
     """Speed of the virtual vessel u0 (m/s) and its partials du0/dt (m/s^2),
-    du0/dd_e (1/s) and du0/dd_ep (1/s), for the law cp[CU0KIND] (see U0_PATH)."""
-    ed = math.exp(-cp[CCHI3] * de) if cp[CU0KIND] == U0_PATH else math.exp(-cp[CCHI2] * de)
-    if cp[CU0KIND] == U0_PATH:
-        ex = math.exp(-cp[CCHI2] * (t - cp[CT0]))
-        u0 = cp[CU0] * (1.0 - cp[CCHI1] * ex) * ed  # (13.44)
-        return u0, cp[CU0] * cp[CCHI1] * cp[CCHI2] * ex * ed, -cp[CCHI3] * u0, 0.0
-    ep = math.exp(-cp[CCHI1] * dep)
-    u0 = cp[CU0] * (1.0 - ep) * ed  # (13.96)
-    return u0, 0.0, -cp[CCHI2] * u0, cp[CU0] * cp[CCHI1] * ep * ed
+    du0/dd_e (1/s) and du0/dd_ep (1/s), for the law ``sl`` (a :class:`SpeedLaw`);
+    t0 (s) is the start of path following (13.44)."""
+    ed = math.exp(-sl.chi3 * de) if sl.kind == U0_PATH else math.exp(-sl.chi2 * de)
+    if sl.kind == U0_PATH:
+        ex = math.exp(-sl.chi2 * (t - t0))
+        u0 = sl.u0_star * (1.0 - sl.chi1 * ex) * ed  # (13.44)
+        return u0, sl.u0_star * sl.chi1 * sl.chi2 * ex * ed, -sl.chi3 * u0, 0.0
+    ep = math.exp(-sl.chi1 * dep)
+    u0 = sl.u0_star * (1.0 - ep) * ed  # (13.96)
+    return u0, 0.0, -sl.chi2 * u0, sl.u0_star * sl.chi1 * ep * ed
 
 
 @njit(cache=True, error_model="numpy")
-def distance_to_end(s, e, cp):
+def distance_to_end(s, e, sl):
     """d_ep of (13.96) and its derivative per unit s': for U0_PARK the distance from
     p_d(s) to p_p, for U0_ARRIVE the path parameter left, s_end - s (0 past the end)."""
-    if cp[CU0KIND] == U0_PARK:
-        dx = e[E.PD] - cp[CPP]
-        dy = e[E.PD + 1] - cp[CPP + 1]
-        dz = e[E.PD + 2] - cp[CPP + 2]
+    if sl.kind == U0_PARK:
+        dx = e[E.PD] - sl.p_p[0]
+        dy = e[E.PD + 1] - sl.p_p[1]
+        dz = e[E.PD + 2] - sl.p_p[2]
         dep = math.sqrt(dx * dx + dy * dy + dz * dz)
         if dep < 1e-12:
             return 0.0, 0.0
         return dep, (dx * e[E.PD + 3] + dy * e[E.PD + 4] + dz * e[E.PD + 5]) / dep
-    if cp[CU0KIND] == U0_ARRIVE:
-        left = cp[CSEND] - s
+    if sl.kind == U0_ARRIVE:
+        left = sl.s_end - s
         return (left, -1.0) if left > 0.0 else (0.0, 0.0)
     return 0.0, 0.0
 
 
 @njit(cache=True, error_model="numpy")
-def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
+def control(t, x, phase, t0, model, work, dth):
     """Evaluate the controller at time t (s) and closed-loop state x, in ``phase``
     (FOLLOW: the path-following controller; TURN: section 13.5's manoeuvre, with surge
     off (tau_u = 0), the virtual vessel waiting (s' = 0), theta1 and theta2 frozen, and
     the attitude loop (13.55)-(13.60) turning the vehicle towards p_d(s)).
 
-    Writes: e and ed (error record and its rates, see :mod:`auvpf.errors`), F (3 x N3)
-    and G (3 x N4) regressors, aux (virtual controls, inputs and diagnostics, indices
-    A*), dth (the N1+N2+N3+N4 estimate rates of 13.49 and 13.60). Returns s' (13.43).
+    Reads from ``model`` (:class:`auvpf.core.Model`) the gains (:class:`Gains`), the
+    speed law (:class:`SpeedLaw`, with t0 (s) the start of path following, 13.44), the
+    path and the projection bounds and widths (13.52). Writes into ``work``
+    (:class:`auvpf.core.Work`): e and ed (error record and its rates, see
+    :mod:`auvpf.errors`), F (3 x N3) and G (3 x N4) regressors, aux (virtual controls,
+    inputs and diagnostics, indices A*); and dth (the N1+N2+N3+N4 estimate rates of
+    13.49 and 13.60). Returns s' (13.43).
     FOLLOW requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0,
     |theta| < pi/2; TURN requires d_e, a_e > 0 and |theta| < pi/2.
     """
+    gains, sl, pkind, pprm, bound, mu = model.gains, model.speed, model.pkind, model.pprm, model.bound, model.mu
+    e, ed, F, G, aux = work.e, work.ed, work.F, work.G, work.aux
     phi, theta, psi = x[3], x[4], x[5]
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
     error_coordinates(x[0], x[1], x[2], phi, theta, psi, x[X_S], pkind, pprm, e)
@@ -267,8 +259,8 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
 
     # ---- surge loop -------------------------------------------------------------
     follow = phase == FOLLOW
-    dep, ddep_ds = distance_to_end(x[X_S], e, cp)
-    u0, du0_dt, du0_dde, du0_ddep = u0_law(t, de, dep, cp)  # (13.44) or (13.96)
+    dep, ddep_ds = distance_to_end(x[X_S], e, sl)
+    u0, du0_dt, du0_dde, du0_ddep = u0_law(t, t0, de, dep, sl)  # (13.44) or (13.96)
     sd = a1 * u0 / (de * sig) if follow else 0.0  # s' (13.43); the virtual vessel waits in TURN
     # p_e' = p_d' s' - J1 v1 (from 13.10 and 13.1)
     qx = x1 * sd - (R[0] * u + R[1] * v + R[2] * w)
@@ -277,14 +269,14 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     error_rates(e, qx, qy, qz, p, q, r, sd, ed)
     dde = ed[E.DDE]
     th21, th22, th23 = x[O2], x[O2 + 1], x[O2 + 2]
-    rob = cp[CROB]
+    rob = gains.robust
     if follow:
         da1, da2, da3 = ed[E.DA1], ed[E.DA2], ed[E.DA3]
         drho = ed[E.DRHO_P] + (e[E.XE] * x2 + e[E.YE] * y2 + e[E.ZE] * z2) * sd
         dsig = ed[E.DSIG]
         # u0' with d_e's part lumped in (text after 13.47), and d_ep's for (13.96)
         du0 = du0_dt + du0_dde * dde + du0_ddep * ddep_ds * sd
-        k1, delta = cp[CK1], cp[CDELTA]
+        k1, delta = gains.k1, gains.delta_e
         lat = a2 * v + a3 * w
         look = u0 * rho / (de * sig)
         ud = k1 * (de - delta) - lat / a1 + look  # (13.42)
@@ -308,21 +300,21 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
         th1f1 = 0.0
         for j in range(N1):
             th1f1 += th1[j] * f1[j]
-        e21, e22, e23 = cp[CE2], cp[CE2 + 1], cp[CE2 + 2]
+        e21, e22, e23 = gains.epsilon_2
         tau_u = (
-            -cp[CC1] * ut
+            -gains.c1 * ut
             - th1f1
             - rob * th21 * math.tanh(ut * th21 / e21)
             - rob * th22 * dudv * math.tanh(dudv * ut * th22 / e22)
             - rob * th23 * dudw * math.tanh(dudw * ut * th23 / e23)
         )  # (13.48)
         # update laws (13.49) with projection (13.52)
-        g1, g2 = cp[CG1], cp[CG2]
+        gamma_th1, gamma_th2 = gains.gamma_theta1, gains.gamma_theta2
         for j in range(N1):
-            dth[j] = g1 * proj(ut * f1[j], th1[j], bound[j], mu[j])
-        dth[N1] = g2 * proj(abs(ut), th21, bound[N1], mu[N1])
-        dth[N1 + 1] = g2 * proj(abs(ut * dudv), th22, bound[N1 + 1], mu[N1 + 1])
-        dth[N1 + 2] = g2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
+            dth[j] = gamma_th1 * proj(ut * f1[j], th1[j], bound[j], mu[j])
+        dth[N1] = gamma_th2 * proj(abs(ut), th21, bound[N1], mu[N1])
+        dth[N1 + 1] = gamma_th2 * proj(abs(ut * dudv), th22, bound[N1 + 1], mu[N1 + 1])
+        dth[N1 + 2] = gamma_th2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
     else:
         # TURN (section 13.5): surge off; u_d is undefined there (a1 may be <= 0) and is
         # reported as 0; the surge-loop estimates are frozen.
@@ -342,16 +334,16 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     # f_2gamma (13.38), atan2 form: (0, theta_d', -psi_d')
     f2g1 = wt1 * qx + wt2 * qy + wt3 * qz
     f2g2 = -(wp1 * qx + wp2 * qy)
-    g1e, g2e = e[E.G1], e[E.G2]
-    k21, k22, k23 = cp[CK2], cp[CK2 + 1], cp[CK2 + 2]
+    gamma1, gamma2 = e[E.G1], e[E.G2]
+    k21, k22, k23 = gains.K2
     # right-hand side of (13.55): n = -f_2gamma - K2 eta_2gamma
     n0 = -k21 * phi
-    n1 = -f2g1 - k22 * g1e
-    n2 = -f2g2 - k23 * g2e
+    n1 = -f2g1 - k22 * gamma1
+    n2 = -f2g2 - k23 * gamma2
     Ji = (1.0, 0.0, -st, 0.0, cf, sf * ct, 0.0, -sf, cf * ct)  # J2^-1 (vehicle.j2_inv)
-    pd_ = Ji[0] * n0 + Ji[1] * n1 + Ji[2] * n2  # v2d (13.55), rad/s
-    qd_ = Ji[3] * n0 + Ji[4] * n1 + Ji[5] * n2
-    rd_ = Ji[6] * n0 + Ji[7] * n1 + Ji[8] * n2
+    p_d = Ji[0] * n0 + Ji[1] * n1 + Ji[2] * n2  # v2d (13.55), rad/s
+    q_d = Ji[3] * n0 + Ji[4] * n1 + Ji[5] * n2
+    r_d = Ji[6] * n0 + Ji[7] * n1 + Ji[8] * n2
     # known part of v2d' (v1' = 0): q' = p_d'' s'^2 + p_d' s'' - J1 (v2 x v1)
     cx_ = q * w - r * v
     cy_ = r * u - p * w
@@ -373,9 +365,9 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     dJ5 = cf * ct * dphi - sf * st * dtheta
     dJ7 = -cf * dphi
     dJ8 = -sf * ct * dphi - cf * st * dtheta
-    a_p = dJ2 * n2 + (Ji[0] * dn0 + Ji[2] * dn2)
-    a_q = dJ4 * n1 + dJ5 * n2 + (Ji[4] * dn1 + Ji[5] * dn2)
-    a_r = dJ7 * n1 + dJ8 * n2 + (Ji[7] * dn1 + Ji[8] * dn2)
+    v2dk_p = dJ2 * n2 + (Ji[0] * dn0 + Ji[2] * dn2)
+    v2dk_q = dJ4 * n1 + dJ5 * n2 + (Ji[4] * dn1 + Ji[5] * dn2)
+    v2dk_r = dJ7 * n1 + dJ8 * n2 + (Ji[7] * dn1 + Ji[8] * dn2)
     # B = dv2d/dv1 = J2^-1 W J1 with W = [0; w_th; -w_ps] (13.58)
     # rows of W J1:
     wj1_0 = wt1 * R[0] + wt2 * R[3] + wt3 * R[6]
@@ -393,13 +385,13 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     B20 = Ji[7] * wj1_0 + Ji[8] * wj2_0
     B21 = Ji[7] * wj1_1 + Ji[8] * wj2_1
     B22 = Ji[7] * wj1_2 + Ji[8] * wj2_2
-    vt1, vt2, vt3 = p - pd_, q - qd_, r - rd_  # (13.54)
+    vt1, vt2, vt3 = p - p_d, q - q_d, r - r_d  # (13.54)
 
-    # regressor F (3 x 65) of F theta3 (13.58); columns follow THETA_EXPR[19:84]. Row j
-    # uses the 17 shared columns and its own block of 16 (17 + 16 j ...); the other rows'
+    # regressor F (3 x N3) of F theta3 (13.58); columns follow theta3 in THETA_EXPR. Row j
+    # uses the N_SHARED shared columns and its own block of N_ROW (N_SHARED + N_ROW j ...); the other rows'
     # blocks are never written and stay zero (F must come zeroed: simulate.new_work).
     for j in range(3):
-        for i in range(NSH):
+        for i in range(N_SHARED):
             F[j, i] = 0.0
     ap, aq, ar = abs(p), abs(q), abs(r)
     # -C1(v1) v1
@@ -410,29 +402,29 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
     F[2, 0] += u * v
     F[2, 1] -= u * v
     # -C2(v2) v2d
-    F[0, 5] -= r * qd_
-    F[0, 4] += q * rd_
-    F[1, 5] += r * pd_
-    F[1, 3] -= p * rd_
-    F[2, 4] -= q * pd_
-    F[2, 3] += p * qd_
+    F[0, 5] -= r * q_d
+    F[0, 4] += q * r_d
+    F[1, 5] += r * p_d
+    F[1, 3] -= p * r_d
+    F[2, 4] -= q * p_d
+    F[2, 3] += p * q_d
     # -D2(v2) v2d, linear + nonlinear (13.5)
-    F[0, 6] = -pd_
-    F[0, 7] = -ap * pd_
-    F[0, 8] = -p * p * pd_
-    F[1, 9] = -qd_
-    F[1, 10] = -aq * qd_
-    F[1, 11] = -q * q * qd_
-    F[2, 12] = -rd_
-    F[2, 13] = -ar * rd_
-    F[2, 14] = -r * r * rd_
+    F[0, 6] = -p_d
+    F[0, 7] = -ap * p_d
+    F[0, 8] = -p * p * p_d
+    F[1, 9] = -q_d
+    F[1, 10] = -aq * q_d
+    F[1, 11] = -q * q * q_d
+    F[2, 12] = -r_d
+    F[2, 13] = -ar * r_d
+    F[2, 14] = -r * r * r_d
     # -g2(eta2) (13.6)
     F[0, 15] = -sf * ct
     F[1, 16] = -st
     # -M2 (known part of v2d')
-    F[0, 3] -= a_p
-    F[1, 4] -= a_q
-    F[2, 5] -= a_r
+    F[0, 3] -= v2dk_p
+    F[1, 4] -= v2dk_q
+    F[2, 5] -= v2dk_r
     # -M2 (dv2d/dv1) M1^-1 (-C1(v1) v2 - D1(v1) v1 + tau1): one block of 16 per row of F,
     # and the matching row of G
     au3 = u * u * u
@@ -445,7 +437,7 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
             b0, b1, b2 = B10, B11, B12
         else:
             b0, b1, b2 = B20, B21, B22
-        o = 17 + 16 * j
+        o = N_SHARED + N_ROW * j
         F[j, o + 0] = -b0 * tau_u
         F[j, o + 1] = -b0 * v * r
         F[j, o + 2] = b0 * w * q
@@ -463,57 +455,58 @@ def control(t, x, cp, pkind, pprm, bound, mu, e, ed, F, G, aux, dth, phase):
         F[j, o + 14] = b2 * aw * w
         F[j, o + 15] = b2 * w * w * w
         # regressor G (3 x 12) of G theta4 (13.58): tau2E - M2 (dv2d/dv1) M1^-1 tau1E
-        G[j, 4 * j] = 1.0  # row j uses only its columns 4j..4j+3; the rest stay zero
-        G[j, 4 * j + 1] = -b0
-        G[j, 4 * j + 2] = -b1
-        G[j, 4 * j + 3] = -b2
+        og = N_G_ROW * j  # row j uses only its columns og..og+3; the rest stay zero
+        G[j, og] = 1.0
+        G[j, og + 1] = -b0
+        G[j, og + 2] = -b1
+        G[j, og + 3] = -b2
 
     # tau_2 (13.59): -K3 v2~ - J2^T eta_2gamma - F theta3^ - robust term (13.61, corrected)
     # J2^T eta_2gamma with J2 = [[1, sf tt, cf tt], [0, cf, -sf], [0, sf/ct, cf/ct]]
     tt = st / ct
     j2t0 = phi
-    j2t1 = sf * tt * phi + cf * g1e + sf / ct * g2e
-    j2t2 = cf * tt * phi - sf * g1e + cf / ct * g2e
+    j2t1 = sf * tt * phi + cf * gamma1 + sf / ct * gamma2
+    j2t2 = cf * tt * phi - sf * gamma1 + cf / ct * gamma2
     th3 = x[O3 : O3 + N3]
     th4 = x[O4 : O4 + N4]
     vt = (vt1, vt2, vt3)
     j2t = (j2t0, j2t1, j2t2)
-    g3, g4 = cp[CG3], cp[CG4]
+    gamma_th3, gamma_th4 = gains.gamma_theta3, gains.gamma_theta4
     for j in range(3):
         ft = 0.0
-        for i in range(NSH):
+        for i in range(N_SHARED):
             ft += F[j, i] * th3[i]
-        for i in range(NSH + 16 * j, NSH + 16 * j + 16):
+        for i in range(N_SHARED + N_ROW * j, N_SHARED + N_ROW * (j + 1)):
             ft += F[j, i] * th3[i]
         sg = 0.0  # sum_i |g_ji| theta4^_i (docs/reading-notes.md, trap 5)
-        for i in range(4 * j, 4 * j + 4):
+        for i in range(N_G_ROW * j, N_G_ROW * (j + 1)):
             sg += abs(G[j, i]) * th4[i]
-        robj = rob * sg * math.tanh(vt[j] * sg / cp[CE4 + j])
-        aux[ATP + j] = -cp[CK3 + j] * vt[j] - j2t[j] - ft - robj  # tau_p, tau_q, tau_r
+        robj = rob * sg * math.tanh(vt[j] * sg / gains.epsilon_4[j])
+        aux[ATP + j] = -gains.K3[j] * vt[j] - j2t[j] - ft - robj  # tau_p, tau_q, tau_r
     # update laws (13.60) with projection (13.52)
     for i in range(N3):
         k = N1 + N2 + i
-        if i < NSH:
+        if i < N_SHARED:
             varpi = F[0, i] * vt1 + F[1, i] * vt2 + F[2, i] * vt3
         else:
-            jb = (i - NSH) // 16  # the one row whose block holds column i
+            jb = (i - N_SHARED) // N_ROW  # the one row whose block holds column i
             varpi = F[jb, i] * vt[jb]
-        dth[k] = g3 * proj(varpi, th3[i], bound[k], mu[k])
+        dth[k] = gamma_th3 * proj(varpi, th3[i], bound[k], mu[k])
     for i in range(N4):
         k = N1 + N2 + N3 + i
-        jb = i // 4  # the one row that uses column i of G
+        jb = i // N_G_ROW  # the one row that uses column i of G
         varpi = abs(vt[jb] * G[jb, i])
-        dth[k] = g4 * proj(varpi, th4[i], bound[k], mu[k])
+        dth[k] = gamma_th4 * proj(varpi, th4[i], bound[k], mu[k])
 
     aux[AU0], aux[ASD], aux[AUD], aux[AUT] = u0, sd, ud, ut
-    aux[APD], aux[AQD], aux[ARD] = pd_, qd_, rd_
+    aux[APD], aux[AQD], aux[ARD] = p_d, q_d, r_d
     aux[ATU] = tau_u
     aux[AUDK], aux[ADUDV], aux[ADUDW] = udk, dudv, dudw
     aux[AVT1], aux[AVT2], aux[AVT3] = vt1, vt2, vt3
-    aux[AG1], aux[AG2], aux[ADE], aux[AAE] = g1e, g2e, de, e[E.AE]
+    aux[AG1], aux[AG2], aux[ADE], aux[AAE] = gamma1, gamma2, de, e[E.AE]
     aux[ACG] = a1 / de  # cos(gamma) (13.16)
     aux[AF21], aux[AF22] = f2g1, f2g2
-    aux[AV2DK], aux[AV2DK + 1], aux[AV2DK + 2] = a_p, a_q, a_r
+    aux[AV2DK], aux[AV2DK + 1], aux[AV2DK + 2] = v2dk_p, v2dk_q, v2dk_r
     aux[AB + 0], aux[AB + 1], aux[AB + 2] = B00, B01, B02
     aux[AB + 3], aux[AB + 4], aux[AB + 5] = B10, B11, B12
     aux[AB + 6], aux[AB + 7], aux[AB + 8] = B20, B21, B22

@@ -46,7 +46,7 @@ import numpy as np
 
 from . import controller as C
 from .config import AXES
-from .simulate import G_AE, G_AE0, G_CONE, G_DE, G_MARGIN, GUARD_REASONS, Problem, _guard, evaluate, start_ok
+from .core import GUARD_REASONS, Problem, _guard, evaluate, start_ok
 from .vehicle import VEHICLE_KEYS
 
 __all__ = ["ROLES", "prepare", "start_conditions", "premise_conditions", "rho_bounds", "choose_s",
@@ -84,13 +84,13 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     """Every condition of the module docstring at (t0, x0)."""
     x = prob.x0
     _, aux, _ = evaluate(prob, prob.t0, x, phase=C.FOLLOW)
-    gp, cp, g = prob.gp, prob.cp, mission.gains
+    gd, g = prob.guards, mission.gains
     de, ae, g1, g2 = aux[C.ADE], aux[C.AAE], aux[C.AG1], aux[C.AG2]
     cg = aux[C.ACG]
     half = 0.5 * math.pi
     out = [
-        _cond("d_e >= d_e*", "13.40", de, gp[G_DE], de - gp[G_DE], "m", "required"),
-        _cond("a_e >= a_e*", "13.40", ae, gp[G_AE], ae - gp[G_AE], "m", "required"),
+        _cond("d_e >= d_e*", "13.40", de, gd.de_star, de - gd.de_star, "m", "required"),
+        _cond("a_e >= a_e*", "13.40", ae, gd.ae_star, ae - gd.ae_star, "m", "required"),
         _cond("|gamma1| < pi/2", "13.40", abs(g1), half, half - abs(g1), "rad", "start"),
         _cond("|gamma2| < pi/2", "13.40", abs(g2), half, half - abs(g2), "rad", "start"),
     ]
@@ -102,16 +102,16 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     spread = g.bound_spread
     nom = mission.nominal
     err = prob.nominal - x[C.X_TH :]
-    w = err**2 / _gammas(cp)
+    w = err**2 / _gammas(prob.gains)
     s12 = float(w[: C.N1 + C.N2].sum())
     s34 = float(w[C.N1 + C.N2 :].sum())
     rho1, rho2 = rho_bounds(prob, mission)
-    k1, delta = cp[C.CK1], cp[C.CDELTA]
+    k1, delta = prob.gains.k1, prob.gains.delta_e
     sigma2 = min(1.0, 2.0 * (g.c1 + (1 - spread) * nom.d11) / ((1 - spread) * nom.m11))  # (13.72)
     rho_u = math.sqrt(2.0 * rho2 / sigma2)  # (13.74)
     out.append(_cond("sigma2 > 2 k1", "13.77", sigma2, 2 * k1, sigma2 - 2 * k1, "1/s", "proof"))
     out.append(_cond("delta_e >= d_e* + rho_u/k1 (rho2 over the projection set)", "13.77", delta,
-                     gp[G_DE] + rho_u / k1, delta - gp[G_DE] - rho_u / k1, "m", "proof"))  # fmt: skip
+                     gd.de_star + rho_u / k1, delta - gd.de_star - rho_u / k1, "m", "proof"))  # fmt: skip
     if cg > 0.0 and sigma2 > 2 * k1:
         ut = x[6] - aux[C.AUD]
         v2 = 0.5 * nom.m11 * ut * ut + 0.5 * s12  # (13.69)
@@ -133,20 +133,21 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     # sqrt(|eta_2gamma|^2 + lambda_max(M2)|v2~|^2 + sum theta~^2/gamma) + sqrt(2 rho1/sigma1)
     out.append(_cond("bound on |eta_2gamma(t)| < arccos(0.5) (rho1 over the projection set)", "13.93", lhs, lim,
                      lim - lhs, "rad", "proof"))  # fmt: skip
-    out.append(_cond("a_e(t0) >= a_e^0", "13.95", ae, gp[G_AE0], ae - gp[G_AE0], "m", "start"))
+    out.append(_cond("a_e(t0) >= a_e^0", "13.95", ae, gd.ae0, ae - gd.ae0, "m", "start"))
     # --- the start rule (section 13.5)
-    out.append(_cond("|(phi, gamma1, gamma2)| <= delta_0", "13.93, section 13.5", eta, gp[G_CONE], gp[G_CONE] - eta,
+    out.append(_cond("|(phi, gamma1, gamma2)| <= delta_0", "13.93, section 13.5", eta, gd.cone, gd.cone - eta,
                      "rad", "start"))
-    ok = bool(start_ok(x, aux, gp))
+    ok = bool(start_ok(x, aux, gd))
     out.append({"name": "start rule: path following may start", "equation": "section 13.5",
                 "value": None, "limit": None, "margin": None, "holds": ok, "unit": "", "role": "summary"})  # fmt: skip
     return out + premise_conditions(prob, mission)
 
 
-def _gammas(cp: np.ndarray) -> np.ndarray:
+def _gammas(gains: C.Gains) -> np.ndarray:
     """The adaptation gain of every estimate (Gamma_1..Gamma_4 of 13.49, 13.60)."""
     return np.concatenate([
-        np.full(C.N1, cp[C.CG1]), np.full(C.N2, cp[C.CG2]), np.full(C.N3, cp[C.CG3]), np.full(C.N4, cp[C.CG4]),
+        np.full(C.N1, gains.gamma_theta1), np.full(C.N2, gains.gamma_theta2), np.full(C.N3, gains.gamma_theta3),
+        np.full(C.N4, gains.gamma_theta4),
     ])  # fmt: skip
 
 
@@ -165,7 +166,7 @@ def rho_bounds(prob: Problem, mission) -> tuple[float, float]:
     2 omega_M,i + mu_i for all t (module docstring); rho1 over theta3, theta4 and
     epsilon_4, rho2 over theta1, theta2 and epsilon_2."""
     g = mission.gains
-    w = (2.0 * prob.bound + prob.mu) ** 2 / _gammas(prob.cp)
+    w = (2.0 * prob.bound + prob.mu) ** 2 / _gammas(prob.gains)
     n12 = C.N1 + C.N2
     rho1 = 0.5 * float(w[n12:].sum()) + _TANH_BOUND * float(np.sum(g.epsilon_4))  # (13.66)
     rho2 = 0.5 * float(w[:n12].sum()) + _TANH_BOUND * float(np.sum(g.epsilon_2))  # (13.72)
@@ -228,13 +229,13 @@ def choose_s(prob: Problem, mission) -> float:
     mp = mission_path(mission)
     lo, hi = search_window(mission, mp, prob.x0[0:3])
     x = prob.x0.copy()
-    cone = prob.gp[G_CONE]
+    cone = prob.guards.cone
 
     def measure(s: float) -> tuple[float, float, float]:
         x[C.X_S] = s
         _, aux, _ = evaluate(prob, prob.t0, x, phase=C.TURN)
         # a start at all: d_e > d_e* (13.40), a_e >= a_e^0 (13.95); the turn may start there
-        if not (aux[C.ADE] > prob.gp[G_DE] and aux[C.AAE] >= prob.gp[G_AE0]):
+        if not (aux[C.ADE] > prob.guards.de_star and aux[C.AAE] >= prob.guards.ae0):
             return math.inf, math.inf, 0.0
         # path following may start at once only ahead of the vehicle, a1 > 0 (13.45)
         return _eta_norm(x, aux), float(aux[C.ADE]), float(aux[C.ACG] > 0.0)
@@ -262,7 +263,7 @@ def prepare(prob: Problem, mission) -> tuple[Problem, list[dict]]:
         x0[C.X_S] = choose_s(prob, mission)
         prob = prob._replace(x0=x0)
     _, aux, _ = evaluate(prob, prob.t0, prob.x0, phase=C.FOLLOW)
-    phase = C.FOLLOW if start_ok(prob.x0, aux, prob.gp) else C.TURN
+    phase = C.FOLLOW if start_ok(prob.x0, aux, prob.guards) else C.TURN
     prob = prob._replace(phase0=phase)
     return prob, start_conditions(prob, mission)
 
@@ -338,8 +339,8 @@ def start_failure(prob: Problem) -> tuple[int, str] | None:
     s(t0) is chosen (:func:`prepare`). None if the start is inside the region where the
     controller is defined; else (guard code, its reason from GUARD_REASONS)."""
     dx, aux, _ = evaluate(prob, prob.t0, prob.x0)
-    code = int(_guard(prob.x0, dx, aux, prob.gp, prob.phase0))
+    code = int(_guard(prob.x0, dx, aux, prob.guards, prob.phase0))
     if code == 0:
         return None
-    gp = prob.gp
-    return code, GUARD_REASONS[code].format(de_star=gp[G_DE], ae_star=gp[G_AE], margin=gp[G_MARGIN])
+    gd = prob.guards
+    return code, GUARD_REASONS[code].format(de_star=gd.de_star, ae_star=gd.ae_star, margin=gd.margin)

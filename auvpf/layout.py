@@ -1,9 +1,13 @@
 """The layouts of the saved time series, defined once: the columns of trajectory.csv and
-the sizes of the four groups of estimates (theta1..theta4) whose values fill
-estimates.csv. Pure data, no imports, so that the validated layer (:mod:`auvpf.config`)
-and the compiled one (:mod:`auvpf.controller`, :mod:`auvpf.simulate`) share them."""
+the closed-loop state, the plant's parameter names, and the parameter table of the
+estimates (theta1..theta4) whose values fill estimates.csv. Pure data, no imports, so
+that the validated layer (:mod:`auvpf.config`), the output layer (:mod:`auvpf.report`)
+and the compiled one (:mod:`auvpf.controller`, :mod:`auvpf.core`) share them."""
 
-__all__ = ["TRAJECTORY_COLUMNS", "ESTIMATE_GROUPS"]
+__all__ = [
+    "TRAJECTORY_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR", "THETA_NAMES",
+    "THETA3_SHARED", "THETA3_ROW", "N_SHARED", "N_ROW", "N_G_ROW", "X_S", "X_TH", "NX",
+]  # fmt: skip
 
 TRAJECTORY_COLUMNS = (
     "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "s",
@@ -19,6 +23,65 @@ dist_path is the distance from the vehicle to the nearest point of the path, m
 (:func:`auvpf.paths.path_distance`, filled in by :func:`auvpf.simulate.run` after the
 integration: the compiled loops leave that last column zero)."""
 
-ESTIMATE_GROUPS = (16, 3, 65, 12)
+
+VEHICLE_KEYS = (
+    "m11", "m22", "m33", "m44", "m55", "m66",
+    "d11", "d22", "d33", "d44", "d55", "d66",
+    "d_u2", "d_u3", "d_v2", "d_v3", "d_w2", "d_w3",
+    "d_p2", "d_p3", "d_q2", "d_q3", "d_r2", "d_r3",
+    "restoring_roll", "restoring_pitch",
+)  # fmt: skip
+"""The plant's constants (13.3)-(13.6) by the chapter's names: the fields of
+:class:`auvpf.vehicle.VehicleParams`."""
+
+# --- the parameter table of the estimates (13.51), (13.58) ------------------------------
+_ROWS = ("m44", "m55", "m66")
+THETA3_SHARED = (
+    "m11", "m22", "m33", "m44", "m55", "m66", "d44", "d_p2", "d_p3", "d55", "d_q2", "d_q3",
+    "d66", "d_r2", "d_r3", "restoring_roll", "restoring_pitch",
+)  # fmt: skip
+"""theta3 entries shared by the three rows of M2 (derived from 13.58)."""
+THETA3_ROW = (
+    "/m11", "*m22/m11", "*m33/m11", "*d11/m11", "*d_u2/m11", "*d_u3/m11",
+    "*m33/m22", "*m11/m22", "*d22/m22", "*d_v2/m22", "*d_v3/m22",
+    "*m11/m33", "*m22/m33", "*d33/m33", "*d_w2/m33", "*d_w3/m33",
+)  # fmt: skip
+"""The block of theta3 that row j of M2 owns: m_jj times each of these (derived from 13.58)."""
+_THETA4_ROW = ("/m11*tau_Eu_max", "/m22*tau_Ev_max", "/m33*tau_Ew_max")
+THETA_EXPR = tuple(
+    # theta1 (13.51)
+    ["m22", "m33", "d11", "d_u2", "d_u3", "m11", "m11*m33/m22", "m11^2/m22", "m11*d22/m22",
+     "m11*d_v2/m22", "m11*d_v3/m22", "m11^2/m33", "m11*m22/m33", "m11*d33/m33",
+     "m11*d_w2/m33", "m11*d_w3/m33"]
+    # theta2 (13.51)
+    + ["tau_Eu_max", "m11/m22*tau_Ev_max", "m11/m33*tau_Ew_max"]
+    # theta3 (derived from 13.58): shared entries, then one block per row of M2
+    + list(THETA3_SHARED)
+    + [f"{mj}{tail}" for mj in _ROWS for tail in THETA3_ROW]
+    # theta4 (derived from 13.58): per row j of M2: tau_E,j+3 max, then m_jj/m_kk tau_Ek max
+    + [t for mj, own in zip(_ROWS, ("tau_Ep_max", "tau_Eq_max", "tau_Er_max"))
+       for t in (own, *(f"{mj}{tail}" for tail in _THETA4_ROW))]
+)  # fmt: skip
+"""What each estimate estimates, in the order of the estimates in the closed-loop state."""
+N_SHARED = len(THETA3_SHARED)
+"""Columns of the regressor F (13.58) that every row uses: the shared theta3 entries."""
+N_ROW = len(THETA3_ROW)
+"""Columns of F that row j alone uses: N_SHARED + N_ROW j .. N_SHARED + N_ROW (j + 1)."""
+N_G_ROW = 1 + len(_THETA4_ROW)
+"""Columns of the regressor G (13.58) that row j alone uses: N_G_ROW j .. N_G_ROW (j + 1)."""
+ESTIMATE_GROUPS = (16, 3, N_SHARED + 3 * N_ROW, 3 * N_G_ROW)
 """Sizes of theta1^ (13.51), theta2^ (13.51), theta3^ and theta4^ (derived from 13.58),
-in the order of the closed-loop state and of estimates.csv (auvpf.controller.THETA_NAMES)."""
+in the order of the closed-loop state and of estimates.csv (:data:`THETA_NAMES`)."""
+THETA_NAMES = tuple(
+    f"theta{g + 1}_{i + 1}" for g, n in enumerate(ESTIMATE_GROUPS) for i in range(n)
+)
+"""Column names of the estimates in estimates.csv (after t)."""
+assert len(THETA_EXPR) == sum(ESTIMATE_GROUPS) == len(THETA_NAMES)
+
+# --- the closed-loop state x --------------------------------------------------------------
+X_S = 12
+"""Index of the path parameter s (13.43) in x, after eta1, eta2, v1, v2 (13.1)."""
+X_TH = 13
+"""Index of the first estimate in x; the estimates follow in the order of THETA_EXPR."""
+NX = X_TH + sum(ESTIMATE_GROUPS)
+"""Length of the closed-loop state."""

@@ -11,20 +11,21 @@ v1 = (u, v, w) in m/s and v2 = (p, q, r) in rad/s, body frame (x forward, y star
 z down). tau1 = (tau_u, 0, 0) in N: no sway or heave actuator (13.7); tau2 =
 (tau_p, tau_q, tau_r) in N m.
 
-The vehicle parameters are a packed float64 array ``vp`` of length :data:`NVP`, in the
-order of :data:`VEHICLE_KEYS` (the chapter's names). Packing happens in
+The vehicle parameters travel as the record :class:`VehicleParams` (``vp.m11``, ...,
+the chapter's names), built by :func:`pack_vehicle` in
 :func:`auvpf.simulate.build_problem` only.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
-import numpy as np
 from numba import njit
 
 __all__ = [
     "VEHICLE_KEYS",
+    "VehicleParams",
     "NVP",
     "pack_vehicle",
     "j1",
@@ -36,28 +37,50 @@ __all__ = [
     "disturbance",
 ]
 
-VEHICLE_KEYS = (
-    "m11", "m22", "m33", "m44", "m55", "m66",
-    "d11", "d22", "d33", "d44", "d55", "d66",
-    "d_u2", "d_u3", "d_v2", "d_v3", "d_w2", "d_w3",
-    "d_p2", "d_p3", "d_q2", "d_q3", "d_r2", "d_r3",
-    "restoring_roll", "restoring_pitch",
-)  # fmt: skip
-"""Order of the packed vehicle array ``vp``."""
+from .layout import VEHICLE_KEYS
+
+
+class VehicleParams(NamedTuple):
+    """The plant's constants with the chapter's names (13.3)-(13.6), floats in SI units;
+    field order is :data:`VEHICLE_KEYS`. A NamedTuple of floats: numba passes it by
+    value and keeps ``cache=True``."""
+
+    m11: float  # kg, surge mass incl. added mass (13.3)
+    m22: float  # kg, sway
+    m33: float  # kg, heave
+    m44: float  # kg m^2, roll inertia incl. added inertia
+    m55: float  # kg m^2, pitch
+    m66: float  # kg m^2, yaw
+    d11: float  # kg/s, linear damping (13.4)
+    d22: float  # kg/s
+    d33: float  # kg/s
+    d44: float  # kg m^2/s
+    d55: float  # kg m^2/s
+    d66: float  # kg m^2/s
+    d_u2: float  # kg/m, quadratic damping (13.5)
+    d_u3: float  # kg s/m^2, cubic damping
+    d_v2: float  # kg/m
+    d_v3: float  # kg s/m^2
+    d_w2: float  # kg/m
+    d_w3: float  # kg s/m^2
+    d_p2: float  # kg m^2
+    d_p3: float  # kg m^2 s
+    d_q2: float  # kg m^2
+    d_q3: float  # kg m^2 s
+    d_r2: float  # kg m^2
+    d_r3: float  # kg m^2 s
+    restoring_roll: float  # N m, rho g Nabla GM_T (13.6)
+    restoring_pitch: float  # N m, rho g Nabla GM_L (13.6)
+
+
+assert VehicleParams._fields == VEHICLE_KEYS
 NVP = len(VEHICLE_KEYS)
 
-# indices into vp
-M11, M22, M33, M44, M55, M66 = 0, 1, 2, 3, 4, 5
-D11, D22, D33, D44, D55, D66 = 6, 7, 8, 9, 10, 11
-DU2, DU3, DV2, DV3, DW2, DW3 = 12, 13, 14, 15, 16, 17
-DP2, DP3, DQ2, DQ3, DR2, DR3 = 18, 19, 20, 21, 22, 23
-WGT, WGL = 24, 25  # rho g Nabla GM_T and rho g Nabla GM_L, N m (13.6)
 
-
-def pack_vehicle(vehicle) -> np.ndarray:
-    """Pack a :class:`auvpf.config.Vehicle` (or mapping) into ``vp``."""
+def pack_vehicle(vehicle) -> VehicleParams:
+    """The record of a :class:`auvpf.config.Vehicle` (or mapping of the chapter's keys)."""
     get = vehicle.__getitem__ if isinstance(vehicle, dict) else lambda k: getattr(vehicle, k)
-    return np.array([float(get(k)) for k in VEHICLE_KEYS], dtype=np.float64)
+    return VehicleParams(*[float(get(k)) for k in VEHICLE_KEYS])
 
 
 @njit(cache=True, error_model="numpy")
@@ -131,21 +154,21 @@ def plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau_u, tau_p, tau_q, tau_r, tau_e, 
     dx[3] = p + sqcr * st / ct
     dx[4] = cf * q - sf * r
     dx[5] = sqcr / ct
-    m11, m22, m33 = vp[M11], vp[M22], vp[M33]
-    m44, m55, m66 = vp[M44], vp[M55], vp[M66]
+    m11, m22, m33 = vp.m11, vp.m22, vp.m33
+    m44, m55, m66 = vp.m44, vp.m55, vp.m66
     # M1 v1' = -C1(v1) v2 - (D1 + Dn1(v1)) v1 + tau1 + tau1E   (13.1, 13.4, 13.5, 13.7)
-    du = (vp[D11] + vp[DU2] * abs(u) + vp[DU3] * u * u) * u
-    dv = (vp[D22] + vp[DV2] * abs(v) + vp[DV3] * v * v) * v
-    dw_ = (vp[D33] + vp[DW2] * abs(w) + vp[DW3] * w * w) * w
+    du = (vp.d11 + vp.d_u2 * abs(u) + vp.d_u3 * u * u) * u
+    dv = (vp.d22 + vp.d_v2 * abs(v) + vp.d_v3 * v * v) * v
+    dw_ = (vp.d33 + vp.d_w2 * abs(w) + vp.d_w3 * w * w) * w
     dx[6] = (m22 * v * r - m33 * w * q - du + tau_u + tau_e[0]) / m11
     dx[7] = (m33 * w * p - m11 * u * r - dv + tau_e[1]) / m22
     dx[8] = (m11 * u * q - m22 * v * p - dw_ + tau_e[2]) / m33
     # M2 v2' = -C1(v1) v1 - C2(v2) v2 - (D2 + Dn2(v2)) v2 - g2(eta2) + tau2 + tau2E  (13.1, 13.6)
-    dp = (vp[D44] + vp[DP2] * abs(p) + vp[DP3] * p * p) * p
-    dq = (vp[D55] + vp[DQ2] * abs(q) + vp[DQ3] * q * q) * q
-    dr = (vp[D66] + vp[DR2] * abs(r) + vp[DR3] * r * r) * r
-    g_p = vp[WGT] * sf * ct
-    g_q = vp[WGL] * st
+    dp = (vp.d44 + vp.d_p2 * abs(p) + vp.d_p3 * p * p) * p
+    dq = (vp.d55 + vp.d_q2 * abs(q) + vp.d_q3 * q * q) * q
+    dr = (vp.d66 + vp.d_r2 * abs(r) + vp.d_r3 * r * r) * r
+    g_p = vp.restoring_roll * sf * ct
+    g_q = vp.restoring_pitch * st
     dx[9] = ((m22 - m33) * v * w + (m55 - m66) * q * r - dp - g_p + tau_p + tau_e[3]) / m44
     dx[10] = ((m33 - m11) * u * w + (m66 - m44) * p * r - dq - g_q + tau_q + tau_e[4]) / m55
     dx[11] = ((m11 - m22) * u * v + (m44 - m55) * p * q - dr + tau_r + tau_e[5]) / m66

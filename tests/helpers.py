@@ -59,18 +59,15 @@ def ce_problem(mission=None):
     m = m.model_copy(update={"disturbance": Disturbance(preset="none")})
     p = S.build_problem(m)
     p.x0[C.X_TH :] = p.nominal
-    p.cp[C.CG1 : C.CG4 + 1] = 0.0
-    p.cp[C.CROB] = 0.0
-    return p
+    gains = p.gains._replace(gamma_theta1=0.0, gamma_theta2=0.0, gamma_theta3=0.0, gamma_theta4=0.0, robust=0.0)
+    return p._replace(gains=gains)
 
 
 def evaluate(p, t, x, phase=C.FOLLOW):
-    """(dx, aux, e, ed, F, G, tau_e) of the closed loop at (t, x), as copies."""
-    k, xs, xprev, e, ed, F, G, aux, tau_e = S.new_work()
-    dx = np.zeros_like(x)
-    S.closed_loop_rhs(t, x, phase, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
-                      p.calm, e, ed, F, G, aux, tau_e, dx)  # fmt: skip
-    return dx, aux.copy(), e.copy(), ed.copy(), F.copy(), G.copy(), tau_e.copy()
+    """(dx, aux, e, ed, F, G, tau_e) of the closed loop at (t, x), as new arrays
+    (:func:`auvpf.simulate.evaluate`; its named fields are the same arrays)."""
+    r = S.evaluate(p, t, x, phase)
+    return r.dx, r.aux, r.e, r.ed, r.F, r.G, r.tau_e
 
 
 def random_feasible_state(p, rng, estimates="random"):

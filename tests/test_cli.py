@@ -21,7 +21,7 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-from auvpf import report, simulate
+from auvpf import core, report, simulate
 from auvpf.cli import main, summary_line
 from auvpf.config import ConfigError, Mission, load_mission, resolved_mission_dict
 from auvpf.controller import THETA_NAMES
@@ -210,13 +210,14 @@ def test_steady_window_includes_the_state_at_from_t_despite_round_off():
     steady window, and not one a microsecond earlier."""
     mission = load_mission(HELIX)  # 400 s: from_t = 240 s
     prob = simulate.build_problem(mission)
-    *_, pk, wpk, work = simulate._buffers(prob, 1, 4)
-    aux, x = np.zeros(simulate.NAUX), prob.x0.copy()
+    _, out, _ = simulate._buffers(prob, 1, 4)
+    pk, wpk = out.pk, out.wpk
+    aux, x = np.zeros(simulate.C.NAUX), prob.x0.copy()
     for t, d_e in ((240.0 - 1e-6, 9.0), (240.0 - 1e-12, 7.0), (240.1, 5.0)):
         aux[simulate.C.ADE] = d_e
-        simulate._peaks(t, x, aux, pk, wpk)
-    assert pk[simulate.P_STEADY] == 7.0 and pk[simulate.P_STEADY_T] == 240.0 - 1e-12
-    assert pk[simulate.P_DE_INT] == pytest.approx(0.5 * (7.0 + 5.0) * (0.1 + 1e-12), rel=1e-12)
+        core._peaks(t, x, aux, pk, wpk)
+    assert pk[core.P_STEADY] == 7.0 and pk[core.P_STEADY_T] == 240.0 - 1e-12
+    assert pk[core.P_DE_INT] == pytest.approx(0.5 * (7.0 + 5.0) * (0.1 + 1e-12), rel=1e-12)
 
 
 def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):

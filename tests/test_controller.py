@@ -92,28 +92,25 @@ def test_dv2d_dv1_matches_finite_difference(prob, seed):
 @pytest.mark.parametrize("seed", SEEDS)
 def test_u0_partials_13_44(seed):
     rng = np.random.default_rng(seed)
-    cp = np.zeros(C.NCP)
-    cp[C.CU0], cp[C.CCHI1], cp[C.CCHI2], cp[C.CCHI3] = 5.0, 0.8, 2.0, 0.5
+    sl = C.SpeedLaw(kind=C.U0_PATH, u0_star=5.0, chi1=0.8, chi2=2.0, chi3=0.5, p_p=(0.0, 0.0, 0.0), s_end=0.0)
     t, de, h = rng.uniform(0, 3), rng.uniform(0, 10), 1e-6
-    u0, dt, dde, ddep = C.u0_law(t, de, 0.0, cp)
+    u0, dt, dde, ddep = C.u0_law(t, 0.0, de, 0.0, sl)
     assert u0 == pytest.approx(5.0 * (1 - 0.8 * math.exp(-2 * t)) * math.exp(-0.5 * de), rel=1e-14)
-    assert dt == pytest.approx((C.u0_law(t + h, de, 0.0, cp)[0] - C.u0_law(t - h, de, 0.0, cp)[0]) / (2 * h), rel=1e-7)
-    assert dde == pytest.approx((C.u0_law(t, de + h, 0.0, cp)[0] - C.u0_law(t, de - h, 0.0, cp)[0]) / (2 * h), rel=1e-7)
+    assert dt == pytest.approx((C.u0_law(t + h, 0.0, de, 0.0, sl)[0] - C.u0_law(t - h, 0.0, de, 0.0, sl)[0]) / (2 * h), rel=1e-7)
+    assert dde == pytest.approx((C.u0_law(t, 0.0, de + h, 0.0, sl)[0] - C.u0_law(t, 0.0, de - h, 0.0, sl)[0]) / (2 * h), rel=1e-7)
     assert ddep == 0.0
 
 
 @pytest.mark.parametrize("seed", SEEDS)
 def test_u0_partials_13_96(seed):
     rng = np.random.default_rng(seed)
-    cp = np.zeros(C.NCP)
-    cp[C.CU0KIND] = C.U0_PARK
-    cp[C.CU0], cp[C.CCHI1], cp[C.CCHI2] = 2.0, 0.3, 0.5
+    sl = C.SpeedLaw(kind=C.U0_PARK, u0_star=2.0, chi1=0.3, chi2=0.5, chi3=0.0, p_p=(0.0, 0.0, 0.0), s_end=0.0)
     t, de, dep, h = rng.uniform(0, 3), rng.uniform(0, 10), rng.uniform(0.1, 50), 1e-6
-    u0, dt, dde, ddep = C.u0_law(t, de, dep, cp)
+    u0, dt, dde, ddep = C.u0_law(t, 0.0, de, dep, sl)
     assert u0 == pytest.approx(2.0 * (1 - math.exp(-0.3 * dep)) * math.exp(-0.5 * de), rel=1e-14)
     assert dt == 0.0
-    assert dde == pytest.approx((C.u0_law(t, de + h, dep, cp)[0] - C.u0_law(t, de - h, dep, cp)[0]) / (2 * h), rel=1e-6, abs=1e-10)
-    assert ddep == pytest.approx((C.u0_law(t, de, dep + h, cp)[0] - C.u0_law(t, de, dep - h, cp)[0]) / (2 * h), rel=1e-6, abs=1e-10)
+    assert dde == pytest.approx((C.u0_law(t, 0.0, de + h, dep, sl)[0] - C.u0_law(t, 0.0, de - h, dep, sl)[0]) / (2 * h), rel=1e-6, abs=1e-10)
+    assert ddep == pytest.approx((C.u0_law(t, 0.0, de, dep + h, sl)[0] - C.u0_law(t, 0.0, de, dep - h, sl)[0]) / (2 * h), rel=1e-6, abs=1e-10)
 
 
 # ---------------------------------------------------------------- certainty equivalence
@@ -129,7 +126,7 @@ def test_ce_surge_error_dynamics(ce, seed):
     dx, aux, *_ = evaluate(ce, t, x)
     dut = _closed_loop_fd(ce, t, x, dx, lambda r: r[1][C.AUT])
     vp, u, ut = ce.vp, x[6], aux[C.AUT]
-    expected = -(ce.cp[C.CC1] + vp[6] + vp[12] * abs(u) + vp[13] * u * u) * ut / vp[0]
+    expected = -(ce.gains.c1 + vp.d11 + vp.d_u2 * abs(u) + vp.d_u3 * u * u) * ut / vp.m11
     assert dut == pytest.approx(expected, rel=1e-5, abs=1e-6), "u~'"
 
 
@@ -141,7 +138,7 @@ def test_ce_distance_dynamics(ce, seed):
     dx, aux, *_ = evaluate(ce, t, x)
     dde = _closed_loop_fd(ce, t, x, dx, lambda r: r[1][C.ADE])
     cg = aux[C.ACG]
-    expected = -ce.cp[C.CK1] * cg * (aux[C.ADE] - ce.cp[C.CDELTA]) - cg * aux[C.AUT]
+    expected = -ce.gains.k1 * cg * (aux[C.ADE] - ce.gains.delta_e) - cg * aux[C.AUT]
     assert dde == pytest.approx(expected, rel=1e-6, abs=1e-7), "d_e'"
 
 
@@ -156,7 +153,7 @@ def test_ce_orientation_error_dynamics(ce, seed):
     deta[0] = dx[3]
     T = np.array(j2(x[3], x[4])).reshape(3, 3)
     vt = aux[C.AVT1 : C.AVT3 + 1]
-    K2 = ce.cp[C.CK2 : C.CK2 + 3]
+    K2 = np.array(ce.gains.K2)
     expected = -K2 * np.array([x[3], aux[C.AG1], aux[C.AG2]]) + T @ vt
     np.testing.assert_allclose(deta, expected, rtol=1e-6, atol=1e-8, err_msg="eta_2gamma'")
 
@@ -175,14 +172,12 @@ def test_ce_attitude_error_dynamics(ce, seed):
     vp = ce.vp
     p, q, r = x[9:12]
     vt = aux[C.AVT1 : C.AVT3 + 1]
-    D2 = np.diag([vp[9] + vp[18] * abs(p) + vp[19] * p * p,
-                  vp[10] + vp[20] * abs(q) + vp[21] * q * q,
-                  vp[11] + vp[22] * abs(r) + vp[23] * r * r])  # fmt: skip
-    K3 = np.diag(ce.cp[C.CK3 : C.CK3 + 3])
+    D2 = _d2(vp, p, q, r)
+    K3 = np.diag(ce.gains.K3)
     T = np.array(j2(x[3], x[4])).reshape(3, 3)
     eta = np.array([x[3], aux[C.AG1], aux[C.AG2]])
-    rhs = -_c2(vp[3], vp[4], vp[5], p, q, r) @ vt - (K3 + D2) @ vt - T.T @ eta
-    np.testing.assert_allclose(np.diag(vp[3:6]) @ dvt, rhs, rtol=1e-5, atol=1e-5, err_msg="M2 v2~'")
+    rhs = -_c2(vp.m44, vp.m55, vp.m66, p, q, r) @ vt - (K3 + D2) @ vt - T.T @ eta
+    np.testing.assert_allclose(np.diag([vp.m44, vp.m55, vp.m66]) @ dvt, rhs, rtol=1e-5, atol=1e-5, err_msg="M2 v2~'")
 
 
 def _true_theta(m):
@@ -194,9 +189,9 @@ def _true_theta(m):
 
 def _d2(vp, p, q, r):
     """D2 + Dn2(v2) (13.5) at (p, q, r), diagonal."""
-    return np.diag([vp[9] + vp[18] * abs(p) + vp[19] * p * p,
-                    vp[10] + vp[20] * abs(q) + vp[21] * q * q,
-                    vp[11] + vp[22] * abs(r) + vp[23] * r * r])  # fmt: skip
+    return np.diag([vp.d44 + vp.d_p2 * abs(p) + vp.d_p3 * p * p,
+                    vp.d55 + vp.d_q2 * abs(q) + vp.d_q3 * q * q,
+                    vp.d66 + vp.d_r2 * abs(r) + vp.d_r3 * r * r])  # fmt: skip
 
 
 def _surge_identity(p, m, t, x):
@@ -216,11 +211,11 @@ def _surge_identity(p, m, t, x):
     th1 = _true_theta(m)[: C.N1]
     th1h = x[C.O1 : C.O1 + C.N1]
     a, b, c = x[C.O2 : C.O2 + C.N2]
-    e1, e2, e3 = p.cp[C.CE2 : C.CE2 + 3]
-    robust = p.cp[C.CROB] * (a * math.tanh(ut * a / e1) + b * dv * math.tanh(dv * ut * b / e2)
+    e1, e2, e3 = p.gains.epsilon_2
+    robust = p.gains.robust * (a * math.tanh(ut * a / e1) + b * dv * math.tanh(dv * ut * b / e2)
                              + c * dw * math.tanh(dw * ut * c / e3))  # fmt: skip
     dist = tau_e[0] - veh.m11 / veh.m22 * dv * tau_e[1] - veh.m11 / veh.m33 * dw * tau_e[2]
-    damp = p.cp[C.CC1] + veh.d11 + veh.d_u2 * abs(u) + veh.d_u3 * u * u
+    damp = p.gains.c1 + veh.d11 + veh.d_u2 * abs(u) + veh.d_u3 * u * u
     return veh.m11 * dut, -damp * ut + (th1 - th1h) @ f1 - robust + dist
 
 
@@ -249,8 +244,8 @@ def _attitude_identity(p, m, t, x, law=False):
         eta = np.array([x[3], aux[C.AG1], aux[C.AG2]])
         T = np.array(j2(x[3], x[4])).reshape(3, 3)
         sg = np.abs(G) @ th4h
-        robust = p.cp[C.CROB] * sg * np.tanh(vt * sg / p.cp[C.CE4 : C.CE4 + 3])
-        rhs += -p.cp[C.CK3 : C.CK3 + 3] * vt - T.T @ eta - F @ th3h - robust
+        robust = p.gains.robust * sg * np.tanh(vt * sg / np.array(p.gains.epsilon_4))
+        rhs += -np.array(p.gains.K3) * vt - T.T @ eta - F @ th3h - robust
     else:
         rhs += aux[C.ATP : C.ATR + 1]
     return np.array([veh.m44, veh.m55, veh.m66]) * dvt, rhs
@@ -305,9 +300,9 @@ def test_the_identities_see_a_swap_of_every_equal_pair(pair):
     those parameters apart (on the stand-in the swap changes nothing)."""
     m, p, x = _away_problem(DISTINCT, 0)
     i, k = VEHICLE_KEYS.index(pair[0]), VEHICLE_KEYS.index(pair[1])
-    vp = p.vp.copy()
+    vp = list(p.vp)
     vp[i], vp[k] = vp[k], vp[i]
-    bad = p._replace(vp=vp)
+    bad = p._replace(vp=type(p.vp)(*vp))
     worst = 0.0
     for seed in range(3):
         x = random_feasible_state(p, np.random.default_rng(200 + seed))

@@ -36,3 +36,25 @@ def test_every_relative_link_of_the_readme_and_docs_exists():
                 assert anchor in _anchors(path), f"{doc.name}: no heading for #{anchor} in {path.name}"
             checked += 1
     assert checked >= 10
+
+
+MODULES = ("config", "controller", "core", "errors", "feasibility", "layout", "missions", "paths", "report",
+           "simulate", "vehicle")  # fmt: skip
+CODE_REF = re.compile(r"`(" + "|".join(MODULES) + r")\.([A-Za-z_][A-Za-z0-9_]*)(?![A-Za-z0-9_*])")  # not `controller.A*`
+
+
+def test_every_code_reference_of_the_docs_names_something_that_exists():
+    """Every `module.name` that docs/controller.md or docs/architecture.md cites (the bridge
+    between the chapter and the code) is an attribute of that auvpf module."""
+    import importlib
+
+    missing, checked = [], 0
+    for doc in (ROOT / "docs" / "controller.md", ROOT / "docs" / "architecture.md"):
+        for module, name in CODE_REF.findall(doc.read_text(encoding="utf-8")):
+            if name == "py":  # a file name (`simulate.py`)
+                continue
+            checked += 1
+            if not hasattr(importlib.import_module(f"auvpf.{module}"), name):
+                missing.append(f"{doc.name}: {module}.{name}")
+    assert not missing, "docs cite names the code does not have: " + ", ".join(sorted(set(missing)))
+    assert checked >= 40

@@ -35,13 +35,9 @@ def test_rk4_order_on_the_closed_loop():
 def _scipy_reference(p, t_end: float, tol: float) -> np.ndarray:
     """The state at ``t_end`` of the closed loop of problem ``p``, by scipy's DOP853 at
     rtol = atol = ``tol``."""
-    k, xs, xprev, e, ed, F, G, aux, tau_e = S.new_work()
 
     def f(t, x):
-        dx = np.zeros_like(x)
-        S.closed_loop_rhs(t, x, C.FOLLOW, p.vp, p.cp, p.pkind, p.pprm, p.bound, p.mu, p.db, p.da, p.dw, p.dph,
-                          p.calm, e, ed, F, G, aux, tau_e, dx)  # fmt: skip
-        return dx
+        return S.evaluate(p, t, x, C.FOLLOW).dx
 
     return solve_ivp(f, (0.0, t_end), p.x0, method="DOP853", rtol=tol, atol=tol).y[:, -1]
 
@@ -236,3 +232,24 @@ def test_fixed_step_rk4_converges_to_the_adaptive_helix_run():
         errs.append(np.abs(tr[:, 1:4] - ref[:, 1:4]).max())
     assert 0.01 < errs[1] < errs[0] < 0.2, errs
     assert 1.3 < errs[0] / errs[1] < 4.0, f"observed order {math.log2(errs[0] / errs[1]):.2f}"
+
+
+def test_a_broken_tableau_is_refused_when_built():
+    """core.check_tableau refuses a tableau whose row sums are not c, an implicit one, and
+    one that misses an order condition; the shipped methods pass it."""
+    from auvpf.core import check_tableau
+
+    for t, name in ((S.RK4, "RK4"), (S.BS3, "BS3"), (S.DOPRI5, "DOPRI5")):
+        check_tableau(t.a, t.b, t.c, t.order, name)
+    a, b, c = S.RK4.a.copy(), S.RK4.b.copy(), S.RK4.c.copy()
+    with pytest.raises(ValueError, match="row sums"):
+        check_tableau(a, b, c + np.array([0.0, 0.1, 0.0, 0.0]), 4)
+    implicit = a.copy()
+    implicit[1, 1] = 0.1
+    implicit[1, 0] = 0.4
+    with pytest.raises(ValueError, match="strictly lower triangular"):
+        check_tableau(implicit, b, c, 4)
+    second = np.array([0.2, 0.3, 0.3, 0.2])  # orders 1 and 2 hold, b c^2 = 0.35 != 1/3
+    check_tableau(a, second, c, 2)
+    with pytest.raises(ValueError, match="order-3 condition"):
+        check_tableau(a, second, c, 4)

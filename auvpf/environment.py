@@ -1,0 +1,31 @@
+"""The environment part (auvpf.parts): disturbance forces and moments on the vehicle.
+
+Kind ``sinusoids`` (the chapter's, 13.8): per body axis i of (u, v, w, p, q, r), a bias
+plus a sum of sinusoids, :func:`auvpf.vehicle.disturbance`, faded near a point (the
+parking point of section 13.6.1). Ocean currents are a kind still to come.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from .vehicle import disturbance
+
+__all__ = ["sinusoidal_disturbance"]
+
+
+@njit(cache=True, error_model="numpy")
+def sinusoidal_disturbance(t, x, env, tau_e):
+    """tau_E(t) (13.8), N and N m, into tau_e, from ``env`` (:class:`auvpf.core.Environment`),
+    times 1 - exp(-(r/R)^4) with r the distance (m) from x[0:3] to env.calm[0:3] when
+    R = env.calm[3] > 0 (negligible disturbance near the parking point, section 13.6.1)."""
+    disturbance(t, env.db, env.da, env.dw, env.dph, tau_e)  # (13.8)
+    calm = env.calm
+    if calm[3] > 0.0:
+        rx, ry, rz = x[0] - calm[0], x[1] - calm[1], x[2] - calm[2]
+        r2 = (rx * rx + ry * ry + rz * rz) / (calm[3] * calm[3])
+        fade = 1.0 - math.exp(-r2 * r2)  # 1 - exp(-(r/R)^4): ~(r/R)^4 near the point
+        for i in range(6):
+            tau_e[i] *= fade
