@@ -49,7 +49,8 @@ from .layout import ESTIMATE_GROUPS, N_G_ROW, N_ROW, N_SHARED, NX, THETA_EXPR, T
 __all__ = [
     "N1", "N2", "N3", "N4", "NTH", "X_S", "X_TH", "NX", "NAUX", "Gains", "SpeedLaw",
     "THETA_NAMES", "THETA_EXPR", "THETA_MONOMIALS", "TAU_MAX_KEYS", "BOX_KEYS", "theta_nominal",
-    "theta_bounds", "proj", "u0_law", "control",
+    "theta_bounds", "proj", "u0_law", "distance_to_end", "surge_virtual_control", "surge_input",
+    "attitude_virtual_control", "regressors", "attitude_input", "control",
     "U0_PATH", "U0_PARK", "U0_ARRIVE", "TURN", "FOLLOW",
 ]  # fmt: skip
 
@@ -230,100 +231,88 @@ def distance_to_end(s, e, sl):
 
 
 @njit(cache=True, error_model="numpy")
-def control(t, x, phase, t0, model, work, dth):
-    """Evaluate the controller at time t (s) and closed-loop state x, in ``phase``
-    (FOLLOW: the path-following controller; TURN: section 13.5's manoeuvre, with surge
-    off (tau_u = 0), the virtual vessel waiting (s' = 0), theta1 and theta2 frozen, and
-    the attitude loop (13.55)-(13.60) turning the vehicle towards p_d(s)).
-
-    Reads from ``model`` (:class:`auvpf.core.Model`) the gains (:class:`Gains`), the
-    speed law (:class:`SpeedLaw`, with t0 (s) the start of path following, 13.44), the
-    path and the projection bounds and widths (13.52). Writes into ``work``
-    (:class:`auvpf.core.Work`): e and ed (error record and its rates, see
-    :mod:`auvpf.errors`), F (3 x N3) and G (3 x N4) regressors, aux (virtual controls,
-    inputs and diagnostics, indices A*); and dth (the N1+N2+N3+N4 estimate rates of
-    13.49 and 13.60). Returns s' (13.43).
-    FOLLOW requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0,
-    |theta| < pi/2; TURN requires d_e, a_e > 0 and |theta| < pi/2.
-    """
-    gains, sl, pkind, pprm, bound, mu = model.gains, model.speed, model.pkind, model.pprm, model.bound, model.mu
-    e, ed, F, G, aux = work.e, work.ed, work.F, work.G, work.aux
-    phi, theta, psi = x[3], x[4], x[5]
-    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    error_coordinates(x[0], x[1], x[2], phi, theta, psi, x[X_S], pkind, pprm, e)
+def surge_virtual_control(x, e, ed, sd, u0, du0, gains):
+    """The surge virtual control and its rate, (13.41)-(13.47), in FOLLOW:
+    u_d = k1 (d_e - delta_e) - (a2 v + a3 w)/a1 + u0 rho/(d_e sigma) (13.42), u~ = u - u_d
+    (13.41), du_d/dv = -a2/a1, du_d/dw = -a3/a1, the known part of u_d' (everything but
+    (du_d/dv) v' + (du_d/dw) w', 13.47) and s'' along the same direction (for v2d').
+    ``sd`` = s' (13.43), ``u0`` and its rate ``du0`` (13.44 or 13.96).
+    Returns (u_d, u~, du_d/dv, du_d/dw, known u_d', s'')."""
+    u, v, w = x[6], x[7], x[8]
     de, a1, a2, a3 = e[E.DE], e[E.A1], e[E.A2], e[E.A3]
     sig, rho = e[E.SIG], e[E.RHO]
+    x2, y2, z2 = e[E.PD + 6], e[E.PD + 7], e[E.PD + 8]
+    dde = ed[E.DDE]
+    da1, da2, da3 = ed[E.DA1], ed[E.DA2], ed[E.DA3]
+    drho = ed[E.DRHO_P] + (e[E.XE] * x2 + e[E.YE] * y2 + e[E.ZE] * z2) * sd
+    dsig = ed[E.DSIG]
+    k1, delta = gains.k1, gains.delta_e
+    lat = a2 * v + a3 * w
+    look = u0 * rho / (de * sig)
+    ud = k1 * (de - delta) - lat / a1 + look  # (13.42)
+    ut = u - ud  # (13.41)
+    dudv = -a2 / a1  # du_d/dv (docs/reading-notes.md, trap 6)
+    dudw = -a3 / a1  # du_d/dw
+    # known part of u_d': everything but (du_d/dv) v' + (du_d/dw) w'  (13.47)
+    dlook = (du0 * rho + u0 * drho) / (de * sig) - look * (dde / de + dsig / sig)
+    udk = k1 * dde - ((da2 * v + da3 * w) * a1 - lat * da1) / (a1 * a1) + dlook
+    # s'' along the same direction (needed by v2d')
+    dsd = (da1 * u0 + a1 * du0) / (de * sig) - sd * (dde / de + dsig / sig)
+    return ud, ut, dudv, dudw, udk, dsd
+
+
+@njit(cache=True, error_model="numpy")
+def surge_input(x, ud, ut, dudv, dudw, udk, gains, bound, mu, dth):
+    """The surge input and update laws, (13.48)-(13.52), in FOLLOW: tau_u (N) of (13.48)
+    with the regressor f1 (13.50) of theta1 (13.51) and the three robust terms (times
+    gains.robust); the rates of theta1^ and theta2^ (13.49) through the projection (13.52)
+    into dth[0 : N1 + N2]. Returns tau_u."""
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    th21, th22, th23 = x[O2], x[O2 + 1], x[O2 + 2]
+    rob = gains.robust
+    # regressor f1 (13.50), parameters theta1 (13.51)
+    au = abs(u)
+    th1 = x[O1 : O1 + N1]
+    f1 = (
+        v * r, -w * q, -ud, -au * ud, -u * u * ud, -udk,
+        -dudv * w * p, dudv * u * r, dudv * v, dudv * abs(v) * v, dudv * v * v * v,
+        -dudw * u * q, dudw * v * p, dudw * w, dudw * abs(w) * w, dudw * w * w * w,
+    )  # fmt: skip
+    th1f1 = 0.0
+    for j in range(N1):
+        th1f1 += th1[j] * f1[j]
+    e21, e22, e23 = gains.epsilon_2
+    tau_u = (
+        -gains.c1 * ut
+        - th1f1
+        - rob * th21 * math.tanh(ut * th21 / e21)
+        - rob * th22 * dudv * math.tanh(dudv * ut * th22 / e22)
+        - rob * th23 * dudw * math.tanh(dudw * ut * th23 / e23)
+    )  # (13.48)
+    # update laws (13.49) with projection (13.52)
+    gamma_th1, gamma_th2 = gains.gamma_theta1, gains.gamma_theta2
+    for j in range(N1):
+        dth[j] = gamma_th1 * proj(ut * f1[j], th1[j], bound[j], mu[j])
+    dth[N1] = gamma_th2 * proj(abs(ut), th21, bound[N1], mu[N1])
+    dth[N1 + 1] = gamma_th2 * proj(abs(ut * dudv), th22, bound[N1 + 1], mu[N1 + 1])
+    dth[N1 + 2] = gamma_th2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
+    return tau_u
+
+
+@njit(cache=True, error_model="numpy")
+def attitude_virtual_control(x, e, ed, pe_rate, sd, dsd, K2):
+    """The attitude virtual control with its chain rule, (13.54)-(13.55):
+    v2d = (p_d, q_d, r_d) = J2^-1 (-f_2gamma - K2 eta_2gamma) (13.55) with f_2gamma of
+    (13.38) from p_e' = ``pe_rate`` (m/s); the known part of v2d' (v1' = 0) and
+    B = dv2d/dv1 = J2^-1 W J1 (13.58), so that v2d' = known + B v1'.
+    Returns (v2d, known part of v2d', B row-major, (f2g1, f2g2))."""
+    phi = x[3]
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
     R = e[E.RJ : E.RJ + 9]
     x1, y1, z1 = e[E.PD + 3], e[E.PD + 4], e[E.PD + 5]
     x2, y2, z2 = e[E.PD + 6], e[E.PD + 7], e[E.PD + 8]
-
-    # ---- surge loop -------------------------------------------------------------
-    follow = phase == FOLLOW
-    dep, ddep_ds = distance_to_end(x[X_S], e, sl)
-    u0, du0_dt, du0_dde, du0_ddep = u0_law(t, t0, de, dep, sl)  # (13.44) or (13.96)
-    sd = a1 * u0 / (de * sig) if follow else 0.0  # s' (13.43); the virtual vessel waits in TURN
-    # p_e' = p_d' s' - J1 v1 (from 13.10 and 13.1)
-    qx = x1 * sd - (R[0] * u + R[1] * v + R[2] * w)
-    qy = y1 * sd - (R[3] * u + R[4] * v + R[5] * w)
-    qz = z1 * sd - (R[6] * u + R[7] * v + R[8] * w)
-    error_rates(e, qx, qy, qz, p, q, r, sd, ed)
-    dde = ed[E.DDE]
-    th21, th22, th23 = x[O2], x[O2 + 1], x[O2 + 2]
-    rob = gains.robust
-    if follow:
-        da1, da2, da3 = ed[E.DA1], ed[E.DA2], ed[E.DA3]
-        drho = ed[E.DRHO_P] + (e[E.XE] * x2 + e[E.YE] * y2 + e[E.ZE] * z2) * sd
-        dsig = ed[E.DSIG]
-        # u0' with d_e's part lumped in (text after 13.47), and d_ep's for (13.96)
-        du0 = du0_dt + du0_dde * dde + du0_ddep * ddep_ds * sd
-        k1, delta = gains.k1, gains.delta_e
-        lat = a2 * v + a3 * w
-        look = u0 * rho / (de * sig)
-        ud = k1 * (de - delta) - lat / a1 + look  # (13.42)
-        ut = u - ud  # (13.41)
-        dudv = -a2 / a1  # du_d/dv (docs/reading-notes.md, trap 6)
-        dudw = -a3 / a1  # du_d/dw
-        # known part of u_d': everything but (du_d/dv) v' + (du_d/dw) w'  (13.47)
-        dlook = (du0 * rho + u0 * drho) / (de * sig) - look * (dde / de + dsig / sig)
-        udk = k1 * dde - ((da2 * v + da3 * w) * a1 - lat * da1) / (a1 * a1) + dlook
-        # s'' along the same direction (needed by v2d')
-        dsd = (da1 * u0 + a1 * du0) / (de * sig) - sd * (dde / de + dsig / sig)
-
-        # regressor f1 (13.50), parameters theta1 (13.51)
-        au = abs(u)
-        th1 = x[O1 : O1 + N1]
-        f1 = (
-            v * r, -w * q, -ud, -au * ud, -u * u * ud, -udk,
-            -dudv * w * p, dudv * u * r, dudv * v, dudv * abs(v) * v, dudv * v * v * v,
-            -dudw * u * q, dudw * v * p, dudw * w, dudw * abs(w) * w, dudw * w * w * w,
-        )  # fmt: skip
-        th1f1 = 0.0
-        for j in range(N1):
-            th1f1 += th1[j] * f1[j]
-        e21, e22, e23 = gains.epsilon_2
-        tau_u = (
-            -gains.c1 * ut
-            - th1f1
-            - rob * th21 * math.tanh(ut * th21 / e21)
-            - rob * th22 * dudv * math.tanh(dudv * ut * th22 / e22)
-            - rob * th23 * dudw * math.tanh(dudw * ut * th23 / e23)
-        )  # (13.48)
-        # update laws (13.49) with projection (13.52)
-        gamma_th1, gamma_th2 = gains.gamma_theta1, gains.gamma_theta2
-        for j in range(N1):
-            dth[j] = gamma_th1 * proj(ut * f1[j], th1[j], bound[j], mu[j])
-        dth[N1] = gamma_th2 * proj(abs(ut), th21, bound[N1], mu[N1])
-        dth[N1 + 1] = gamma_th2 * proj(abs(ut * dudv), th22, bound[N1 + 1], mu[N1 + 1])
-        dth[N1 + 2] = gamma_th2 * proj(abs(ut * dudw), th23, bound[N1 + 2], mu[N1 + 2])
-    else:
-        # TURN (section 13.5): surge off; u_d is undefined there (a1 may be <= 0) and is
-        # reported as 0; the surge-loop estimates are frozen.
-        ud = ut = udk = dudv = dudw = dsd = 0.0
-        tau_u = 0.0
-        for j in range(N1 + N2):
-            dth[j] = 0.0
-
-    # ---- attitude loop ------------------------------------------------------------
+    qx, qy, qz = pe_rate
+    k21, k22, k23 = K2
     cf, sf, ct, st = e[E.CF], e[E.SF], e[E.CT], e[E.ST]
     # eta2' = J2 v2 (13.1)
     dphi = p + (sf * q + cf * r) * st / ct
@@ -335,7 +324,6 @@ def control(t, x, phase, t0, model, work, dth):
     f2g1 = wt1 * qx + wt2 * qy + wt3 * qz
     f2g2 = -(wp1 * qx + wp2 * qy)
     gamma1, gamma2 = e[E.G1], e[E.G2]
-    k21, k22, k23 = gains.K2
     # right-hand side of (13.55): n = -f_2gamma - K2 eta_2gamma
     n0 = -k21 * phi
     n1 = -f2g1 - k22 * gamma1
@@ -385,11 +373,26 @@ def control(t, x, phase, t0, model, work, dth):
     B20 = Ji[7] * wj1_0 + Ji[8] * wj2_0
     B21 = Ji[7] * wj1_1 + Ji[8] * wj2_1
     B22 = Ji[7] * wj1_2 + Ji[8] * wj2_2
-    vt1, vt2, vt3 = p - p_d, q - q_d, r - r_d  # (13.54)
+    return (p_d, q_d, r_d), (v2dk_p, v2dk_q, v2dk_r), (B00, B01, B02, B10, B11, B12, B20, B21, B22), (f2g1, f2g2)
 
+
+@njit(cache=True, error_model="numpy")
+def regressors(x, e, v2d, v2d_known, B, tau_u, au, F, G):
+    """The regressors F (3 x N3) of F theta3 and G (3 x N4) of G theta4 (13.58), written
+    into F and G: row j uses the N_SHARED shared columns of F and its own block of N_ROW,
+    and its own N_G_ROW columns of G; the other rows' blocks are never written and stay
+    zero (F and G must come zeroed: core.new_work). ``v2d`` = (p_d, q_d, r_d), ``v2d_known``
+    the known part of v2d', ``B`` = dv2d/dv1 row-major, tau_u (N) the surge input, ``au``
+    the |u| (m/s) of the columns b_j0 |u| u (what control passes: |u| in FOLLOW, 0 in
+    TURN, as the core has always computed it)."""
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    sf, ct, st = e[E.SF], e[E.CT], e[E.ST]
+    p_d, q_d, r_d = v2d
+    v2dk_p, v2dk_q, v2dk_r = v2d_known
+    B00, B01, B02, B10, B11, B12, B20, B21, B22 = B
     # regressor F (3 x N3) of F theta3 (13.58); columns follow theta3 in THETA_EXPR. Row j
     # uses the N_SHARED shared columns and its own block of N_ROW (N_SHARED + N_ROW j ...); the other rows'
-    # blocks are never written and stay zero (F must come zeroed: simulate.new_work).
+    # blocks are never written and stay zero (F must come zeroed: core.new_work).
     for j in range(3):
         for i in range(N_SHARED):
             F[j, i] = 0.0
@@ -461,6 +464,18 @@ def control(t, x, phase, t0, model, work, dth):
         G[j, og + 2] = -b1
         G[j, og + 3] = -b2
 
+
+@njit(cache=True, error_model="numpy")
+def attitude_input(x, e, v2_tilde, F, G, gains, bound, mu, aux, dth):
+    """The attitude input and update laws, (13.59)-(13.61): tau_2 = -K3 v2~ - J2^T
+    eta_2gamma - F theta3^ - the robust term (13.61, corrected: sigma_j = sum_i |g_ji|
+    theta4^_i), into aux[ATP..ATR]; the rates of theta3^ and theta4^ (13.60) through the
+    projection (13.52) into dth[N1 + N2 :]."""
+    phi = x[3]
+    cf, sf, ct, st = e[E.CF], e[E.SF], e[E.CT], e[E.ST]
+    gamma1, gamma2 = e[E.G1], e[E.G2]
+    vt1, vt2, vt3 = v2_tilde
+    rob = gains.robust
     # tau_2 (13.59): -K3 v2~ - J2^T eta_2gamma - F theta3^ - robust term (13.61, corrected)
     # J2^T eta_2gamma with J2 = [[1, sf tt, cf tt], [0, cf, -sf], [0, sf/ct, cf/ct]]
     tt = st / ct
@@ -498,16 +513,81 @@ def control(t, x, phase, t0, model, work, dth):
         varpi = abs(vt[jb] * G[jb, i])
         dth[k] = gamma_th4 * proj(varpi, th4[i], bound[k], mu[k])
 
+
+@njit(cache=True, error_model="numpy")
+def control(t, x, phase, t0, model, work, dth):
+    """Evaluate the controller at time t (s) and closed-loop state x, in ``phase``
+    (FOLLOW: the path-following controller; TURN: section 13.5's manoeuvre, with surge
+    off (tau_u = 0), the virtual vessel waiting (s' = 0), theta1 and theta2 frozen, and
+    the attitude loop (13.55)-(13.60) turning the vehicle towards p_d(s)).
+
+    The chapter's steps, each its own function: the speed law (:func:`u0_law`) and s'
+    (13.43); :func:`surge_virtual_control` (13.41)-(13.47); :func:`surge_input`
+    (13.48)-(13.52); :func:`attitude_virtual_control` (13.54)-(13.55); :func:`regressors`
+    (13.58); :func:`attitude_input` (13.59)-(13.61).
+
+    Reads from ``model`` (:class:`auvpf.core.Model`) the gains (:class:`Gains`), the
+    speed law (:class:`SpeedLaw`, with t0 (s) the start of path following, 13.44), the
+    path and the projection bounds and widths (13.52). Writes into ``work``
+    (:class:`auvpf.core.Work`): e and ed (error record and its rates, see
+    :mod:`auvpf.errors`), F (3 x N3) and G (3 x N4) regressors, aux (virtual controls,
+    inputs and diagnostics, indices A*); and dth (the N1+N2+N3+N4 estimate rates of
+    13.49 and 13.60). Returns s' (13.43).
+    FOLLOW requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0,
+    |theta| < pi/2; TURN requires d_e, a_e > 0 and |theta| < pi/2.
+    """
+    gains, sl, pkind, pprm, bound, mu = model.gains, model.speed, model.pkind, model.pprm, model.bound, model.mu
+    e, ed, F, G, aux = work.e, work.ed, work.F, work.G, work.aux
+    phi, theta, psi = x[3], x[4], x[5]
+    u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    error_coordinates(x[0], x[1], x[2], phi, theta, psi, x[X_S], pkind, pprm, e)
+    de, a1 = e[E.DE], e[E.A1]
+    sig = e[E.SIG]
+    R = e[E.RJ : E.RJ + 9]
+    x1, y1, z1 = e[E.PD + 3], e[E.PD + 4], e[E.PD + 5]
+
+    # ---- path speed and s' -------------------------------------------------------
+    follow = phase == FOLLOW
+    dep, ddep_ds = distance_to_end(x[X_S], e, sl)
+    u0, du0_dt, du0_dde, du0_ddep = u0_law(t, t0, de, dep, sl)  # (13.44) or (13.96)
+    sd = a1 * u0 / (de * sig) if follow else 0.0  # s' (13.43); the virtual vessel waits in TURN
+    # p_e' = p_d' s' - J1 v1 (from 13.10 and 13.1)
+    qx = x1 * sd - (R[0] * u + R[1] * v + R[2] * w)
+    qy = y1 * sd - (R[3] * u + R[4] * v + R[5] * w)
+    qz = z1 * sd - (R[6] * u + R[7] * v + R[8] * w)
+    error_rates(e, qx, qy, qz, p, q, r, sd, ed)
+
+    # ---- surge loop (13.41)-(13.52) ------------------------------------------------
+    if follow:
+        # u0' with d_e's part lumped in (text after 13.47), and d_ep's for (13.96)
+        du0 = du0_dt + du0_dde * ed[E.DDE] + du0_ddep * ddep_ds * sd
+        ud, ut, dudv, dudw, udk, dsd = surge_virtual_control(x, e, ed, sd, u0, du0, gains)
+        tau_u = surge_input(x, ud, ut, dudv, dudw, udk, gains, bound, mu, dth)
+    else:
+        # TURN (section 13.5): surge off; u_d is undefined there (a1 may be <= 0) and is
+        # reported as 0; the surge-loop estimates are frozen.
+        ud = ut = udk = dudv = dudw = dsd = 0.0
+        tau_u = 0.0
+        for j in range(N1 + N2):
+            dth[j] = 0.0
+
+    # ---- attitude loop (13.54)-(13.61) ---------------------------------------------
+    v2d, v2dk, B, f2g = attitude_virtual_control(x, e, ed, (qx, qy, qz), sd, dsd, gains.K2)
+    vt = (p - v2d[0], q - v2d[1], r - v2d[2])  # (13.54)
+    # |u| of F's b_j0 |u| u columns: 0 in TURN, as before (the surge loop's |u| is not
+    # computed there); kept so that the outputs stay those of earlier versions
+    regressors(x, e, v2d, v2dk, B, tau_u, abs(u) if follow else 0.0, F, G)
+    attitude_input(x, e, vt, F, G, gains, bound, mu, aux, dth)
+
     aux[AU0], aux[ASD], aux[AUD], aux[AUT] = u0, sd, ud, ut
-    aux[APD], aux[AQD], aux[ARD] = p_d, q_d, r_d
+    aux[APD], aux[AQD], aux[ARD] = v2d
     aux[ATU] = tau_u
     aux[AUDK], aux[ADUDV], aux[ADUDW] = udk, dudv, dudw
-    aux[AVT1], aux[AVT2], aux[AVT3] = vt1, vt2, vt3
-    aux[AG1], aux[AG2], aux[ADE], aux[AAE] = gamma1, gamma2, de, e[E.AE]
+    aux[AVT1], aux[AVT2], aux[AVT3] = vt
+    aux[AG1], aux[AG2], aux[ADE], aux[AAE] = e[E.G1], e[E.G2], de, e[E.AE]
     aux[ACG] = a1 / de  # cos(gamma) (13.16)
-    aux[AF21], aux[AF22] = f2g1, f2g2
-    aux[AV2DK], aux[AV2DK + 1], aux[AV2DK + 2] = v2dk_p, v2dk_q, v2dk_r
-    aux[AB + 0], aux[AB + 1], aux[AB + 2] = B00, B01, B02
-    aux[AB + 3], aux[AB + 4], aux[AB + 5] = B10, B11, B12
-    aux[AB + 6], aux[AB + 7], aux[AB + 8] = B20, B21, B22
+    aux[AF21], aux[AF22] = f2g
+    aux[AV2DK], aux[AV2DK + 1], aux[AV2DK + 2] = v2dk
+    for i in range(9):
+        aux[AB + i] = B[i]
     return sd

@@ -10,7 +10,8 @@ from helpers import DISTINCT, PAIRS, ce_problem, evaluate, helix_mission, random
 from auvpf import controller as C
 from auvpf import simulate as S
 from auvpf.config import AXES
-from auvpf.vehicle import VEHICLE_KEYS, j2
+from auvpf import errors as E
+from auvpf.vehicle import VEHICLE_KEYS, j2, j2_inv
 
 SEEDS = range(8)
 VEHICLES = {"stand-in": None, "distinct": DISTINCT}
@@ -349,3 +350,83 @@ def test_theta_tables_are_consistent():
     assert nom[6] == pytest.approx(v.m11 * v.m33 / v.m22)  # theta1_7 (13.51)
     assert nom[16] == pytest.approx(0.2 * v.m11 * 1.1)  # theta2_1 = tau_Eu^max
     assert nom[C.N1 + C.N2 + 17] == pytest.approx(v.m44 / v.m11)  # theta3_18
+
+
+# ---------------------------------------------------------------- the chapter's steps, one by one
+def _step_inputs(p, seed, t=1.3):
+    """A random feasible state, its evaluation by the whole controller (FOLLOW), and the
+    error records e, ed that the steps read."""
+    x = random_feasible_state(p, np.random.default_rng(300 + seed))
+    rec = S.evaluate(p, t, x, C.FOLLOW)
+    return x, rec
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_surge_virtual_control_13_41_to_13_47(prob, seed):
+    """u_d = k1 (d_e - delta_e) - (a2 v + a3 w)/a1 + u0 rho/(d_e sigma) (13.42),
+    u~ = u - u_d (13.41), du_d/dv = -a2/a1, du_d/dw = -a3/a1, from the error record."""
+    x, rec = _step_inputs(prob, seed)
+    e, g = rec.e, prob.gains
+    de, a1, a2, a3, sig, rho = (e[i] for i in (E.DE, E.A1, E.A2, E.A3, E.SIG, E.RHO))
+    u0 = rec.u0
+    ud, ut, dudv, dudw, udk, dsd = C.surge_virtual_control(x, e, rec.ed, rec.s_dot, u0, 0.0, g)
+    expected = g.k1 * (de - g.delta_e) - (a2 * x[7] + a3 * x[8]) / a1 + u0 * rho / (de * sig)
+    assert ud == pytest.approx(expected, rel=1e-13, abs=1e-13), "u_d (13.42)"
+    assert ut == x[6] - ud and dudv == -a2 / a1 and dudw == -a3 / a1
+    assert (ud, ut, dudv, dudw) == (rec.u_d, rec.u_tilde, rec.dud_dv, rec.dud_dw), "control() used this step"
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_surge_input_13_48_and_update_laws_13_49(prob, seed):
+    """tau_u = -c1 u~ - theta1^T f1 - the three robust terms (13.48), f1 of (13.50) written
+    here; theta1^' = Gamma1 proj(u~ f1) (13.49)."""
+    x, rec = _step_inputs(prob, seed)
+    g = prob.gains
+    ud, ut, dv, dw, udk = rec.u_d, rec.u_tilde, rec.dud_dv, rec.dud_dw, rec.u_d_known_rate
+    dth = np.zeros(C.NTH)
+    tau_u = C.surge_input(x, ud, ut, dv, dw, udk, g, prob.bound, prob.mu, dth)
+    u, v, w, pr, q, r = x[6:12]
+    f1 = np.array([v * r, -w * q, -ud, -abs(u) * ud, -u * u * ud, -udk,
+                   -dv * w * pr, dv * u * r, dv * v, dv * abs(v) * v, dv * v**3,
+                   -dw * u * q, dw * v * pr, dw * w, dw * abs(w) * w, dw * w**3])  # fmt: skip
+    a, b, c = x[C.O2 : C.O2 + 3]
+    e1, e2, e3 = g.epsilon_2
+    robust = a * math.tanh(ut * a / e1) + b * dv * math.tanh(dv * ut * b / e2) + c * dw * math.tanh(dw * ut * c / e3)
+    expected = -g.c1 * ut - x[C.O1 : C.O1 + C.N1] @ f1 - robust
+    assert tau_u == pytest.approx(expected, rel=1e-10, abs=1e-9), "tau_u (13.48)"
+    assert tau_u == rec.tau[0]
+    th1 = x[C.O1 : C.O1 + C.N1]
+    want = [g.gamma_theta1 * C.proj(ut * f, th, bd, m) for f, th, bd, m in zip(f1, th1, prob.bound, prob.mu)]
+    np.testing.assert_allclose(dth[: C.N1], want, rtol=1e-10, atol=1e-12, err_msg="theta1^' (13.49)")
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_attitude_virtual_control_13_55(prob, seed):
+    """v2d = J2^-1 (-f_2gamma - K2 eta_2gamma) (13.55) with J2^-1 of vehicle.j2_inv."""
+    x, rec = _step_inputs(prob, seed)
+    e = rec.e
+    g1, g2 = e[E.G1], e[E.G2]
+    f2 = rec.f_2gamma
+    n = np.array([-prob.gains.K2[0] * x[3], -f2[0] - prob.gains.K2[1] * g1, -f2[1] - prob.gains.K2[2] * g2])
+    Ji = np.array(j2_inv(x[3], x[4])).reshape(3, 3)
+    np.testing.assert_allclose(rec.v2d, Ji @ n, rtol=1e-12, atol=1e-12, err_msg="v2d (13.55)")
+    np.testing.assert_allclose(rec.v2_tilde, x[9:12] - rec.v2d, rtol=0, atol=0, err_msg="v2~ (13.54)")
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_regressor_g_13_58_and_attitude_input_13_59(prob, seed):
+    """G row j = (1, -b_j0, -b_j1, -b_j2) in its own columns (13.58), B = dv2d/dv1; with
+    the robust term off, tau_2 = -K3 v2~ - J2^T eta_2gamma - F theta3^ (13.59)."""
+    x, rec = _step_inputs(prob, seed)
+    B = rec.dv2d_dv1
+    for j in range(3):
+        row = np.zeros(C.N4)
+        row[4 * j : 4 * j + 4] = [1.0, -B[j, 0], -B[j, 1], -B[j, 2]]
+        np.testing.assert_array_equal(rec.G[j], row, err_msg=f"G row {j}")
+    plain = prob.gains._replace(robust=0.0)
+    aux, dth = np.zeros(C.NAUX), np.zeros(C.NTH)
+    C.attitude_input(x, rec.e, tuple(rec.v2_tilde), rec.F, rec.G, plain, prob.bound, prob.mu, aux, dth)
+    eta = np.array([x[3], rec.gamma1, rec.gamma2])
+    T = np.array(j2(x[3], x[4])).reshape(3, 3)
+    expected = -np.array(plain.K3) * rec.v2_tilde - T.T @ eta - rec.F @ x[C.O3 : C.O3 + C.N3]
+    np.testing.assert_allclose(aux[C.ATP : C.ATR + 1], expected, rtol=1e-10, atol=1e-8, err_msg="tau_2 (13.59)")
