@@ -52,7 +52,8 @@ from .vehicle import VehicleParams
 __all__ = [
     "RK4", "DOPRI5", "BS3", "ADAPTIVE", "Tableau", "EmbeddedTableau", "check_tableau",
     "Environment", "Model", "Guards", "Work", "Stepper", "Output", "Steps", "Grid", "Problem",
-    "Evaluation", "evaluate", "closed_loop_rhs", "start_ok", "turn_again", "integrate", "integrate_adaptive", "new_work",
+    "Evaluation", "evaluate", "closed_loop_rhs", "start_ok", "turn_again", "integrate", "integrate_adaptive",
+    "new_work",
     "GUARD_MARGIN", "SPEED_LIMIT", "RATE_LIMIT", "STEADY_FRACTION", "DE_STAR", "AE_STAR", "GUARD_REASONS",
 ]  # fmt: skip
 

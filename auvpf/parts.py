@@ -111,6 +111,5 @@ def plant(kind, model, x, e, tau, tau_e, dx):
     """dx[0:12] of the plant ``kind`` under the inputs tau and the environment tau_e;
     e holds the sines, cosines and J1 of x (errors.error_coordinates)."""
     if kind == PLANT_CH13:
-        plant_rhs_trig(model.vehicle, x, e[CF], e[SF], e[CT], e[ST], e[RJ : RJ + 9],
-                       tau[0], tau[1], tau[2], tau[3], tau_e, dx)  # (13.1) # fmt: skip
+        plant_rhs_trig(model.vehicle, x, e[CF], e[SF], e[CT], e[ST], e[RJ : RJ + 9], tau, tau_e, dx)  # (13.1)
 

@@ -138,12 +138,14 @@ def plant_rhs(vp, x, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
     cf, sf = math.cos(x[3]), math.sin(x[3])
     ct, st = math.cos(x[4]), math.sin(x[4])
     R = j1_trig(cf, sf, ct, st, math.cos(x[5]), math.sin(x[5]))
-    plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau_u, tau_p, tau_q, tau_r, tau_e, dx)
+    plant_rhs_trig(vp, x, cf, sf, ct, st, R, (tau_u, tau_p, tau_q, tau_r), tau_e, dx)
 
 
 @njit(cache=True, error_model="numpy")
-def plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau_u, tau_p, tau_q, tau_r, tau_e, dx):
-    """:func:`plant_rhs` with cos/sin of phi and theta and J1 (9 entries) given."""
+def plant_rhs_trig(vp, x, cf, sf, ct, st, R, tau, tau_e, dx):
+    """:func:`plant_rhs` with cos/sin of phi and theta and J1 (9 entries) given, and the
+    inputs as tau = (tau_u (N), tau_p, tau_q, tau_r (N m))."""
+    tau_u, tau_p, tau_q, tau_r = tau
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
     # eta1' = J1 v1 (13.1)
     dx[0] = R[0] * u + R[1] * v + R[2] * w

@@ -38,8 +38,8 @@ def test_every_relative_link_of_the_readme_and_docs_exists():
     assert checked >= 10
 
 
-MODULES = ("config", "controller", "core", "errors", "feasibility", "layout", "missions", "paths", "report",
-           "simulate", "vehicle")  # fmt: skip
+MODULES = ("config", "controller", "core", "environment", "errors", "feasibility", "layout", "missions", "parts",
+           "paths", "report", "simulate", "vehicle")  # fmt: skip
 CODE_REF = re.compile(r"`(" + "|".join(MODULES) + r")\.([A-Za-z_][A-Za-z0-9_]*)(?![A-Za-z0-9_*])")  # not `controller.A*`
 
 
