@@ -47,7 +47,7 @@ from .errors import error_coordinates, error_rates
 from .layout import ESTIMATE_GROUPS, N_G_ROW, N_ROW, N_SHARED, NX, THETA_EXPR, THETA_NAMES, VEHICLE_KEYS, X_S, X_TH
 
 __all__ = [
-    "N1", "N2", "N3", "N4", "NTH", "X_S", "X_TH", "NX", "NAUX", "Gains", "SpeedLaw",
+    "N1", "N2", "N3", "N4", "NTH", "X_S", "X_TH", "NX", "NAUX", "Gains", "SpeedLaw", "ControlModel",
     "THETA_NAMES", "THETA_EXPR", "THETA_MONOMIALS", "TAU_MAX_KEYS", "BOX_KEYS", "theta_nominal",
     "theta_bounds", "proj", "u0_law", "distance_to_end", "surge_virtual_control", "surge_input",
     "attitude_virtual_control", "regressors", "attitude_input", "control",
@@ -76,6 +76,19 @@ class Gains(NamedTuple):
     gamma_theta3: float  # adaptation gain of theta3 (13.60)
     gamma_theta4: float  # adaptation gain of theta4 (13.60)
     robust: float = 1.0  # 1.0: robust terms on; 0.0: off (the certainty-equivalence tests)
+
+
+class ControlModel(NamedTuple):
+    """What :func:`control` reads besides the state: its constants, the path and the
+    projection (13.52). A bundle of its own, so that the controller receives only the
+    arrays it uses (each array a function receives costs a reference count)."""
+
+    gains: Gains
+    speed: "SpeedLaw"
+    pkind: int  # path kind (auvpf.paths)
+    pprm: np.ndarray  # packed path parameters (auvpf.paths)
+    bound: np.ndarray  # (NTH,) omega_M of every estimate (13.52)
+    mu: np.ndarray  # (NTH,) projection width of every estimate (13.52)
 
 
 class SpeedLaw(NamedTuple):
@@ -515,7 +528,7 @@ def attitude_input(x, e, v2_tilde, F, G, gains, bound, mu, aux, dth):
 
 
 @njit(cache=True, error_model="numpy")
-def control(t, x, phase, t0, model, work, dth):
+def control(t, x, phase, t0, cm, work, dth):
     """Evaluate the controller at time t (s) and closed-loop state x, in ``phase``
     (FOLLOW: the path-following controller; TURN: section 13.5's manoeuvre, with surge
     off (tau_u = 0), the virtual vessel waiting (s' = 0), theta1 and theta2 frozen, and
@@ -526,9 +539,9 @@ def control(t, x, phase, t0, model, work, dth):
     (13.48)-(13.52); :func:`attitude_virtual_control` (13.54)-(13.55); :func:`regressors`
     (13.58); :func:`attitude_input` (13.59)-(13.61).
 
-    Reads from ``model`` (:class:`auvpf.core.Model`) the gains (:class:`Gains`), the
-    speed law (:class:`SpeedLaw`, with t0 (s) the start of path following, 13.44), the
-    path and the projection bounds and widths (13.52). Writes into ``work``
+    Reads from ``cm`` (:class:`ControlModel`) the gains (:class:`Gains`), the speed law
+    (:class:`SpeedLaw`, with t0 (s) the start of path following, 13.44), the path and
+    the projection bounds and widths (13.52). Writes into ``work``
     (:class:`auvpf.core.Work`): e and ed (error record and its rates, see
     :mod:`auvpf.errors`), F (3 x N3) and G (3 x N4) regressors, aux (virtual controls,
     inputs and diagnostics, indices A*); and dth (the N1+N2+N3+N4 estimate rates of
@@ -536,7 +549,7 @@ def control(t, x, phase, t0, model, work, dth):
     FOLLOW requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0,
     |theta| < pi/2; TURN requires d_e, a_e > 0 and |theta| < pi/2.
     """
-    gains, sl, pkind, pprm, bound, mu = model.gains, model.speed, model.pkind, model.pprm, model.bound, model.mu
+    gains, sl, pkind, pprm, bound, mu = cm.gains, cm.speed, cm.pkind, cm.pprm, cm.bound, cm.mu
     e, ed, F, G, aux = work.e, work.ed, work.F, work.G, work.aux
     phi, theta, psi = x[3], x[4], x[5]
     u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]

@@ -41,13 +41,19 @@ import numpy as np
 from numba import njit
 
 from . import controller as C
-from .controller import NAUX, NTH, Gains, SpeedLaw
+from .controller import NAUX, NTH, ControlModel, Gains, SpeedLaw, control
+from .environment import sinusoidal_disturbance
 from .errors import NE, NED_
+from .errors import CF as E_CF
+from .errors import CT as E_CT
 from .errors import PD as E_PD
+from .errors import RJ as E_RJ
+from .errors import SF as E_SF
+from .errors import ST as E_ST
 from .layout import TRAJECTORY_COLUMNS
-from .parts import Kinds, actuators, controller, environment, plant
+from .parts import CTL_CH13, ENV_SINUSOIDS, PLANT_CH13, Kinds
 from .paths import path_segment
-from .vehicle import VehicleParams
+from .vehicle import VehicleParams, plant_rhs_trig
 
 __all__ = [
     "RK4", "DOPRI5", "BS3", "ADAPTIVE", "Tableau", "EmbeddedTableau", "check_tableau",
@@ -252,12 +258,7 @@ class Model(NamedTuple):
     """Everything that stays constant over a run, as :func:`closed_loop_rhs` reads it."""
 
     vehicle: VehicleParams  # the plant (13.3)-(13.6)
-    gains: Gains  # the controller's constants
-    speed: SpeedLaw  # the virtual vessel's speed law (13.44), (13.96)
-    pkind: int  # path kind (auvpf.paths)
-    pprm: np.ndarray  # packed path parameters (auvpf.paths)
-    bound: np.ndarray  # (NTH,) omega_M of every estimate (13.52)
-    mu: np.ndarray  # (NTH,) projection width of every estimate (13.52)
+    ctl: ControlModel  # the controller's constants, path and projection (controller.ControlModel)
     env: Environment  # disturbances (13.8)
     kinds: Kinds  # the kind of each part (auvpf.parts)
 
@@ -366,7 +367,8 @@ class Problem(NamedTuple):
 
     @property
     def model(self) -> Model:
-        return Model(self.vp, self.gains, self.speed, self.pkind, self.pprm, self.bound, self.mu, self.env, self.kinds)
+        ctl = ControlModel(self.gains, self.speed, self.pkind, self.pprm, self.bound, self.mu)
+        return Model(self.vp, ctl, self.env, self.kinds)
 
 
 def new_work() -> Work:
@@ -424,15 +426,23 @@ def evaluate(prob: Problem, t: float, x: np.ndarray, phase: int | None = None) -
 def closed_loop_rhs(t, x, phase, t0, model, work, dx):
     """dx = f(t, x) of the whole closed loop in ``phase`` (controller.TURN or FOLLOW),
     with t0 (s) the start of path following (13.44), assembled from the four parts of
-    :mod:`auvpf.parts` of the kinds ``model.kinds``: the environment (disturbances, 13.8),
+    :mod:`auvpf.parts`, of the kinds ``model.kinds``: the environment (disturbances, 13.8),
     the controller (13.41)-(13.61, with the estimate rates into dx[X_TH:]), the
     actuators and the plant (13.1); dx[X_S] = s' (13.43). Fills ``work`` (:class:`Work`)."""
+    # the kinds of auvpf.parts, by the integer chosen once per run: one branch per part
+    # (a dispatch function per part, in between, cost 270 ns an evaluation)
     kd = model.kinds
     tau_e = work.tau_e
-    environment(kd.environment, t, x, model, tau_e)
-    sd = controller(kd.controller, t, x, phase, t0, model, work, dx[C.X_TH :])
-    tau = actuators(kd.actuators, t, x, model, work.aux)
-    plant(kd.plant, model, x, work.e, tau, tau_e, dx)
+    if kd.environment == ENV_SINUSOIDS:
+        sinusoidal_disturbance(t, x, model.env, tau_e)  # (13.8)
+    sd = 0.0
+    if kd.controller == CTL_CH13:
+        sd = control(t, x, phase, t0, model.ctl, work, dx[C.X_TH :])  # (13.41)-(13.61)
+    e, aux = work.e, work.aux
+    tau = (aux[C.ATU], aux[C.ATP], aux[C.ATQ], aux[C.ATR])  # actuators: ideal, the only kind yet
+    if kd.plant == PLANT_CH13:
+        plant_rhs_trig(model.vehicle, x, e[E_CF], e[E_SF], e[E_CT], e[E_ST], e[E_RJ : E_RJ + 9], tau, tau_e,
+                       dx)  # (13.1) # fmt: skip
     dx[C.X_S] = sd  # (13.43)
 
 
@@ -509,7 +519,7 @@ def _record(row, t, x, phase, model, work, out):
     for i in range(6):
         traj[row, 28 + i] = tau_e[i]
     traj[row, 34] = phase
-    traj[row, 35] = path_segment(model.pkind, model.pprm, x[C.X_S])
+    traj[row, 35] = path_segment(model.ctl.pkind, model.ctl.pprm, x[C.X_S])
     est[row, 0] = t
     for i in range(NTH):
         est[row, 1 + i] = x[C.X_TH + i]
@@ -702,7 +712,7 @@ def integrate(st, n_begin, n_end, row, steps, model, gd, tab, out, work):
             bi = dt * b[i]
             for m in range(nx):
                 x[m] += bi * k[i, m]
-        _clip_estimates(x, model.bound, model.mu)
+        _clip_estimates(x, model.ctl.bound, model.ctl.mu)
     return 0, n_end, row
 
 
@@ -818,7 +828,7 @@ def integrate_adaptive(st, j_begin, j_end, row, grid, model, gd, pair, out, work
                 fs[F_NACC] += 1.0
                 fs[F_HMIN] = min(fs[F_HMIN], hh)
                 fs[F_HMAX] = max(fs[F_HMAX], hh)
-                if _clip_estimates(x, model.bound, model.mu):
+                if _clip_estimates(x, model.ctl.bound, model.ctl.mu):
                     closed_loop_rhs(t, x, phase, fs[F_T0], model, work, k[0])
                 phase, code = _begin_step(t, st, model, gd, work)
                 if code == 0 and fs[F_NACC] >= grid.max_steps and t < t_end:

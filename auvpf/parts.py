@@ -5,31 +5,38 @@
     actuators    tau = A(t, x, tau_c): the inputs the plant receives (13.7)
     plant        (eta1', eta2', v1', v2') = f(x, tau, tau_E) (13.1)
 
-:func:`auvpf.core.closed_loop_rhs` calls them in that order, each through its dispatch
-function below. A kind is an integer chosen once per run (:class:`Kinds`, built from the
-names in the tables by :func:`kinds`), so the dispatch is a branch on a constant of the
-run: numba compiles it once, keeps ``cache=True`` and the branch costs nothing
-measurable (docs/architecture.md). The integrators never see the parts.
+:func:`auvpf.core.closed_loop_rhs` calls them in that order. A kind is an integer
+chosen once per run (:class:`Kinds`, built from the names in the tables by
+:func:`kinds`); closed_loop_rhs branches on it, part by part, and calls the kind's
+compiled function directly. numba compiles every kind once and keeps ``cache=True``; a
+branch on a constant of the run costs nothing measurable, where a dispatch function per
+part, in between, cost 270 ns an evaluation (25 %; measured with the helix's closed loop,
+docs/architecture.md). The integrators never see the parts.
 
-Interfaces (every part reads the run's constants from ``model``, :class:`auvpf.core.Model`,
-and writes into ``work``, :class:`auvpf.core.Work`):
+Interfaces: each part receives only its own record of :class:`auvpf.core.Model` and
+writes into ``work`` (:class:`auvpf.core.Work`) or its own output:
 
-* environment: ``environment(kind, t, x, model, tau_e)`` writes the six forces and
-  moments tau_E (N, N m; body axes u, v, w, p, q, r) into ``tau_e``.
-* controller: ``controller(kind, t, x, phase, t0, model, work, dth)`` fills ``work.e``
-  (the error coordinates, :func:`auvpf.errors.error_coordinates`, which the plant reuses
-  for its sines, cosines and J1), ``work.aux`` (at least the commanded inputs
-  ``aux[ATU..ATR]`` and what the guards and saved columns read: ``ADE``, ``AAE``,
-  ``AG1``, ``AG2``, ``ACG``, ``AUD``, ``APD..ARD``), writes the estimate rates into
-  ``dth`` (zeros for a controller without estimates) and returns s' (13.43).
-* actuators: ``actuators(kind, t, x, model, aux)`` returns the applied (tau_u, tau_p,
-  tau_q, tau_r) (N, N m) from the commands in ``aux[ATU..ATR]``.
-* plant: ``plant(kind, model, x, e, tau, tau_e, dx)`` writes dx[0:12].
+* environment, ``f(t, x, env, tau_e)`` (``env`` = model.env, :class:`auvpf.core.Environment`):
+  writes the six forces and moments tau_E (N, N m; body axes u, v, w, p, q, r) into
+  ``tau_e``. Kind ``sinusoids``: :func:`auvpf.environment.sinusoidal_disturbance`.
+* controller, ``f(t, x, phase, t0, ctl, work, dth) -> s'`` (``ctl`` = model.ctl,
+  :class:`auvpf.controller.ControlModel`): fills ``work.e`` (the error coordinates,
+  :func:`auvpf.errors.error_coordinates`, which the plant reuses for its sines, cosines
+  and J1) and ``work.aux`` (at least the commanded inputs ``aux[ATU..ATR]`` and what the
+  guards and saved columns read: ``ADE``, ``AAE``, ``AG1``, ``AG2``, ``ACG``, ``AUD``,
+  ``APD..ARD``), writes the estimate rates into ``dth`` (zeros for a controller without
+  estimates) and returns s' (13.43). Kind ``chapter13``: :func:`auvpf.controller.control`.
+* actuators, ``f(t, x, aux) -> (tau_u, tau_p, tau_q, tau_r)``: the applied inputs (N,
+  N m) from the commands in ``aux[ATU..ATR]``. Kind ``ideal``: the commands unchanged
+  (written inline in closed_loop_rhs).
+* plant, ``f(vehicle, x, cf, sf, ct, st, J1, tau, tau_e, dx)`` (``vehicle`` =
+  model.vehicle): writes dx[0:12]. Kind ``chapter13``: :func:`auvpf.vehicle.plant_rhs_trig`.
 
 Adding a kind (for example a baseline controller): write its compiled function in a
-module of its own with the interface above, give it the next integer in the table
-(``CONTROLLERS``) and one branch in the dispatch function; the mission layer chooses
-it by name. Its constants travel as a record in :class:`auvpf.core.Model`.
+module of its own with the interface above, give it the next integer in its table
+(``CONTROLLERS``) and one branch in :func:`auvpf.core.closed_loop_rhs`; its constants
+travel as a record in :class:`auvpf.core.Model`; the mission layer chooses it by name
+(:func:`kinds`).
 """
 
 from __future__ import annotations
@@ -46,7 +53,6 @@ from .vehicle import plant_rhs_trig
 
 __all__ = [
     "PLANTS", "ENVIRONMENTS", "ACTUATORS", "CONTROLLERS", "Kinds", "kinds",
-    "environment", "controller", "actuators", "plant",
 ]  # fmt: skip
 
 PLANTS = {"chapter13": 0}
@@ -79,37 +85,3 @@ def kinds(plant: str = "chapter13", environment: str = "sinusoids", actuators: s
           controller: str = "chapter13") -> Kinds:  # fmt: skip
     """The record of kinds from their names in the tables (KeyError for an unknown name)."""
     return Kinds(PLANTS[plant], ENVIRONMENTS[environment], ACTUATORS[actuators], CONTROLLERS[controller])
-
-
-@njit(cache=True, error_model="numpy")
-def environment(kind, t, x, model, tau_e):
-    """tau_E(t, x) (N, N m) into tau_e, by the environment ``kind``."""
-    if kind == ENV_SINUSOIDS:
-        sinusoidal_disturbance(t, x, model.env, tau_e)
-
-
-@njit(cache=True, error_model="numpy")
-def controller(kind, t, x, phase, t0, model, work, dth):
-    """Fill work and the estimate rates dth by the controller ``kind``; returns s'."""
-    if kind == CTL_CH13:
-        return control(t, x, phase, t0, model, work, dth)
-    return 0.0
-
-
-@njit(cache=True, error_model="numpy")
-def actuators(kind, t, x, model, aux):
-    """The applied (tau_u, tau_p, tau_q, tau_r) from the commands aux[ATU..ATR], by the
-    actuator ``kind`` (ACT_IDEAL: unchanged)."""
-    tau = (aux[C.ATU], aux[C.ATP], aux[C.ATQ], aux[C.ATR])
-    if kind == ACT_IDEAL:
-        return tau
-    return tau
-
-
-@njit(cache=True, error_model="numpy")
-def plant(kind, model, x, e, tau, tau_e, dx):
-    """dx[0:12] of the plant ``kind`` under the inputs tau and the environment tau_e;
-    e holds the sines, cosines and J1 of x (errors.error_coordinates)."""
-    if kind == PLANT_CH13:
-        plant_rhs_trig(model.vehicle, x, e[CF], e[SF], e[CT], e[ST], e[RJ : RJ + 9], tau, tau_e, dx)  # (13.1)
-
