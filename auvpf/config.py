@@ -69,6 +69,10 @@ __all__ = [
     "line_of",
     "format_errors",
     "duplicate_keys",
+    "located",
+    "resolve_path",
+    "StrictModel",
+    "FILE_PARTS",
     "ConfigError",
     "DEFAULT_CORNER_RADIUS",
     "printable",
@@ -389,15 +393,19 @@ class ArrivalSpeed(_Strict):
     chi2: Num = Field(gt=0, description="Wait-for-vehicle rate chi2 on d_e, 1/m.")
 
 
-def _speed_tag(v: Any) -> str:
-    if isinstance(v, dict):
-        return str(v.get("law", "13.44"))
-    return str(getattr(v, "law", "13.44"))
+def _tag(key: str, default: str) -> Callable[[Any], str]:
+    """The discriminator of a union of models: the ``key`` of a mapping (the input) or
+    the attribute ``key`` of a model, ``default`` where it is not given."""
+
+    def tag(v: Any) -> str:
+        return str(v.get(key, default) if isinstance(v, dict) else getattr(v, key, default))
+
+    return tag
 
 
 SpeedLaw = Annotated[
     Union[Annotated[Speed, Tag("13.44")], Annotated[ArrivalSpeed, Tag("13.96")]],
-    Discriminator(_speed_tag),
+    Discriminator(_tag("law", "13.44")),
 ]
 
 
@@ -678,19 +686,13 @@ class AdaptiveSimulation(_Strict):
         return self.n_outputs
 
 
-def _method_tag(v: Any) -> str:
-    if isinstance(v, dict):
-        return str(v.get("method", "rk4"))
-    return str(getattr(v, "method", "rk4"))
-
-
 SimulationSpec = Annotated[
     Union[
         Annotated[Simulation, Tag("rk4")],
         Annotated[AdaptiveSimulation, Tag("dopri5")],
         Annotated[AdaptiveSimulation, Tag("bs3")],
     ],
-    Discriminator(_method_tag),
+    Discriminator(_tag("method", "rk4")),
 ]
 
 
@@ -1084,6 +1086,13 @@ _PARTS = {"vehicle": "vehicle", "nominal_vehicle": "vehicle", "gains": "gains"}
 """Mission fields that are a mapping or the path of a file, and the kind of that file."""
 
 
+def resolve_path(base: Path, name: str) -> Path:
+    """The file ``name`` of a mission or a suite: as it is when absolute, else relative to
+    the folder ``base`` (the folder of the file that names it)."""
+    path = Path(name)
+    return path if path.is_absolute() else base / path
+
+
 def _show(v: Any) -> str:
     """A value as written in YAML, short: what a message says it got."""
     if v is None:
@@ -1370,9 +1379,21 @@ def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: 
             out.append(f"{where(tuple(loc), text)}: {text}")
             continue
         field = ".".join(_key_text(p) for p in prefix + tuple(loc)) or "(top level)"
-        at = f" (line {line})" if line else ""
-        out.append(f"{file}: {field}: {text}{at}")
+        out.append(_located(file, field, text, line))
     return out
+
+
+def _located(shown: str, field: str, text: str, line: int | None) -> str:
+    """``FILE: field.path: text (line N)``, the form of every message about a file's
+    field (``shown``: the file as :func:`_display` shows it); no line part without a line."""
+    at = f" (line {line})" if line else ""
+    return f"{shown}: {field}: {text}{at}"
+
+
+def located(file: str | Path, field: str, text: str, line: int | None = None) -> str:
+    """``FILE: field.path: text (line N)`` for the dotted ``field`` of ``file``, as this
+    module writes its messages (for the other file kinds of auvpf: suites)."""
+    return _located(_display(Path(file)), field, text, line)
 
 
 def _problems(exc: ValidationError, data: Any, skip: Any = None,
@@ -1431,9 +1452,7 @@ def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field:
                line: int | None, mission_file: str, where: Where | None = None,
                ) -> tuple[BaseModel | None, list[str]]:  # fmt: skip
     """Validate the file that a mission's ``field`` refers to: (model or None, messages)."""
-    path = Path(value)
-    if not path.is_absolute():
-        path = base / path
+    path = resolve_path(base, value)
     shown = _display(path)
     try:
         is_file = path.is_file()
@@ -1573,3 +1592,7 @@ format_errors = _format_errors
 """pydantic errors as ``FILE: field.path: message (line N)`` lines."""
 duplicate_keys = _duplicates
 """Keys given twice in data read by :func:`read_yaml`: (path, line, message) triples."""
+StrictModel = _Strict
+"""The base of every file model: unknown keys are errors, models are frozen, defaults validated."""
+FILE_PARTS = _PARTS
+"""Mission fields that are a mapping or the path of a file, and the kind of that file."""

@@ -30,16 +30,18 @@ import threading
 import time
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator, Mapping, Sequence
+from typing import BinaryIO, Iterator, Mapping, Sequence
 
 __all__ = [
     "JOURNAL_FILE",
     "LOCK_FILE",
     "FolderBusy",
+    "atomic",
     "claim",
     "commit",
     "signals_held",
     "temporary",
+    "write_atomic",
 ]
 
 LOCK_FILE = ".auvpf.lock"
@@ -65,6 +67,27 @@ def temporary(path: Path, suffix: str = "tmp", tag: str | None = None) -> Path:
     """A hidden name beside ``path``: ``.NAME.PID.HEX.tmp`` (or ``.old``)."""
     tag = tag or f"{os.getpid()}.{secrets.token_hex(4)}"
     return path.with_name(f".{path.name}.{tag}.{suffix}")
+
+
+@contextmanager
+def atomic(path: Path) -> Iterator[BinaryIO]:
+    """Open a binary temporary file beside ``path`` (:func:`temporary`); move it onto
+    ``path`` when the block ends, remove it when the block raises."""
+    tmp = temporary(path)
+    try:
+        with open(tmp, "xb") as fh:
+            yield fh
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename: a reader sees the
+    old file or the new one, never a part."""
+    with atomic(path) as fh:
+        fh.write(data)
 
 
 @contextmanager

@@ -48,7 +48,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
@@ -58,7 +57,7 @@ import yaml
 
 from auvpf import simulate
 from auvpf.config import resolved_mission_dict
-from auvpf.folders import commit, temporary
+from auvpf.folders import atomic, commit, temporary, write_atomic
 
 __all__ = [
     "write_file_atomic",
@@ -240,25 +239,12 @@ def _kind_metrics(result: Any) -> dict:
 
 
 # --------------------------------------------------------------------------- files
-@contextmanager
-def _atomic(path: Path) -> Iterator[Any]:
-    """Open a binary temporary file beside ``path``; move it onto ``path`` on success."""
-    tmp = temporary(path)
-    try:
-        with open(tmp, "xb") as fh:
-            yield fh
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
 def write_file_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file and a rename."""
+    """Write ``data`` to ``path`` through a temporary file and a rename
+    (:func:`auvpf.folders.write_atomic`), making its folder first."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    with _atomic(path) as fh:
-        fh.write(data)
+    write_atomic(path, data)
 
 
 class _Staging:
@@ -515,7 +501,7 @@ def write_plots(result: Any, outdir: Path) -> None:
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    _draw_plots(result, lambda name: _atomic(outdir / name))
+    _draw_plots(result, lambda name: atomic(outdir / name))
 
 
 def _marks(result: Any):

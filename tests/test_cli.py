@@ -538,7 +538,7 @@ def test_an_interrupt_during_the_renames_waits_until_the_run_is_whole(tmp_path, 
             os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C between two renames
         real_replace(src, dst)
 
-    monkeypatch.setattr(report.os, "replace", replace_and_interrupt)
+    monkeypatch.setattr(os, "replace", replace_and_interrupt)
     with pytest.raises(KeyboardInterrupt):
         report.write_outputs(result, tmp_path / "out", plots=False)
     assert sent, "the renames ran"
