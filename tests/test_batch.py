@@ -164,18 +164,18 @@ def test_duplicate_keys_in_a_suite_are_errors(tmp_path):
 def test_summary_values_and_what_expectations_may_compare():
     """Numbers and words as text, flags as true/false, lists and mappings as JSON; an
     expectation on a list, or a flag compared with a number, is refused."""
-    assert [B._kind(v) for v in (1.5, None, 3, "ok", True, [1], {"a": 1})] == [
+    assert [B.expectations._kind(v) for v in (1.5, None, 3, "ok", True, [1], {"a": 1})] == [
         "number", "number", "number", "word", "flag", "data", "data"]  # fmt: skip
-    assert [B._fmt(v) for v in (0.1, None, 3, True, [{"a": 0.1, "b": None}])] == [
+    assert [B.store._fmt(v) for v in (0.1, None, 3, True, [{"a": 0.1, "b": None}])] == [
         "0.1", "", "3", "true", '[{"a":0.1,"b":null}]']  # fmt: skip
     metrics = {"feasibility": "data", "waypoints.in_order": "flag", "status": "word", "t_end": "number"}
     ok = ("waypoints.in_order == true", "status == failed", "p5(t_end) >= 1")
-    assert [B._metric_problem(B.parse_expectation(t), metrics) for t in ok] == ["", "", ""]
+    assert [B.expectations._metric_problem(B.parse_expectation(t), metrics) for t in ok] == ["", "", ""]
     for text in ("feasibility == x", "waypoints.in_order == 1", "status == 1", "t_end == ok", "p50(status) == 1"):
-        assert B._metric_problem(B.parse_expectation(text), metrics), f"{text!r} should be refused"
+        assert B.expectations._metric_problem(B.parse_expectation(text), metrics), f"{text!r} should be refused"
     row = {"waypoints.in_order": "true", "t_end": "", "status": "ok"}
-    assert B.parse_expectation("waypoints.in_order == true").holds(B._value(row, "waypoints.in_order", "flag"))
-    assert not B.parse_expectation("t_end >= 0").holds(B._value(row, "t_end", "number")), "null fails"
+    assert B.parse_expectation("waypoints.in_order == true").holds(B.verdicts._value(row, "waypoints.in_order", "flag"))
+    assert not B.parse_expectation("t_end >= 0").holds(B.verdicts._value(row, "t_end", "number")), "null fails"
 
 
 def test_missing_mission_file(tmp_path):
@@ -320,7 +320,7 @@ def test_dask_local_cluster_gives_the_same_results(small_reference, tmp_path):
 
 def test_unreachable_scheduler_is_an_input_error(small_reference, tmp_path, monkeypatch):
     pytest.importorskip("distributed")
-    monkeypatch.setattr(B, "CONNECT_TIMEOUT_S", 1.0)
+    monkeypatch.setattr(B.dask, "CONNECT_TIMEOUT_S", 1.0)
     with pytest.raises(ConfigError) as exc:
         B.run_suite(small_reference[0], tmp_path / "x", scheduler="tcp://127.0.0.1:9", plots=False)
     assert exc.value.messages[0].startswith("--scheduler tcp://127.0.0.1:9: cannot connect to a Dask scheduler there")
@@ -443,12 +443,12 @@ def test_histogram_of_a_tiny_spread_reads_as_numbers_with_the_legend_off_the_bar
     legend above the axes (issue 9, item 7)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    assert B._histogram_scale([0.2, 0.2000061]) == (0.2, 1e6, "µm")
-    assert B._histogram_scale([0.2, 0.3]) == (0.0, 1.0, "m") and B._histogram_scale([0.2]) == (0.0, 1.0, "m")
+    assert B.plots._histogram_scale([0.2, 0.2000061]) == (0.2, 1e6, "µm")
+    assert B.plots._histogram_scale([0.2, 0.3]) == (0.0, 1.0, "m") and B.plots._histogram_scale([0.2]) == (0.0, 1.0, "m")
     sc = next(s for s in B.load_suite(ROOT / "suites" / "ci.yaml").scenarios if s.name == "helix-monte-carlo")
     rows = [{"steady.d_e_max": repr(0.2 + k * 1e-6)} for k in range(7)]
     figures = {}
-    monkeypatch.setattr(B, "_save_figure", lambda fig, path: figures.setdefault(path.name, fig))
+    monkeypatch.setattr(B.plots, "_save_figure", lambda fig, path: figures.setdefault(path.name, fig))
     B.write_plots(tmp_path, sc, rows, {})
     fig = figures["helix-monte-carlo-d_e_max.png"]
     FigureCanvasAgg(fig).draw()

@@ -292,7 +292,7 @@ def test_a_server_answering_http_first_is_no_scheduler(tmp_path):
     message; refused on the spot."""
     pytest.importorskip("distributed")
     with _server(_http_first) as address, pytest.raises(ConfigError) as exc:
-        B._connect(address, timeout=2.0, worker_timeout=1.0)
+        B.dask._connect(address, timeout=2.0, worker_timeout=1.0)
     assert exc.value.messages == [f"--scheduler {address}: the server there is not a Dask scheduler "
                                   "(it answered b'HTTP/1.1'...)"]  # fmt: skip
 
@@ -319,7 +319,7 @@ def test_a_scheduler_without_workers_says_so(tmp_path):
         address = cluster.scheduler_address
         t = time.monotonic()
         with pytest.raises(ConfigError) as exc:
-            B._connect(address, timeout=5.0, worker_timeout=1.0)
+            B.dask._connect(address, timeout=5.0, worker_timeout=1.0)
         took = time.monotonic() - t
     assert exc.value.messages == [f"--scheduler {address}: the scheduler has no workers (none joined within 1 s; "
                                   "start some, or see --worker-timeout)"]  # fmt: skip

@@ -1,0 +1,35 @@
+"""The JUnit XML report of a batch: one testcase per scenario."""
+
+from __future__ import annotations
+
+import io
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from auvpf.folders import write_atomic
+
+from .verdicts import ScenarioVerdict
+
+JUNIT_FILE = "junit.xml"
+
+
+def write_junit(path: Path, suite_name: str, verdicts: list[ScenarioVerdict], time_s: float) -> None:
+    """JUnit XML: one testcase per scenario (see the docstring of :mod:`auvpf.batch`)."""
+    n_fail = sum(1 for v in verdicts if v.failures and not v.errors)
+    n_err = sum(1 for v in verdicts if v.errors)
+    counts = {"tests": str(len(verdicts)), "failures": str(n_fail), "errors": str(n_err)}
+    root = ET.Element("testsuites", name=suite_name, **counts, time=f"{time_s:.3f}")
+    ts = ET.SubElement(root, "testsuite", name=suite_name, **counts, skipped="0", time=f"{time_s:.3f}")
+    for v in verdicts:
+        tc = ET.SubElement(ts, "testcase", classname="auvpf.batch", name=v.name, time=f"{v.time_s:.3f}")
+        if v.errors:
+            el = ET.SubElement(tc, "error", message=v.errors[0], type="RunError")
+            el.text = "\n".join(v.errors + v.failures)
+        elif v.failures:
+            el = ET.SubElement(tc, "failure", message=v.failures[0], type="ExpectationFailed")
+            el.text = "\n".join(v.failures)
+        ET.SubElement(tc, "system-out").text = "\n".join(v.lines())
+    ET.indent(root)
+    buf = io.BytesIO()
+    ET.ElementTree(root).write(buf, encoding="utf-8", xml_declaration=True)
+    write_atomic(path, buf.getvalue() + b"\n")

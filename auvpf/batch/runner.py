@@ -1,0 +1,164 @@
+"""Running a suite: :func:`run_suite` loads it, claims the output folder, hands the runs
+to an executor, stores each as it finishes, then judges, plots and writes the JUnit XML."""
+
+from __future__ import annotations
+
+import time
+from contextlib import ExitStack, contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterator
+
+from auvpf.config import ConfigError
+
+from .dask import _connect, _execute_dask
+from .junit import JUNIT_FILE, write_junit
+from .local import _execute_local, default_workers
+from .plots import PLOTS_DIR, write_plots
+from .store import MANIFEST_FILE, RESULTS_FILE, _header, _Store
+from .suite import LoadedSuite, load_suite
+from .tasks import BatchError, Task, make_tasks, run_task
+from .verdicts import ScenarioVerdict, _verdict
+
+
+@dataclass
+class BatchOutcome:
+    """What :func:`run_suite` did: one verdict per scenario, and where the files are."""
+
+    suite: str
+    outdir: Path
+    junit: Path
+    verdicts: list[ScenarioVerdict]
+    runs: int
+    ran: int
+    wall_time_s: float
+
+    @property
+    def passed(self) -> bool:
+        return all(v.passed for v in self.verdicts)
+
+    def lines(self) -> list[str]:
+        out = [line for v in self.verdicts for line in v.lines()]
+        n_ok = sum(v.passed for v in self.verdicts)
+        out.append(
+            f"{self.suite}: {n_ok}/{len(self.verdicts)} scenario(s) passed, {self.runs} run(s) "
+            f"({self.ran} run now) in {self.wall_time_s:.1f} s -> {self.outdir}"
+        )
+        return out
+
+
+def run_suite(
+    suite_path: str | Path,
+    outdir: str | Path | None = None,
+    *,
+    junit: str | Path | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    connect_timeout: float | None = None,
+    worker_timeout: float | None = None,
+    resume: bool = False,
+    force: bool = False,
+    plots: bool = True,
+    progress: Callable[[int, int], None] | None = None,
+    runner: Callable[[Task], dict] = run_task,
+) -> BatchOutcome:
+    """Run every scenario of the suite file and write the outputs listed in the docstring
+    of :mod:`auvpf.batch` into ``outdir`` (default ``runs/batch/<suite name>/``), the
+    JUnit XML into ``junit`` (default ``outdir/junit.xml``).
+
+    An output folder that already holds a batch (results.csv or batch.json) is refused
+    unless ``resume`` (complete it) or ``force`` (start it again). Runs go to ``workers``
+    local processes (default: the CPUs this process may use), or to the Dask scheduler at
+    ``scheduler``, which must answer within ``connect_timeout`` s and have a worker within
+    ``worker_timeout`` s (:func:`auvpf.batch.dask._connect`). ``progress(done, total)`` is called as runs finish.
+    ``runner`` simulates one :class:`Task` (a picklable module-level function; the tests
+    replace it to inject faults). Raises :class:`auvpf.config.ConfigError` for invalid
+    input (the suite, its missions, a resume that does not match, an unusable scheduler)
+    and :class:`BatchError` when the outputs cannot be written."""
+    start = time.perf_counter()
+    suite = load_suite(suite_path)
+    outdir = Path(outdir) if outdir is not None else Path("runs") / "batch" / suite.name
+    junit = Path(junit) if junit is not None else outdir / JUNIT_FILE
+    with _claim(outdir):
+        return _run_claimed(suite, outdir, junit, start, workers=workers, scheduler=scheduler,
+                            connect_timeout=connect_timeout, worker_timeout=worker_timeout, resume=resume,
+                            force=force, plots=plots, progress=progress, runner=runner)  # fmt: skip
+
+
+@contextmanager
+def _claim(outdir: Path) -> Iterator[None]:
+    """Hold the lock of the batch's output folder (:func:`auvpf.folders.claim`: the
+    temporary files of a killed batch there and in plots/ are removed) while the block
+    runs: ConfigError if another batch or run holds it, BatchError if it cannot be made."""
+    from auvpf import folders
+
+    with ExitStack() as stack:
+        try:
+            if outdir.exists() and not outdir.is_dir():
+                raise ConfigError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
+            stack.enter_context(folders.claim(outdir, subfolders=(PLOTS_DIR,)))
+        except folders.FolderBusy as exc:
+            raise ConfigError([f"auvpf: {exc}"]) from None
+        except OSError as exc:
+            raise BatchError(f"output folder {outdir}: cannot use it: {exc.strerror or exc}") from None
+        yield
+
+
+def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *, workers: int | None,
+                 scheduler: str | None, connect_timeout: float | None, worker_timeout: float | None,
+                 resume: bool, force: bool, plots: bool,
+                 progress: Callable[[int, int], None] | None,
+                 runner: Callable[[Task], dict]) -> BatchOutcome:  # fmt: skip
+    """The body of :func:`run_suite`, with the output folder claimed."""
+    if workers is not None and workers < 1:
+        raise ConfigError([f"--workers: must be >= 1 (got {workers})"])
+    if not resume and not force and any((outdir / f).exists() for f in (RESULTS_FILE, MANIFEST_FILE)):
+        raise ConfigError(
+            [f"auvpf: output folder {outdir} already holds a batch (use --resume to complete it, "
+             "--force to start it again, or -o DIR)"]  # fmt: skip
+        )
+    tasks, invalid = make_tasks(suite)
+    if scheduler is not None:  # before any file is written
+        client = _connect(scheduler, connect_timeout, worker_timeout)
+    else:
+        client = None
+    try:
+        store = _Store(outdir, tasks, _header(suite), {sc.name: sc for sc in suite.scenarios})
+        store.open(resume)
+        try:
+            if progress is not None:
+                progress(len(store.rows), len(tasks))
+
+            def on_done(task: Task, outcome: dict) -> None:
+                store.add(task, outcome)
+                if progress is not None:
+                    progress(len(store.rows), len(tasks))
+
+            for key, outcome in invalid.items():
+                if key not in store.rows:
+                    on_done(store.task(key), outcome)
+            todo = [t for t in tasks if t.key not in store.rows]
+            if todo and client is not None:
+                _execute_dask(todo, client, on_done, runner)
+            elif todo:
+                _execute_local(todo, min(workers or default_workers(), len(todo)), on_done, runner)
+        finally:
+            store.close()
+        verdicts = [_verdict(sc, store.rows_of(sc), store.times_of(sc)) for sc in suite.scenarios]
+        store.rewrite()
+        if plots:
+            folder = outdir / PLOTS_DIR
+            if folder.is_dir():
+                for old in folder.glob("*.png"):
+                    old.unlink()
+            for sc in suite.scenarios:
+                write_plots(folder, sc, store.rows_of(sc), store.series_of(sc))
+        junit.parent.mkdir(parents=True, exist_ok=True)
+        wall = time.perf_counter() - start
+        write_junit(junit, suite.name, verdicts, wall)
+    except OSError as exc:
+        raise BatchError(f"{outdir}: cannot write the outputs: {exc.strerror or exc}") from None
+    finally:
+        if client is not None:
+            client.close()
+    return BatchOutcome(suite.name, outdir, junit, verdicts, len(tasks), store.ran, wall)

@@ -1,0 +1,205 @@
+"""The store of a batch: the rows of results.csv and the lines of series.jsonl, appended
+as runs finish and rewritten sorted and atomically; batch.json, the fingerprint that
+``--resume`` checks before it keeps the finished rows."""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+from pathlib import Path
+from typing import Any, Iterable
+
+from auvpf.config import ConfigError, resolved_mission_dict
+from auvpf.folders import write_atomic
+
+from .draws import _parameters
+from .suite import LoadedScenario, LoadedSuite, _at
+from .tasks import Task
+from .verdicts import _fmt, _judge_row
+
+RESULTS_FILE = "results.csv"
+SERIES_FILE = "series.jsonl"
+MANIFEST_FILE = "batch.json"
+
+FRONT_COLUMNS = ("scenario", "run", "seed", "result", "failed", "error", "status", "reason")
+"""The first columns of results.csv; then the summary metrics, then the run's parameters."""
+
+
+def _header(suite: LoadedSuite) -> list[str]:
+    metrics: dict[str, None] = {}
+    for sc in suite.scenarios:
+        metrics.update(dict.fromkeys(k for k in sc.metrics if k not in FRONT_COLUMNS))
+    params: dict[str, None] = {}
+    for sc in suite.scenarios:
+        params.update(dict.fromkeys(_parameters(sc.mission)))
+    return [*FRONT_COLUMNS, *metrics, *params]
+
+
+def _row(task: Task, outcome: dict, header: list[str]) -> dict[str, str]:
+    values: dict[str, Any] = {"scenario": task.scenario, "run": task.run, "seed": task.seed,
+                              "error": outcome["error"]}  # fmt: skip
+    summary = outcome["summary"]
+    if summary is None:
+        values["status"], values["reason"] = "failed", outcome["reason"]
+    else:
+        values.update((c, _at(summary, c)) for c in header[len(FRONT_COLUMNS) :] if c not in values)
+        values["status"], values["reason"] = summary.get("status"), summary.get("reason")
+    values.update(_parameters(task.mission))
+    return {c: _fmt(values.get(c)) for c in header}
+
+
+def _csv_text(header: list[str], rows: Iterable[dict[str, str]]) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for r in rows:
+        w.writerow([r[c] for c in header])
+    return buf.getvalue()
+
+
+def _complete_lines(data: bytes) -> bytes:
+    """``data`` without a last line cut short by a kill."""
+    return data if data.endswith(b"\n") else data[: data.rfind(b"\n") + 1]
+
+
+def _read_complete_text(path: Path) -> str:
+    """The complete lines of a file that --resume reads, as UTF-8 text; ConfigError naming
+    the file and the line when a byte is not UTF-8 (the file is damaged)."""
+    data = _complete_lines(path.read_bytes())
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise ConfigError(
+            [f"{path}: line {line}, column {column}: --resume: byte 0x{data[exc.start]:02x} is not UTF-8 text "
+             "(the file is damaged; use --force to start the batch again)"]  # fmt: skip
+        ) from None
+
+
+def _read_rows(path: Path, header: list[str]) -> list[dict[str, str]]:
+    if not path.exists():
+        return []
+    text = _read_complete_text(path)
+    reader = csv.reader(io.StringIO(text))
+    first = next(reader, None)
+    if first is None:
+        return []
+    if first != header:
+        raise ConfigError([f"{path}: its columns differ from this suite's (run without --resume to start again)"])
+    return [dict(zip(header, r)) for r in reader if len(r) == len(header) and r[1].isdigit()]
+
+
+def _read_series(path: Path) -> dict[tuple[str, int], dict]:
+    out: dict[tuple[str, int], dict] = {}
+    if not path.exists():
+        return out
+    for line in _read_complete_text(path).splitlines():
+        try:
+            rec = json.loads(line)
+            out.setdefault((rec["scenario"], int(rec["run"])), rec)
+        except (ValueError, KeyError, TypeError):
+            continue
+    return out
+
+
+def _series_line(task: Task, outcome: dict) -> str:
+    rec = {"scenario": task.scenario, "run": task.run, "wall_time_s": outcome["wall_time_s"],
+           "t": outcome["t"], "d_e": outcome["d_e"]}  # fmt: skip
+    return json.dumps(rec, allow_nan=True) + "\n"
+
+
+def _fingerprint(tasks: list[Task], header: list[str]) -> str:
+    """sha256 of the columns and of every run's explicit mission: what --resume checks."""
+    payload = {
+        "header": header,
+        "runs": [[t.scenario, t.run, t.seed, t.series_step, resolved_mission_dict(t.mission)] for t in tasks],
+    }
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode("utf-8")).hexdigest()
+
+
+class _Store:
+    """results.csv, series.jsonl and batch.json of one batch: rows appended and flushed as
+    runs finish, rewritten sorted (atomically) at the start and at the end."""
+
+    def __init__(self, outdir: Path, tasks: list[Task], header: list[str], scenarios: dict[str, LoadedScenario]):
+        self.outdir = outdir
+        self.results = outdir / RESULTS_FILE
+        self.series_path = outdir / SERIES_FILE
+        self.manifest = outdir / MANIFEST_FILE
+        self.tasks = tasks
+        self.header = header
+        self.scenarios = scenarios
+        self.order = {t.key: n for n, t in enumerate(tasks)}
+        self.rows: dict[tuple[str, int], dict[str, str]] = {}
+        self.series: dict[tuple[str, int], dict] = {}
+        self.ran = 0
+        self._files: list = []
+
+    def task(self, key: tuple[str, int]) -> Task:
+        return self.tasks[self.order[key]]
+
+    def open(self, resume: bool) -> None:
+        """Start afresh, or keep the finished rows of an earlier batch of the same suite."""
+        fingerprint = _fingerprint(self.tasks, self.header)
+        self.outdir.mkdir(parents=True, exist_ok=True)
+        if resume and (self.results.exists() or self.manifest.exists()):
+            try:
+                old = json.loads(self.manifest.read_text(encoding="utf-8"))["fingerprint"]
+            except (OSError, ValueError, KeyError, TypeError):
+                old = None
+            if old != fingerprint:
+                raise ConfigError(
+                    [f"{self.outdir}: --resume: the results there are not from this suite (its runs "
+                     f"or missions differ, or {MANIFEST_FILE} is missing); run without --resume to "
+                     "start again, or choose another -o"]  # fmt: skip
+                )
+            for r in _read_rows(self.results, self.header):
+                key = (r["scenario"], int(r["run"]))
+                if key in self.order and r["status"] != "interrupted":  # an interrupted run is run again
+                    self.rows.setdefault(key, r)
+            self.series = {k: v for k, v in _read_series(self.series_path).items() if k in self.rows}
+        manifest = {"suite_runs": len(self.tasks), "fingerprint": fingerprint}
+        write_atomic(self.manifest, (json.dumps(manifest) + "\n").encode("utf-8"))
+        self.rewrite()
+        rfh = open(self.results, "a", encoding="utf-8", newline="")
+        self._files = [rfh, open(self.series_path, "a", encoding="utf-8")]
+        self._writer = csv.writer(rfh, lineterminator="\n")
+
+    def add(self, task: Task, outcome: dict) -> None:
+        row = _row(task, outcome, self.header)
+        _judge_row(row, self.scenarios[task.scenario])
+        rfh, sfh = self._files
+        self._writer.writerow([row[c] for c in self.header])
+        rfh.flush()
+        line = _series_line(task, outcome)
+        sfh.write(line)
+        sfh.flush()
+        self.rows[task.key] = row
+        self.series[task.key] = json.loads(line)
+        self.ran += 1
+
+    def close(self) -> None:
+        for fh in self._files:
+            fh.close()
+        self._files = []
+
+    def _sorted(self, keys: Iterable[tuple[str, int]]) -> list[tuple[str, int]]:
+        return sorted(keys, key=self.order.__getitem__)
+
+    def rewrite(self) -> None:
+        rows = [self.rows[k] for k in self._sorted(self.rows)]
+        write_atomic(self.results, _csv_text(self.header, rows).encode("utf-8"))
+        lines = "".join(json.dumps(self.series[k]) + "\n" for k in self._sorted(self.series))
+        write_atomic(self.series_path, lines.encode("utf-8"))
+
+    def rows_of(self, sc: LoadedScenario) -> list[dict[str, str]]:
+        return [self.rows[(sc.name, i)] for i in range(sc.spec.runs) if (sc.name, i) in self.rows]
+
+    def series_of(self, sc: LoadedScenario) -> dict[int, dict]:
+        return {i: self.series[(sc.name, i)] for i in range(sc.spec.runs) if (sc.name, i) in self.series}
+
+    def times_of(self, sc: LoadedScenario) -> dict[int, float]:
+        return {i: float(rec.get("wall_time_s") or 0.0) for i, rec in self.series_of(sc).items()}

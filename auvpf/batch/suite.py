@@ -1,0 +1,292 @@
+"""The suite file: its schema (:class:`Suite`, :class:`Scenario`, :class:`Dispersion`),
+the overrides merged into each scenario's mission, and :func:`load_suite`, which validates
+the suite, its missions and its expectations at once."""
+
+from __future__ import annotations
+
+import copy
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import AfterValidator, Field, ValidationError
+
+from auvpf import config as _config
+from auvpf.config import ConfigError, Mission, StrictModel
+
+from .expectations import EXCLUDED_METRICS, Expectation, _expectation_text, _kind, _metric_problem, parse_expectation
+
+PROBE_MISSION_STEPS = 1
+"""A probe run (to learn a mission's summary keys) lasts this many output steps."""
+
+SCENARIO_NAME_MAX = 128
+"""Longest scenario name, characters: its plot files (``NAME-d_e_max.png``, and their
+temporary ``.NAME-d_e_max.png.PID.HEX.tmp``) must stay well under the 255-byte file name
+limit of common file systems."""
+
+_NAME = r"^[A-Za-z0-9_.-]+$"
+
+
+class Dispersion(StrictModel):
+    """Monte Carlo dispersion of one scenario (drawn per run; see the module docstring)."""
+
+    parameter_spread: float = Field(
+        0.15,
+        ge=0,
+        lt=1,
+        description="Each true vehicle parameter is nominal times U(1 - spread, 1 + spread), "
+        "dimensionless (section 13.7: +-15 %). The controller keeps the nominal vehicle.",
+    )
+    disturbance_amplitude_spread: float = Field(
+        0.0,
+        ge=0,
+        lt=1,
+        description="Each disturbance bias and sinusoid amplitude (N or N m) is scaled by "
+        "U(1 - spread, 1 + spread), dimensionless.",
+    )
+    disturbance_phase: bool = Field(
+        False, description="Draw the phase of every disturbance sinusoid uniformly in [0, 2 pi), rad."
+    )
+    position_sigma: float = Field(
+        0.0, ge=0, allow_inf_nan=False,
+        description="Standard deviation of the normal offset added to each initial position "
+        "coordinate (x, y, z), earth frame NED, m.",
+    )  # fmt: skip
+    attitude_sigma: float = Field(
+        0.0, ge=0, le=0.5,
+        description="Standard deviation of the normal offset added to each initial angle "
+        "(phi, theta, psi), rad; theta is then clipped to |theta| <= pi/2 - 0.1 rad.",
+    )  # fmt: skip
+
+
+ExpectationText = Annotated[
+    str,
+    AfterValidator(_expectation_text),
+    Field(description="'METRIC OP VALUE' or 'pQ(METRIC) OP VALUE' (module auvpf.batch)."),
+]
+
+
+class Scenario(StrictModel):
+    """One mission, how often to run it, and what its summary must satisfy."""
+
+    name: str = Field(
+        pattern=_NAME,
+        max_length=SCENARIO_NAME_MAX,
+        description=f"Scenario name (letters, digits, _ . -; at most {SCENARIO_NAME_MAX} characters, as "
+        "it names the plot files): the JUnit testcase name and the 'scenario' column of results.csv; "
+        "unique in the suite.",
+    )
+    mission: str = Field(description="Mission file, relative to the suite file.")
+    overrides: dict[str, Any] = Field(
+        default_factory=dict,
+        description="Nested mapping merged into the mission mapping before validation, in the "
+        "mission's own keys and units, e.g. {simulation: {duration: 60.0}} (s).",
+    )
+    runs: int = Field(
+        1, ge=1, le=100_000, description="Number of runs; with a dispersion each one is a Monte Carlo draw."
+    )
+    seed: int = Field(
+        0, ge=0, description="Seed of every draw: run i uses numpy SeedSequence(seed, spawn_key=(i, k))."
+    )
+    dispersion: Dispersion | None = Field(
+        None, description="Monte Carlo dispersion; absent: every run is the nominal mission."
+    )
+    expectations: list[ExpectationText] = Field(
+        default_factory=list,
+        description="Checks on each run's summary ('steady.d_e_max <= 1.0', m) or on a percentile "
+        "over the runs ('p95(steady.d_e_max) <= 0.5'); 'status == ok' is implied unless status "
+        "is named.",
+    )
+
+
+class Suite(StrictModel):
+    """A suite of scenarios (``auvpf batch SUITE``)."""
+
+    name: str | None = Field(
+        None, pattern=_NAME, description="Suite name, the JUnit testsuite name; default: the file's stem."
+    )
+    scenarios: list[Scenario] = Field(min_length=1, description="The scenarios, run in this order.")
+
+
+def suite_schema() -> dict:
+    """JSON Schema of a suite file."""
+    return Suite.model_json_schema()
+
+
+@dataclass(frozen=True)
+class LoadedScenario:
+    """A validated scenario: its base mission (overrides applied) and parsed expectations.
+    ``metrics`` maps every metric path of its summary to ``"number"`` or ``"word"``."""
+
+    spec: Scenario
+    mission: Mission
+    expectations: tuple[Expectation, ...]
+    metrics: dict[str, str]
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+
+@dataclass(frozen=True)
+class LoadedSuite:
+    path: Path
+    name: str
+    scenarios: tuple[LoadedScenario, ...]
+
+
+def _flatten(tree: dict, prefix: str = "") -> dict[str, Any]:
+    """The leaves of nested mappings under dotted paths; a list is a leaf."""
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(_flatten(value, path + "."))
+        else:
+            out[path] = value
+    return out
+
+
+def _at(tree: Any, path: str) -> Any:
+    """The value at a dotted path of nested mappings; None where the path stops."""
+    for part in path.split("."):
+        if not isinstance(tree, dict) or part not in tree:
+            return None
+        tree = tree[part]
+    return tree
+
+
+def _probe_metrics(mission: Mission) -> dict[str, str]:
+    """Metric paths of ``mission``'s summary and their kinds, from a run of one output step."""
+    from auvpf import report, simulate  # deferred: numba is slow to import
+
+    sim = mission.simulation
+    short = mission.model_copy(
+        update={"simulation": sim.model_copy(update={"duration": PROBE_MISSION_STEPS * sim.output_step})}
+    )
+    summary = report.summarise(simulate.run(short))
+    return {
+        path: _kind(value)
+        for path, value in _flatten(summary).items()
+        if path.rsplit(".", 1)[-1] not in EXCLUDED_METRICS
+    }
+
+
+def _msg(file: Path, data: Any, loc: tuple, text: str, line: int | None = None) -> str:
+    """``FILE: field.path: text (line N)`` (:func:`auvpf.config.located`); the line is
+    that of ``loc`` in ``data`` unless given."""
+    return _config.located(file, ".".join(str(p) for p in loc), text, line or _config.line_of(data, loc))
+
+
+def _merge(base: dict, over: dict, folder: Path, top: bool = True) -> dict:
+    """``base`` (a mission mapping, line numbers kept) with ``over`` merged in."""
+    out = copy.copy(base)  # a _LinedDict copy keeps its line numbers
+    for key, value in over.items():
+        old = out.get(key)
+        if top and isinstance(value, dict) and isinstance(old, str) and key in _config.FILE_PARTS:
+            old = _config.read_yaml(_config.resolve_path(folder, old), _config.FILE_PARTS[key])
+        out[key] = _merge(old, value, folder, False) if isinstance(value, dict) and isinstance(old, dict) else value
+    return out
+
+
+def _override_paths(over: dict, prefix: tuple = ()) -> list[tuple]:
+    paths = []
+    for key, value in over.items():
+        if isinstance(value, dict) and value:
+            paths.extend(_override_paths(value, prefix + (key,)))
+        else:
+            paths.append(prefix + (key,))
+    return paths
+
+
+_LINE_SUFFIX = re.compile(r" \(line \d+\)$")
+
+
+def _attribute(messages: list[str], mission_file: Path, overrides: dict, suite_file: Path,
+               suite_data: Any, index: int, name: str) -> list[str]:  # fmt: skip
+    """Mission messages caused by an override are moved to the suite file."""
+    if not overrides:
+        return messages
+    paths = _override_paths(overrides)
+    prefix = f"{mission_file}: "
+    out = []
+    for message in messages:
+        if not message.startswith(prefix):
+            out.append(message)
+            continue
+        where, _, text = message[len(prefix) :].partition(": ")
+        parts = tuple(int(p) if p.isdigit() else p for p in where.split("."))
+        text = _LINE_SUFFIX.sub("", text)
+        if any(parts[: len(p)] == p for p in paths):  # inside an overridden value
+            out.append(_msg(suite_file, suite_data, ("scenarios", index, "overrides", *parts), text))
+        elif any(p[: len(parts)] == parts for p in paths):  # a check that an override took part in
+            out.append(f"{message} (with the overrides of scenario {name!r} in {suite_file})")
+        else:
+            out.append(message)
+    return out
+
+
+def _load_scenario(spec: Scenario, index: int, suite_file: Path, suite_data: Any) -> tuple[Mission | None, list[str]]:
+    mission_file = Path(os.path.normpath(_config.resolve_path(suite_file.parent, spec.mission)))
+    try:
+        raw = _config.read_yaml(mission_file, "mission")
+        merged = _merge(raw, spec.overrides, mission_file.parent)
+        return _config.mission_from_mapping(merged, mission_file), []
+    except ConfigError as exc:
+        return None, _attribute(exc.messages, mission_file, spec.overrides, suite_file, suite_data, index, spec.name)
+
+
+def load_suite(path: str | Path) -> LoadedSuite:
+    """Read and validate a suite file, its missions and its expectations; raise
+    :class:`auvpf.config.ConfigError` listing every problem."""
+    path = Path(path)
+    data = _config.read_yaml(path, "suite")
+    errors = [_msg(path, data, loc, text, line) for loc, line, text in _config.duplicate_keys(data)]
+    try:
+        suite = Suite.model_validate(dict(data))
+    except ValidationError as exc:
+        raise ConfigError(errors + _config.format_errors(exc, path, data, model=Suite)) from None
+    seen: dict[str, int] = {}
+    loaded = []
+    probes: dict[str, dict[str, str]] = {}
+    for i, spec in enumerate(suite.scenarios):
+        if spec.name in seen:
+            errors.append(_msg(path, data, ("scenarios", i, "name"),
+                               f"duplicate scenario name {spec.name!r} (expected a name unused by "
+                               f"scenario {seen[spec.name]})"))  # fmt: skip
+        seen.setdefault(spec.name, i)
+        mission, msgs = _load_scenario(spec, i, path, data)
+        errors.extend(m for m in msgs if m not in errors)
+        if mission is None:
+            continue
+        kind = mission.kind
+        if kind not in probes:
+            try:
+                probes[kind] = _probe_metrics(mission)
+            except ConfigError as exc:
+                errors.extend(exc.messages)
+                continue
+            except Exception as exc:  # noqa: BLE001 - reported as a problem of this scenario
+                errors.append(_msg(path, data, ("scenarios", i, "mission"),
+                                   f"the mission cannot be simulated: {type(exc).__name__}: {exc}"))  # fmt: skip
+                continue
+        metrics = probes[kind]
+        exps = []
+        for j, text in enumerate(spec.expectations):
+            exp = parse_expectation(text)
+            problem = _metric_problem(exp, metrics)
+            if problem:
+                errors.append(_msg(path, data, ("scenarios", i, "expectations", j), problem))
+            exps.append(exp)
+        if not any(e.metric == "status" for e in exps):
+            exps.insert(0, parse_expectation("status == ok"))
+        loaded.append(LoadedScenario(spec, mission, tuple(exps), metrics))
+    if errors:
+        raise ConfigError(errors)
+    return LoadedSuite(path, suite.name or _safe_stem(path), tuple(loaded))
+
+
+def _safe_stem(path: Path) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]", "_", path.stem) or "suite"
