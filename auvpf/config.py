@@ -554,6 +554,13 @@ def _fmt_num(x: float) -> str:
     return f"{x:.6g}"
 
 
+def _quotient(v: float, info: ValidationInfo, key: str) -> float | None:
+    """``v`` divided by the field ``key`` validated before it; None when that field is
+    invalid (its own error is reported, and the checks against it are skipped)."""
+    other = info.data.get(key)
+    return None if other is None else v / other
+
+
 def _fits_memory(rows: int) -> None:
     """Refuse a run of ``rows`` saved rows whose peak memory, BASE_BYTES + rows x
     ROW_PEAK_BYTES, would exceed MEMORY_BUDGET."""
@@ -583,23 +590,20 @@ class Simulation(_Strict):
     @field_validator("output_step")
     @classmethod
     def _multiple(cls, v: float, info: ValidationInfo) -> float:
-        step = info.data.get("step")
-        if step is None:
-            return v
-        ratio = v / step
-        if not math.isfinite(ratio) or round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio:
-            raise _Check(
-                f"must be a whole multiple of step = {_fmt_num(step)} s (got {_fmt_num(v)} s)"
-            )
+        ratio = _quotient(v, info, "step")
+        if ratio is not None and (
+            not math.isfinite(ratio) or round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio
+        ):
+            raise _Check(f"must be a whole multiple of step = {_fmt_num(info.data['step'])} s (got {_fmt_num(v)} s)")
         return v
 
     @field_validator("duration")
     @classmethod
     def _fits(cls, v: float, info: ValidationInfo) -> float:
-        step = info.data.get("step")
-        if step is None:
+        n = _quotient(v, info, "step")
+        if n is None:
             return v
-        n = v / step
+        step = info.data["step"]
         if not math.isfinite(n) or n > MAX_STEPS:
             raise _Check(
                 f"duration/step = {n:.3g} RK4 steps is too many "
@@ -660,10 +664,9 @@ class AdaptiveSimulation(_Strict):
     @field_validator("duration")
     @classmethod
     def _fits(cls, v: float, info: ValidationInfo) -> float:
-        out = info.data.get("output_step")
-        if out is None:
+        ratio = _quotient(v, info, "output_step")
+        if ratio is None:
             return v
-        ratio = v / out
         if not math.isfinite(ratio):
             raise _Check(
                 f"duration/output_step = {ratio:.3g} samples is too many (expected the saved samples to fit "
@@ -1207,6 +1210,23 @@ def _unknown_key(err: dict, model: type[BaseModel] | None) -> str:
     return "unknown key (not part of the schema)"
 
 
+_BOUNDS = {"greater_than": (">", "gt"), "greater_than_equal": (">=", "ge"), "less_than": ("<", "lt"),
+           "less_than_equal": ("<=", "le")}  # fmt: skip
+"""pydantic's bound errors: the relation a value must have, and the key of the bound in the
+error's context."""
+
+_PLAIN = {
+    **dict.fromkeys(("float_type", "float_parsing", "int_type", "int_parsing", "int_from_float"), "must be a number"),
+    "finite_number": "must be a finite number",
+    **dict.fromkeys(("string_type", "string_unicode"), "must be text"),
+    "string_pattern_mismatch": "must contain only letters, digits, '_', '.' and '-'",
+    "string_too_short": "must not be empty",
+    **dict.fromkeys(("list_type", "tuple_type"), "must be a list"),
+    **dict.fromkeys(("dict_type", "mapping_type"), "must be a mapping of keys"),
+}
+"""pydantic's errors whose message is a fixed text, then what the value was."""
+
+
 def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> str:
     """The "what is wrong (what was expected)" part of a message for one pydantic error
     (``model``: the validated model, for the "did you mean" hint of an unknown key)."""
@@ -1228,26 +1248,13 @@ def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> st
         return f"key {'null' if got is None else _show(got)} is not text (expected a key name)"
     if typ == "missing":
         return "missing required field"
-    if typ == "greater_than":
-        return f"must be > {_bound(ctx['gt'])} (got {shown}){why}"
-    if typ == "greater_than_equal":
-        return f"must be >= {_bound(ctx['ge'])} (got {shown})"
-    if typ == "less_than":
-        return f"must be < {_bound(ctx['lt'])} (got {shown})"
-    if typ == "less_than_equal":
-        return f"must be <= {_bound(ctx['le'])} (got {shown})"
-    if typ in ("float_type", "float_parsing", "int_type", "int_parsing", "int_from_float"):
-        return f"must be a number (got {shown})"
-    if typ == "finite_number":
-        return f"must be a finite number (got {shown})"
-    if typ in ("string_type", "string_unicode"):
-        return f"must be text (got {shown})"
-    if typ == "string_pattern_mismatch":
-        return f"must contain only letters, digits, '_', '.' and '-' (got {shown})"
+    if typ in _BOUNDS:
+        op, key = _BOUNDS[typ]
+        return f"must be {op} {_bound(ctx[key])} (got {shown}){why if typ == 'greater_than' else ''}"
+    if typ in _PLAIN:
+        return f"{_PLAIN[typ]} (got {shown})"
     if typ == "string_too_long":
         return f"must be at most {ctx.get('max_length')} characters (got {len(got)})"
-    if typ == "string_too_short":
-        return f"must not be empty (got {shown})"
     if typ == "literal_error":
         expected = ctx.get("expected", "")
         if " or " in expected or "," in expected:
@@ -1261,10 +1268,6 @@ def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> st
         entries = "entry" if n == 1 else "entries"
         how = "at least" if typ == "too_short" and loc and loc[-1] in _MINIMUM_ONLY else "exactly"
         return f"must have {how} {n} {entries} (got {actual if actual is not None else 'more'})"
-    if typ in ("list_type", "tuple_type"):
-        return f"must be a list (got {shown})"
-    if typ in ("dict_type", "mapping_type"):
-        return f"must be a mapping of keys (got {shown})"
     if typ in ("model_type", "model_attributes_type", "dataclass_type"):
         if len(loc) == 1 and loc[0] in _PARTS:
             what = _PARTS[loc[0]]
