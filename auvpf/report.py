@@ -16,14 +16,17 @@ resolved.yaml              the mission with every default filled in and every fi
                            (:func:`auvpf.config.resolved_mission_dict`); running it again
                            reproduces trajectory.csv bit for bit
 path_3d.png                figure 13.3: vehicle and reference path in 3-D (east, north,
-                           z down)
+                           z down), equal data aspect
 horizontal_and_error.png   figure 13.4: a) the horizontal plane from above (east right,
                            north up), b) d_e(t) and the distance to the path, log scale
-depth_and_speed.png        a) z and z_d, b) u, u_d and u0 against t
+depth_and_speed.png        a) z and z_d, b) u, u_d and u0 against t (parking: c) psi,
+                           theta against psi_p, theta_p), whole run and steady window
 controls.png               figure 13.5: tau_u, tau_r (yaw), tau_q (pitch), tau_p (roll),
-                           whole run and steady window
-errors.png                 gamma1, gamma2, phi, u~ = u - u_d (13.41), and the adaptive
-                           estimates theta1..theta4 divided by their projection bounds
+                           whole run (each input's exact peak marked) and steady window
+errors.png                 gamma1, gamma2, phi, u~ = u - u_d (13.41) (whole run and
+                           steady window), and the adaptive estimates theta1..theta4
+                           divided by their projection bounds, those held beyond their
+                           bound named
 =========================  ==============================================================
 
 The column layout of trajectory.csv is the one of ``SimResult.columns`` (defined in
@@ -49,6 +52,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
@@ -532,9 +536,19 @@ def _marks(result: Any):
 _TITLES = {
     "path_following": ("Path following in 3-D (figure 13.3)", "Path following (figure 13.4)"),
     "parking": ("Parking at a pose in 3-D (section 13.6.1)", "Parking (section 13.6.1)"),
-    "waypoints": ("Through waypoints in 3-D (section 13.6.2)", "Through waypoints (section 13.6.2)"),
+    "waypoints": ("Through the waypoints in 3-D (section 13.6.2)", "Through the waypoints (section 13.6.2)"),
+    "waypoints-cut": ("Waypoints, corners cut, in 3-D (section 13.6.2)", "Waypoints, corners cut (section 13.6.2)"),
 }
-"""Titles of path_3d.png and horizontal_and_error.png by mission kind."""
+"""Titles of path_3d.png and horizontal_and_error.png by mission kind (waypoints: by what
+the path does at the corners, ``waypoints.corners``)."""
+
+
+def _title_key(mission: Any) -> str:
+    """The key of :data:`_TITLES` for ``mission``."""
+    kind = getattr(mission, "kind", "path_following")
+    if kind == "waypoints" and getattr(mission.waypoints, "corners", "through") == "cut":
+        return "waypoints-cut"
+    return kind
 
 
 def _steady_from(result: Any) -> float:
@@ -593,17 +607,167 @@ def _positive(x: np.ndarray) -> np.ndarray:
     return np.where(x > 0.0, x, np.nan)
 
 
+@contextmanager
+def _quiet() -> Iterator[None]:
+    """Drawing prints nothing: a warning of numpy or matplotlib (or a message of
+    matplotlib's logger) raised while the figures are drawn is dropped, never shown on
+    stderr beside the summary line. The known causes
+    are avoided instead (:func:`_least_span`: no flat limits); this is the net under them."""
+    import logging
+
+    log = logging.getLogger("matplotlib")  # matplotlib also reports through logging, to stderr
+    level = log.level
+    log.setLevel(logging.CRITICAL)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            yield
+    finally:
+        log.setLevel(level)
+
+
+def _least_span(values: Sequence[np.ndarray], least: float) -> tuple[float, float]:
+    """(lo, hi) of the finite ``values``, widened about its centre to at least ``least``
+    (a flat series, or a single point, gets a span to draw in); (0, least) if none is
+    finite."""
+    v = np.concatenate([np.asarray(a, dtype=float).ravel() for a in values])
+    v = v[np.isfinite(v)]
+    lo, hi = (float(v.min()), float(v.max())) if v.size else (0.0, least)
+    if hi - lo < least:
+        mid = 0.5 * (lo + hi)
+        lo, hi = mid - 0.5 * least, mid + 0.5 * least
+    return lo, hi
+
+
+_LEAST_SPAN_M = 1.0
+"""m: the least span of each axis of the path figures (a run that stopped at its first
+sample is one point)."""
+
+
+def _equal_3d(axis: Any, east: Sequence[np.ndarray], north: Sequence[np.ndarray], down: Sequence[np.ndarray]) -> None:
+    """Equal data aspect on a 3-D axes, z down: each axis spans its data (at least
+    :data:`_LEAST_SPAN_M`, and at least 2 % of the longest, so the box never collapses),
+    plus the same margin on all three; the box's sides are those spans (set_box_aspect),
+    so a metre is as long on every axis."""
+    spans = [_least_span(v, _LEAST_SPAN_M) for v in (east, north, down)]
+    least = max(_LEAST_SPAN_M, 0.02 * max(hi - lo for lo, hi in spans))
+    spans = [_least_span([np.array([lo, hi])], least) for lo, hi in spans]
+    pad = 0.03 * max(hi - lo for lo, hi in spans)
+    (x0, x1), (y0, y1), (z0, z1) = ((lo - pad, hi + pad) for lo, hi in spans)
+    axis.set_xlim(x0, x1)
+    axis.set_ylim(y0, y1)
+    axis.set_zlim(z1, z0)  # z down: inverted
+    axis.set_box_aspect((x1 - x0, y1 - y0, z1 - z0))
+    from matplotlib.ticker import MaxNLocator
+
+    longest = max(x1 - x0, y1 - y0, z1 - z0)
+    for ax3, span in ((axis.xaxis, x1 - x0), (axis.yaxis, y1 - y0), (axis.zaxis, z1 - z0)):
+        ax3.set_major_locator(MaxNLocator(nbins=max(2, round(7 * span / longest))))  # ticks as dense on every axis
+
+
+def _plane_limits(axis: Any, east: Sequence[np.ndarray], north: Sequence[np.ndarray]) -> None:
+    """Equal aspect on the horizontal plane, each axis at least :data:`_LEAST_SPAN_M` wide
+    (equal aspect on a flat span would set identical limits)."""
+    (x0, x1), (y0, y1) = _least_span(east, _LEAST_SPAN_M), _least_span(north, _LEAST_SPAN_M)
+    axis.update_datalim([(x0, y0), (x1, y1)])  # widens the data limits only: no fixed limits
+    axis.autoscale_view()
+    axis.set_aspect("equal", adjustable="datalim")
+
+
+def _steady_view(axis: Any, t: np.ndarray, window: np.ndarray, from_t: float, what: str,
+                 curves: Sequence[tuple[np.ndarray, dict]]) -> None:  # fmt: skip
+    """Draw ``curves`` ((y, plot keywords) each) over the samples of ``window`` (the steady
+    window, t >= ``from_t``), titled ``what`` in the steady window; a note if the run ended
+    before it. The same view in controls.png, depth_and_speed.png and errors.png: the
+    start-up transient sets no scale there."""
+    if window.any():
+        for y, kwargs in curves:
+            axis.plot(t[window], y[window], **{"lw": 1.0, **kwargs})
+    else:
+        axis.text(0.5, 0.5, f"the run ended before t = {from_t:g} s", ha="center", va="center",
+                  transform=axis.transAxes)  # fmt: skip
+    # at the right: the y axis's offset or multiplier text (such as "1e-5+2e1") is at the left
+    axis.set_title(f"{what} in the steady window, t $\\geq$ {from_t:g} s", loc="right", y=1.0)
+
+
+def _exact_peak(result: Any, name: str, t: np.ndarray, y: np.ndarray) -> tuple[float, float] | None:
+    """(t, value) of the largest |``name``| over every integration step (the running
+    extremes ``result.peaks`` of :func:`auvpf.simulate.peak_figures`, s and N or N m),
+    signed: tau_u with its recorded sign (``tau_u_peak``); the moments, whose sign is not
+    recorded, with the sign of the larger in magnitude of the two saved samples about
+    the peak's time. None when no state counted."""
+    peaks = result.peaks
+    if name == "tau_u" and peaks["tau_u_peak"]["value"] is not None and peaks["tau_u_peak"]["t"] is not None:
+        return float(peaks["tau_u_peak"]["t"]), float(peaks["tau_u_peak"]["value"])
+    mag, when = peaks["max_abs_tau"].get(name), peaks["peak_times_s"].get(name)
+    if mag is None or when is None:
+        return None
+    i = int(np.searchsorted(t, when))
+    near = y[max(i - 1, 0) : i + 1]
+    near = near[np.isfinite(near)]
+    sign = -1.0 if near.size and near[np.argmax(np.abs(near))] < 0.0 else 1.0
+    return float(when), sign * float(mag)
+
+
+def _mark_peak(axis: Any, peak: tuple[float, float] | None, sym: str, unit: str) -> None:
+    """A marker at the exact peak (t, value) and its value, written at the right of the
+    panel on the peak's side (the whole-run panels show the saved samples only, which may
+    miss the peak between two of them)."""
+    if peak is None:
+        return
+    tp, value = peak
+    axis.plot([tp], [value], "o", ms=5, mfc="none", mec="C3", mew=1.2, label="exact peak")
+    axis.text(0.98, 0.92 if value >= 0.0 else 0.08, f"peak ${sym}$ = {value:.4g} {unit} at t = {tp:.3g} s",
+              transform=axis.transAxes, ha="right", va="top" if value >= 0.0 else "bottom", color="C3",
+              fontsize="small")  # fmt: skip
+
+
+_BOUND_NAMES = 4
+"""At most this many estimate names written beside each side of an estimate panel."""
+
+
+def _name_bounded(axis: Any, names: Sequence[str], final: np.ndarray, limit: float) -> None:
+    """Beside the right edge of an estimate panel, outside it, at the height of the
+    projection limit +-``limit``: the names (as in estimates.csv) and final values (per
+    omega_M) of the estimates that end beyond their bound omega_M, where the projection
+    (13.52) holds them, the largest |estimate| / omega_M first, at most
+    :data:`_BOUND_NAMES` per side (and how many more)."""
+    from matplotlib.transforms import blended_transform_factory
+
+    transform = blended_transform_factory(axis.transAxes, axis.transData)
+    for sign in (1.0, -1.0):
+        at = [i for i in np.argsort(-np.abs(final), kind="stable") if sign * final[i] > 1.0]
+        if not at:
+            continue
+        lines = [f"{names[i]} {final[i]:+.3f}" for i in at[:_BOUND_NAMES]]
+        if len(at) > _BOUND_NAMES:
+            lines.append(f"+{len(at) - _BOUND_NAMES} more")
+        axis.text(1.01, sign * limit, "\n".join(lines), transform=transform, ha="left",
+                  va="top" if sign > 0 else "bottom", fontsize="x-small", color="0.25", clip_on=False)  # fmt: skip
+
+
 def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     """Draw the figures of :func:`write_plots`; ``opener(name)`` is a context manager
-    giving the binary file to write each one into."""
+    giving the binary file to write each one into. Warnings are kept off stderr
+    (:func:`_quiet`)."""
+    with _quiet():
+        _draw_all(result, opener)
+
+
+def _draw_all(result: Any, opener: Callable[[str], Any]) -> None:
     c = dict(zip(result.columns, result.trajectory.T, strict=True))
     t = c["t"]
     kind = getattr(result.mission, "kind", "path_following")
-    title_3d, title_plane = _TITLES[kind]
+    title_3d, title_plane = _TITLES[_title_key(result.mission)]
     marks = _marks(result)
     delta_e = result.mission.gains.delta_e
+    from_t = _steady_from(result)
+    steady = t >= from_t - 1e-9 * max(1.0, abs(from_t))
+    follow = _following(c)
+    extra = [] if marks is None else [marks[0]]
 
-    # Figure 13.3: 3-D, seen from above-south-west: east, north, and z down (inverted).
+    # Figure 13.3: 3-D, seen from above-south-west: east, north, and z down (inverted),
+    # equal data aspect.
     fig = _figure((6.4, 6.0), left=0.0, right=0.95, bottom=0.1, top=0.95)
     ax = fig.add_subplot(projection="3d")
     ax.plot(c["y"], c["x"], c["z"], "-", lw=1.2, label="vehicle")
@@ -614,7 +778,8 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
         ax.scatter(pts[:, 1], pts[:, 0], pts[:, 2], marker="x", color="r", s=40, label=label)
         if kind == "waypoints":
             _number_points(ax, pts[:, 1], pts[:, 0], pts[:, 2])
-    ax.invert_zaxis()
+    _equal_3d(ax, [c["y"], c["y_d"], *(p[:, 1] for p in extra)], [c["x"], c["x_d"], *(p[:, 0] for p in extra)],
+              [c["z"], c["z_d"], *(p[:, 2] for p in extra)])  # fmt: skip
     ax.set_xlabel("y, east [m]")
     ax.set_ylabel("x, north [m]")
     ax.set_zlabel("z, down [m]")
@@ -635,7 +800,7 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
             _number_points(a, marks[0][:, 1], marks[0][:, 0])
     a.set_xlabel("y, east [m]")
     a.set_ylabel("x, north [m]")
-    a.set_aspect("equal", adjustable="datalim")
+    _plane_limits(a, [c["y"], c["y_d"], *(p[:, 1] for p in extra)], [c["x"], c["x_d"], *(p[:, 0] for p in extra)])
     _title_and_legend(a, "a) from above", ncol=2)
     b.plot(t, _positive(c["d_e"]), lw=1.0, label=r"$d_e$, to $p_d(s)$ (13.11)")
     if "dist_path" in c:
@@ -650,32 +815,52 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     fig.suptitle(title_plane, x=0.07, ha="left")
     _save(fig, opener, "horizontal_and_error.png")
 
-    # Depth and speed.
-    fig = _figure((11.0, 4.2), left=0.07, bottom=0.13, top=0.84, wspace=0.22)
-    a, b = fig.subplots(1, 2)
-    a.plot(t, c["z"], lw=1.0, label="$z$, vehicle")
-    a.plot(t, c["z_d"], ":", lw=1.2, color="k", label=r"$z_d$, virtual vessel")
-    a.invert_yaxis()
-    a.set_xlabel("t [s]")
-    a.set_ylabel("z, down [m]")
-    _title_and_legend(a, "a) depth", ncol=2)
-    follow = _following(c)
-    b.plot(t, c["u"], lw=1.0, label="$u$, surge")
-    b.plot(t, np.where(follow, c["u_d"], np.nan), lw=1.0, label="$u_d$ (13.42)")
+    # Depth and speed (and, parking, the attitude against the parking pose): whole run on
+    # the left, the steady window on the right (the start-up u_d peak hides it on the left).
     u0 = _virtual_speed(result, c)
-    b.plot(t, u0, "--", lw=1.0, color="k", label="$u_0$, virtual vessel")
-    b.set_xlabel("t [s]")
-    b.set_ylabel("speed [m/s]")
-    _title_and_legend(b, "b) speeds", ncol=3)
-    for axis in (a, b):
-        axis.grid(True, alpha=0.3)
-    fig.suptitle("Depth and speed", x=0.07, ha="left")
+    u_d = np.where(follow, c["u_d"], np.nan)
+    rows = [
+        ("a) depth", "z, down [m]", "$z$, $z_d$", [(c["z"], {"label": "$z$, vehicle"}),
+                                         (c["z_d"], {"ls": ":", "lw": 1.2, "color": "k", "label": r"$z_d$, virtual vessel"})]),
+        ("b) speeds", "speed [m/s]", "$u$, $u_d$, $u_0$", [(c["u"], {"label": "$u$, surge"}), (u_d, {"label": "$u_d$ (13.42)"}),
+                                          (u0, {"ls": "--", "color": "k", "label": "$u_0$, virtual vessel"})]),
+    ]  # fmt: skip
+    if kind == "parking":
+        _, theta_p, psi_p = (float(v) for v in result.mission.parking.attitude)
+        psi = c["psi"]
+        last = psi[np.isfinite(psi)]
+        turns = round((float(last[-1]) - psi_p) / (2.0 * math.pi)) if last.size else 0
+        psi_label = r"$\psi_p$" + (rf" $+ 2\pi \cdot {turns}$" if turns else "") + ", parking"
+        flat = np.ones_like(t)
+        rows.append(("c) attitude", "angle [rad]", r"$\psi$, $\theta$", [
+            (psi, {"color": "C0", "label": r"$\psi$"}),
+            (flat * (psi_p + 2.0 * math.pi * turns), {"ls": "--", "color": "C0", "label": psi_label}),
+            (c["theta"], {"color": "C1", "label": r"$\theta$"}),
+            (flat * theta_p, {"ls": "--", "color": "C1", "label": r"$\theta_p$, parking"}),
+        ]))  # fmt: skip
+    fig = _figure((11.0, 3.4 * len(rows) + 0.6), left=0.07, right=0.98, bottom=0.6 / (3.4 * len(rows) + 0.6),
+                  top=1.0 - 0.75 / (3.4 * len(rows) + 0.6), hspace=0.5, wspace=0.28)  # fmt: skip
+    ax = fig.subplots(len(rows), 2, squeeze=False)
+    for k, (what, ylabel, sym, curves) in enumerate(rows):
+        left, right = ax[k]
+        for y, kwargs in curves:
+            left.plot(t, y, **{"lw": 1.0, **kwargs})
+        _title_and_legend(left, what, ncol=len(curves))
+        _steady_view(right, t, steady, from_t, sym, [(y, {k2: v for k2, v in kw.items() if k2 != "label"})
+                                                     for y, kw in curves])  # fmt: skip
+        for axis in (left, right):
+            axis.set_ylabel(ylabel)
+            axis.grid(True, alpha=0.3)
+            if k == 0:
+                axis.invert_yaxis()  # z down
+            if k == len(rows) - 1:
+                axis.set_xlabel("t [s]")
+    fig.suptitle("Depth, speed and attitude" if kind == "parking" else "Depth and speed", x=0.07, ha="left")
     _save(fig, opener, "depth_and_speed.png")
 
     # Figure 13.5: control inputs, in the chapter's panel order, with the right names;
-    # the right column is the steady window (the start-up peak hides it on the left).
-    from_t = _steady_from(result)
-    steady = t >= from_t - 1e-9 * max(1.0, abs(from_t))
+    # the right column is the steady window (the start-up peak hides it on the left). The
+    # left column marks each input's exact peak over every integration step.
     fig = _figure((11.0, 10.0), left=0.08, right=0.98, bottom=0.05, top=0.93, hspace=0.5, wspace=0.22)
     ax = fig.subplots(4, 2)
     panels = (
@@ -687,57 +872,65 @@ def _draw_plots(result: Any, opener: Callable[[str], Any]) -> None:
     for k, (name, what, sym, unit) in enumerate(panels):
         left, right = ax[k]
         left.plot(t, c[name], lw=1.0)
+        _mark_peak(left, _exact_peak(result, name, t, c[name]), sym, unit)
         _short_title(left, f"{'abcd'[k]}) {what} ${sym}$, whole run")
-        if steady.any():
-            right.plot(t[steady], c[name][steady], lw=1.0)
-        else:
-            right.text(0.5, 0.5, f"the run ended before t = {from_t:g} s", ha="center", va="center",
-                       transform=right.transAxes)  # fmt: skip
-        _short_title(right, f"${sym}$ in the steady window, t $\\geq$ {from_t:g} s")
+        _steady_view(right, t, steady, from_t, f"${sym}$", [(c[name], {})])
         for axis in (left, right):
             axis.set_ylabel(f"${sym}$ [{unit}]")
             axis.grid(True, alpha=0.3)
             if k == 3:
                 axis.set_xlabel("t [s]")
-    fig.suptitle("Control inputs (figure 13.5; $\\tau_p$ is roll, $\\tau_q$ pitch)", x=0.08, ha="left")
+    fig.suptitle("Control inputs (figure 13.5; $\\tau_p$ is roll, $\\tau_q$ pitch; o: exact peak over every step)",
+                 x=0.08, ha="left")  # fmt: skip
     _save(fig, opener, "controls.png")
 
-    # Errors and the convergence of the adaptive estimates.
-    fig = _figure((11.0, 10.0), left=0.08, right=0.98, top=0.93, bottom=0.1, hspace=0.5, wspace=0.22)
-    ax = fig.subplots(3, 2)
-    axes = list(ax.flat)
-    axes[0].plot(t, c["gamma1"], lw=1.0, label=r"$\gamma_1$")
-    axes[0].plot(t, c["gamma2"], lw=1.0, label=r"$\gamma_2$")
-    axes[0].plot(t, c["phi"], lw=1.0, label=r"$\phi$")
-    axes[0].set_ylabel("angle [rad]")
-    _title_and_legend(axes[0], "a) orientation errors (13.32), roll")
-    axes[1].plot(t, np.where(follow, c["u"] - c["u_d"], np.nan), lw=1.0)
-    axes[1].set_ylabel(r"$\tilde u = u - u_d$ [m/s]")
-    _short_title(axes[1], r"b) surge error $\tilde u = u - u_d$ (13.41)")
+    # Errors and the convergence of the adaptive estimates; panel b) split: the whole run
+    # and the steady window.
+    fig = _figure((12.5, 10.0), left=0.07, right=0.9, top=0.93, bottom=0.1, hspace=0.5, wspace=0.42)
+    grid = fig.add_gridspec(3, 2)
+    a = fig.add_subplot(grid[0, 0])
+    b_whole, b_steady = (fig.add_subplot(cell) for cell in grid[0, 1].subgridspec(2, 1, hspace=0.9))
+    axes = [a, b_whole, b_steady] + [fig.add_subplot(grid[i, j]) for i in (1, 2) for j in (0, 1)]
+    a.plot(t, c["gamma1"], lw=1.0, label=r"$\gamma_1$")
+    a.plot(t, c["gamma2"], lw=1.0, label=r"$\gamma_2$")
+    a.plot(t, c["phi"], lw=1.0, label=r"$\phi$")
+    a.set_ylabel("angle [rad]")
+    _title_and_legend(a, "a) orientation errors (13.32), roll")
+    u_err = np.where(follow, c["u"] - c["u_d"], np.nan)
+    b_whole.plot(t, u_err, lw=1.0)
+    _short_title(b_whole, r"b) surge error $\tilde u = u - u_d$ (13.41), whole run")
+    _steady_view(b_steady, t, steady, from_t, r"$\tilde u$", [(u_err, {})])
+    for axis in (b_whole, b_steady):
+        axis.set_ylabel(r"$\tilde u$ [m/s]")
     t_est = result.estimates[:, 0]
     scale = _estimate_scale(result)
     limit = 1.0 + result.mission.gains.mu  # (omega_M + mu_i) / omega_M: the projection's limit (13.52)
     groups = list(_estimate_groups(result.estimate_names).items())[:4]
     colors = _cycle_colors()
     handles = []
-    for k, (axis, (group, idx)) in enumerate(zip(axes[2:], groups)):
+    for k, (axis, (group, idx)) in enumerate(zip(axes[3:], groups)):
         _lines(axis, t_est, result.estimates, colors, lw=0.9, columns=[1 + i for i in idx], scale=scale[idx])
         handles = [axis.axhline(0.0, color="k", ls=":", lw=0.8, label="0")]
         for sign in (1.0, -1.0):
-            a = axis.axhline(sign, color="0.45", ls="--", lw=0.8, label=r"$\pm\omega_M$, the bound (13.52)")
-            b = axis.axhline(sign * limit, color="0.45", ls="-.", lw=0.8,
-                             label=rf"$\pm(\omega_M + \mu_i) = \pm${limit:.4g} $\omega_M$: projection limit")  # fmt: skip
-        handles += [a, b]
+            lo = axis.axhline(sign, color="0.45", ls="--", lw=0.8, label=r"$\pm\omega_M$, the bound (13.52)")
+            hi = axis.axhline(sign * limit, color="0.45", ls="-.", lw=0.8,
+                              label=rf"$\pm(\omega_M + \mu_i) = \pm${limit:.4g} $\omega_M$: projection limit")  # fmt: skip
+        handles += [lo, hi]
+        if result.estimates.shape[0]:
+            final = np.asarray(result.estimates[-1, [1 + i for i in idx]], dtype=float) / scale[idx]
+            _name_bounded(axis, [result.estimate_names[i] for i in idx], final, limit)
         axis.set_ylabel(r"estimate / $\omega_M$ [-]")
         number = group[len("theta"):] if group.startswith("theta") else ""
         symbol = rf"$\hat\theta_{number}$" if number else group
         _short_title(axis, f"{'cdef'[k]}) {symbol} estimates ({len(idx)})")
     if handles:
-        fig.legend(handles=handles, loc="lower center", ncol=3, frameon=False, fontsize="small")
-    for axis in axes[2 + len(groups) :]:
+        handles.append(axis.plot([], [], " ", label="at the right: estimates that end beyond their bound")[0])
+        fig.legend(handles=handles, loc="lower center", ncol=4, frameon=False, fontsize="small")
+    for axis in axes[3 + len(groups) :]:
         axis.set_axis_off()
-    for axis in axes[: 2 + len(groups)]:
-        axis.set_xlabel("t [s]")
+    for axis in axes[: 3 + len(groups)]:
+        if axis is not b_whole:  # its x label would run into b_steady's title
+            axis.set_xlabel("t [s]")
         axis.grid(True, alpha=0.3)
-    fig.suptitle("Errors and adaptive estimates", x=0.08, ha="left")
+    fig.suptitle("Errors and adaptive estimates", x=0.07, ha="left")
     _save(fig, opener, "errors.png")
