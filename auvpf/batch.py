@@ -1335,18 +1335,29 @@ def write_plots(folder: Path, sc: LoadedScenario, rows: list[dict[str, str]], se
     ref, scale, unit = _histogram_scale(vals)
     shown = [(v - ref) * scale for v in vals]
     lo, hi = (min(shown), max(shown)) if shown else (0.0, 1.0)
-    if shown:
-        ax.hist(shown, bins=min(30, max(5, len(shown) // 3)), color="C0", alpha=0.8)
-    margin = max(hi - lo, 1e-6 * max(abs(hi), 1.0))
-    for exp in sc.expectations:  # a threshold far from the values would squeeze the bars flat
+    # The bars' width: their spread, or for equal values a tenth of their size (1 if 0).
+    width = (hi - lo) or (0.1 * abs(hi) or 1.0)
+    near = (lo - 3.0 * width, hi + 3.0 * width)  # a threshold farther would squeeze the bars flat
+    lines = []
+    for exp in sc.expectations:
         if exp.metric == "steady.d_e_max" and exp.numeric:
             x = (float(exp.value) - ref) * scale
-            if lo - margin <= x <= hi + margin:
-                ax.axvline(x, color="C3", ls="--", lw=1.0, label=exp.text)
-            else:
-                ax.plot([], [], " ", label=f"{exp.text} (off the axis)")
+            lines.append((exp.text, x, near[0] <= x <= near[1]))
+    left = min([lo - 0.1 * width] + [x for _, x, on in lines if on])
+    right = max([hi + 0.1 * width] + [x for _, x, on in lines if on])
+    pad = 0.05 * (right - left)
+    ax.set_xlim(left - pad, right + pad)
+    if shown:
+        edges = (lo, hi) if hi > lo else (lo - 0.1 * width, hi + 0.1 * width)
+        ax.hist(shown, bins=min(30, max(5, len(shown) // 3)) if hi > lo else 1, range=edges, color="C0", alpha=0.8)
+    for text, x, on in lines:
+        if on:
+            ax.axvline(x, color="C3", ls="--", lw=1.0, label=text)
+        else:
+            side = "right" if x > right else "left"
+            ax.plot([], [], " ", label=f"{text} (off the axis, to the {side})")
     if any(e.metric == "steady.d_e_max" for e in sc.expectations):  # above the axes, off the bars
-        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False, fontsize="small")
+        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=1, frameon=False, fontsize="small")
     ax.ticklabel_format(axis="x", useOffset=False, style="plain")
     ax.yaxis.get_major_locator().set_params(integer=True)
     ax.set_xlabel(f"steady.d_e_max - {ref:.10g} m [{unit}]" if ref else f"steady.d_e_max [{unit}]")

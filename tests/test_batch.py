@@ -459,3 +459,39 @@ def test_histogram_of_a_tiny_spread_reads_as_numbers_with_the_legend_off_the_bar
     assert len(set(ticks)) == len(ticks) >= 3, ticks
     legend, box = ax.get_legend().get_window_extent(), ax.get_window_extent()
     assert legend.y0 >= box.y1 - 1.0, "the legend sits above the bars"
+
+
+@pytest.mark.parametrize("values", [[0.2000203919], [0.2, 0.2000061]])
+def test_histogram_axis_holds_the_values_and_the_thresholds_it_says_are_on_it(tmp_path, monkeypatch, values):
+    """One run: the axis spans the value and the 0.25 m threshold beside it, drawn as a
+    line and not labelled off the axis (it ran -0.3..0.7 with "(off the axis)"). A spread
+    of µm: thresholds 5e4 µm away are off the axis, to the right, and said so."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    suite = B.load_suite(ROOT / "suites" / "ci.yaml")
+    sc = next(s for s in suite.scenarios if s.name == ("helix" if len(values) == 1 else "helix-monte-carlo"))
+    figures = {}
+    monkeypatch.setattr(B, "_save_figure", lambda fig, path: figures.setdefault(path.name, fig))
+    B.write_plots(tmp_path, sc, [{"steady.d_e_max": repr(v)} for v in values], {})
+    fig = figures[f"{sc.name}-d_e_max.png"]
+    FigureCanvasAgg(fig).draw()
+    (ax,) = fig.axes
+    lo, hi = ax.get_xlim()
+    ref, scale, _ = B._histogram_scale(values)
+    shown = [(v - ref) * scale for v in values]
+    assert lo < min(shown) and max(shown) < hi
+    bars = [p for p in ax.patches if p.get_height() > 0]
+    assert sum(p.get_height() for p in bars) == len(values)
+    assert all(lo <= p.get_x() and p.get_x() + p.get_width() <= hi for p in bars)
+    labels = ax.get_legend().get_texts()
+    thresholds = [e for e in sc.expectations if e.metric == "steady.d_e_max" and e.numeric]
+    assert thresholds and len(labels) == len(thresholds)
+    for exp, text in zip(thresholds, labels):
+        x = (float(exp.value) - ref) * scale
+        on = lo <= x <= hi
+        assert text.get_text() == (exp.text if on else f"{exp.text} (off the axis, to the right)")
+        if len(values) == 1:
+            assert on and hi - lo < 0.1  # 0.25 beside 0.2, not -0.3..0.7
+            assert any(list(line.get_xdata()) == [x, x] for line in ax.lines)
+        else:
+            assert not on
