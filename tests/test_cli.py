@@ -612,19 +612,21 @@ def test_estimate_panels_draw_the_projection_bounds(short_mission, monkeypatch):
     mission = load_mission(short_mission)  # bound_spread 0.15, mu 0.05
     report._draw_plots(fake_result(mission), opener=None)
     result = fake_result(mission)  # omega_M = 1.3 |nominal| (the theta4_zero estimate: 0)
-    panel = figures["errors.png"].axes[2]
+    estimate_panels = [ax for ax in figures["errors.png"].axes if "estimates" in ax.get_title()]
+    panel = estimate_panels[0]
     flat = sorted({round(float(line.get_ydata()[0]), 6) for line in panel.lines if len(line.get_ydata()) == 2})
     assert flat == [-1.05, -1.0, 0.0, 1.0, 1.05], "omega_M and omega_M + mu_i, mu = 0.05, for every estimate"
     (legend,) = figures["errors.png"].legends  # one legend for the four estimate panels, below them
     labels = [t.get_text() for t in legend.get_texts()]
     assert labels == ["0", r"$\pm\omega_M$, the bound (13.52)",
-                      r"$\pm(\omega_M + \mu_i) = \pm$1.05 $\omega_M$: projection limit"]  # fmt: skip
+                      r"$\pm(\omega_M + \mu_i) = \pm$1.05 $\omega_M$: projection limit",
+                      "at the right: estimates that end beyond their bound"]  # fmt: skip
     # each curve is the estimate divided by its own bound; the zero bound by the final value
     (theta1,) = panel.collections
     est, bound = result.estimates, result.estimate_bound
     for c, seg in enumerate(theta1.get_segments()):
         np.testing.assert_allclose(seg[:, 1], np.interp(seg[:, 0], est[:, 0], est[:, 1 + c]) / bound[c], rtol=1e-9)
-    (theta4,) = figures["errors.png"].axes[5].collections
+    (theta4,) = estimate_panels[3].collections
     assert bound[-1] == 0.0 and est[-1, -1] == 0.0  # no bound, final value 0: divided by 1
     np.testing.assert_array_equal(theta4.get_segments()[1][:, 1], 0.0)
 
