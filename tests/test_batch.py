@@ -495,3 +495,24 @@ def test_histogram_axis_holds_the_values_and_the_thresholds_it_says_are_on_it(tm
             assert any(list(line.get_xdata()) == [x, x] for line in ax.lines)
         else:
             assert not on
+
+
+def test_batch_plots_print_no_warning(tmp_path, monkeypatch, capfd):
+    """A warning raised while the batch figures are drawn (here injected) reaches neither
+    the warnings machinery of the caller nor stderr; both figures are written."""
+    import warnings
+
+    sc = next(s for s in B.load_suite(ROOT / "suites" / "ci.yaml").scenarios if s.name == "helix")
+    real = B.plots._histogram_scale
+
+    def noisy(vals):
+        warnings.warn("injected", UserWarning)
+        return real(vals)
+
+    monkeypatch.setattr(B.plots, "_histogram_scale", noisy)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        B.write_plots(tmp_path, sc, [{"steady.d_e_max": "0.2"}], {0: {"t": [0.0, 1.0], "d_e": [1.0, 0.2]}})
+    assert caught == []
+    assert capfd.readouterr().err == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["helix-d_e.png", "helix-d_e_max.png"]

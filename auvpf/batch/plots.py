@@ -42,7 +42,15 @@ def _histogram_scale(vals: list[float]) -> tuple[float, float, str]:
 
 def write_plots(folder: Path, sc: LoadedScenario, rows: list[dict[str, str]], series: dict[int, dict]) -> None:
     """``NAME-d_e.png`` (every run's d_e(t), median, 5-95 % band) and ``NAME-d_e_max.png``
-    (histogram of steady.d_e_max, with the thresholds of the expectations on it)."""
+    (histogram of steady.d_e_max, with the thresholds of the expectations on it). No
+    warning of numpy or matplotlib reaches stderr (:func:`auvpf.report._quiet`)."""
+    from auvpf.report import _quiet  # deferred: report imports the compiled core
+
+    with _quiet():
+        _draw(folder, sc, rows, series)
+
+
+def _draw(folder: Path, sc: LoadedScenario, rows: list[dict[str, str]], series: dict[int, dict]) -> None:
     from matplotlib.figure import Figure  # deferred: matplotlib is slow to import
 
     folder.mkdir(parents=True, exist_ok=True)
