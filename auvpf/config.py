@@ -69,6 +69,10 @@ __all__ = [
     "line_of",
     "format_errors",
     "duplicate_keys",
+    "located",
+    "resolve_path",
+    "StrictModel",
+    "FILE_PARTS",
     "ConfigError",
     "DEFAULT_CORNER_RADIUS",
     "printable",
@@ -389,15 +393,19 @@ class ArrivalSpeed(_Strict):
     chi2: Num = Field(gt=0, description="Wait-for-vehicle rate chi2 on d_e, 1/m.")
 
 
-def _speed_tag(v: Any) -> str:
-    if isinstance(v, dict):
-        return str(v.get("law", "13.44"))
-    return str(getattr(v, "law", "13.44"))
+def _tag(key: str, default: str) -> Callable[[Any], str]:
+    """The discriminator of a union of models: the ``key`` of a mapping (the input) or
+    the attribute ``key`` of a model, ``default`` where it is not given."""
+
+    def tag(v: Any) -> str:
+        return str(v.get(key, default) if isinstance(v, dict) else getattr(v, key, default))
+
+    return tag
 
 
 SpeedLaw = Annotated[
     Union[Annotated[Speed, Tag("13.44")], Annotated[ArrivalSpeed, Tag("13.96")]],
-    Discriminator(_speed_tag),
+    Discriminator(_tag("law", "13.44")),
 ]
 
 
@@ -562,6 +570,13 @@ def _fmt_num(x: float) -> str:
     return f"{x:.6g}"
 
 
+def _quotient(v: float, info: ValidationInfo, key: str) -> float | None:
+    """``v`` divided by the field ``key`` validated before it; None when that field is
+    invalid (its own error is reported, and the checks against it are skipped)."""
+    other = info.data.get(key)
+    return None if other is None else v / other
+
+
 def _fits_memory(rows: int) -> None:
     """Refuse a run of ``rows`` saved rows whose peak memory, BASE_BYTES + rows x
     ROW_PEAK_BYTES, would exceed MEMORY_BUDGET."""
@@ -591,23 +606,20 @@ class Simulation(_Strict):
     @field_validator("output_step")
     @classmethod
     def _multiple(cls, v: float, info: ValidationInfo) -> float:
-        step = info.data.get("step")
-        if step is None:
-            return v
-        ratio = v / step
-        if not math.isfinite(ratio) or round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio:
-            raise _Check(
-                f"must be a whole multiple of step = {_fmt_num(step)} s (got {_fmt_num(v)} s)"
-            )
+        ratio = _quotient(v, info, "step")
+        if ratio is not None and (
+            not math.isfinite(ratio) or round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio
+        ):
+            raise _Check(f"must be a whole multiple of step = {_fmt_num(info.data['step'])} s (got {_fmt_num(v)} s)")
         return v
 
     @field_validator("duration")
     @classmethod
     def _fits(cls, v: float, info: ValidationInfo) -> float:
-        step = info.data.get("step")
-        if step is None:
+        n = _quotient(v, info, "step")
+        if n is None:
             return v
-        n = v / step
+        step = info.data["step"]
         if not math.isfinite(n) or n > MAX_STEPS:
             raise _Check(
                 f"duration/step = {n:.3g} RK4 steps is too many "
@@ -668,10 +680,9 @@ class AdaptiveSimulation(_Strict):
     @field_validator("duration")
     @classmethod
     def _fits(cls, v: float, info: ValidationInfo) -> float:
-        out = info.data.get("output_step")
-        if out is None:
+        ratio = _quotient(v, info, "output_step")
+        if ratio is None:
             return v
-        ratio = v / out
         if not math.isfinite(ratio):
             raise _Check(
                 f"duration/output_step = {ratio:.3g} samples is too many (expected the saved samples to fit "
@@ -694,19 +705,13 @@ class AdaptiveSimulation(_Strict):
         return self.n_outputs
 
 
-def _method_tag(v: Any) -> str:
-    if isinstance(v, dict):
-        return str(v.get("method", "rk4"))
-    return str(getattr(v, "method", "rk4"))
-
-
 SimulationSpec = Annotated[
     Union[
         Annotated[Simulation, Tag("rk4")],
         Annotated[AdaptiveSimulation, Tag("dopri5")],
         Annotated[AdaptiveSimulation, Tag("bs3")],
     ],
-    Discriminator(_method_tag),
+    Discriminator(_tag("method", "rk4")),
 ]
 
 
@@ -1107,6 +1112,13 @@ _PARTS = {"vehicle": "vehicle", "nominal_vehicle": "vehicle", "gains": "gains"}
 """Mission fields that are a mapping or the path of a file, and the kind of that file."""
 
 
+def resolve_path(base: Path, name: str) -> Path:
+    """The file ``name`` of a mission or a suite: as it is when absolute, else relative to
+    the folder ``base`` (the folder of the file that names it)."""
+    path = Path(name)
+    return path if path.is_absolute() else base / path
+
+
 def _show(v: Any) -> str:
     """A value as written in YAML, short: what a message says it got."""
     if v is None:
@@ -1240,6 +1252,23 @@ def _unknown_key(err: dict, model: type[BaseModel] | None) -> str:
     return "unknown key (not part of the schema)"
 
 
+_BOUNDS = {"greater_than": (">", "gt"), "greater_than_equal": (">=", "ge"), "less_than": ("<", "lt"),
+           "less_than_equal": ("<=", "le")}  # fmt: skip
+"""pydantic's bound errors: the relation a value must have, and the key of the bound in the
+error's context."""
+
+_PLAIN = {
+    **dict.fromkeys(("float_type", "float_parsing", "int_type", "int_parsing", "int_from_float"), "must be a number"),
+    "finite_number": "must be a finite number",
+    **dict.fromkeys(("string_type", "string_unicode"), "must be text"),
+    "string_pattern_mismatch": "must contain only letters, digits, '_', '.' and '-'",
+    "string_too_short": "must not be empty",
+    **dict.fromkeys(("list_type", "tuple_type"), "must be a list"),
+    **dict.fromkeys(("dict_type", "mapping_type"), "must be a mapping of keys"),
+}
+"""pydantic's errors whose message is a fixed text, then what the value was."""
+
+
 def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> str:
     """The "what is wrong (what was expected)" part of a message for one pydantic error
     (``model``: the validated model, for the "did you mean" hint of an unknown key)."""
@@ -1261,26 +1290,13 @@ def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> st
         return f"key {'null' if got is None else _show(got)} is not text (expected a key name)"
     if typ == "missing":
         return "missing required field"
-    if typ == "greater_than":
-        return f"must be > {_bound(ctx['gt'])} (got {shown}){why}"
-    if typ == "greater_than_equal":
-        return f"must be >= {_bound(ctx['ge'])} (got {shown})"
-    if typ == "less_than":
-        return f"must be < {_bound(ctx['lt'])} (got {shown})"
-    if typ == "less_than_equal":
-        return f"must be <= {_bound(ctx['le'])} (got {shown})"
-    if typ in ("float_type", "float_parsing", "int_type", "int_parsing", "int_from_float"):
-        return f"must be a number (got {shown})"
-    if typ == "finite_number":
-        return f"must be a finite number (got {shown})"
-    if typ in ("string_type", "string_unicode"):
-        return f"must be text (got {shown})"
-    if typ == "string_pattern_mismatch":
-        return f"must contain only letters, digits, '_', '.' and '-' (got {shown})"
+    if typ in _BOUNDS:
+        op, key = _BOUNDS[typ]
+        return f"must be {op} {_bound(ctx[key])} (got {shown}){why if typ == 'greater_than' else ''}"
+    if typ in _PLAIN:
+        return f"{_PLAIN[typ]} (got {shown})"
     if typ == "string_too_long":
         return f"must be at most {ctx.get('max_length')} characters (got {len(got)})"
-    if typ == "string_too_short":
-        return f"must not be empty (got {shown})"
     if typ == "literal_error":
         expected = ctx.get("expected", "")
         if " or " in expected or "," in expected:
@@ -1294,10 +1310,6 @@ def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> st
         entries = "entry" if n == 1 else "entries"
         how = "at least" if typ == "too_short" and loc and loc[-1] in _MINIMUM_ONLY else "exactly"
         return f"must have {how} {n} {entries} (got {actual if actual is not None else 'more'})"
-    if typ in ("list_type", "tuple_type"):
-        return f"must be a list (got {shown})"
-    if typ in ("dict_type", "mapping_type"):
-        return f"must be a mapping of keys (got {shown})"
     if typ in ("model_type", "model_attributes_type", "dataclass_type"):
         if len(loc) == 1 and loc[0] in _PARTS:
             what = _PARTS[loc[0]]
@@ -1415,9 +1427,21 @@ def _messages(problems: list[tuple[tuple, int | None, str]], file: str, prefix: 
             out.append(f"{label}: {text}")
             continue
         field = ".".join(_key_text(p) for p in prefix + tuple(loc)) or "(top level)"
-        at = f" (line {line})" if line else ""
-        out.append(f"{file}: {field}: {text}{at}")
+        out.append(_located(file, field, text, line))
     return out
+
+
+def _located(shown: str, field: str, text: str, line: int | None) -> str:
+    """``FILE: field.path: text (line N)``, the form of every message about a file's
+    field (``shown``: the file as :func:`_display` shows it); no line part without a line."""
+    at = f" (line {line})" if line else ""
+    return f"{shown}: {field}: {text}{at}"
+
+
+def located(file: str | Path, field: str, text: str, line: int | None = None) -> str:
+    """``FILE: field.path: text (line N)`` for the dotted ``field`` of ``file``, as this
+    module writes its messages (for the other file kinds of auvpf: suites)."""
+    return _located(_display(Path(file)), field, text, line)
 
 
 _FIELDS_OF_TEXT = ("waypoints.points", "waypoints.radius", "initial.s", "speed.law")
@@ -1494,9 +1518,7 @@ def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field:
                line: int | None, mission_file: str, where: Where | None = None,
                ) -> tuple[BaseModel | None, list[str]]:  # fmt: skip
     """Validate the file that a mission's ``field`` refers to: (model or None, messages)."""
-    path = Path(value)
-    if not path.is_absolute():
-        path = base / path
+    path = resolve_path(base, value)
     shown = _display(path)
     try:
         is_file = path.is_file()
@@ -1636,3 +1658,7 @@ format_errors = _format_errors
 """pydantic errors as ``FILE: field.path: message (line N)`` lines."""
 duplicate_keys = _duplicates
 """Keys given twice in data read by :func:`read_yaml`: (path, line, message) triples."""
+StrictModel = _Strict
+"""The base of every file model: unknown keys are errors, models are frozen, defaults validated."""
+FILE_PARTS = _PARTS
+"""Mission fields that are a mapping or the path of a file, and the kind of that file."""

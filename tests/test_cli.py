@@ -21,7 +21,7 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
-from auvpf import report, simulate
+from auvpf import core, report, simulate
 from auvpf.cli import main, summary_line
 from auvpf.config import ConfigError, Mission, load_mission, resolved_mission_dict
 from auvpf.controller import THETA_NAMES
@@ -210,13 +210,14 @@ def test_steady_window_includes_the_state_at_from_t_despite_round_off():
     steady window, and not one a microsecond earlier."""
     mission = load_mission(HELIX)  # 400 s: from_t = 240 s
     prob = simulate.build_problem(mission)
-    *_, pk, wpk, work = simulate._buffers(prob, 1, 4)
-    aux, x = np.zeros(simulate.NAUX), prob.x0.copy()
+    _, out, _ = simulate._buffers(prob, 1, 4)
+    pk, wpk = out.pk, out.wpk
+    aux, x = np.zeros(simulate.C.NAUX), prob.x0.copy()
     for t, d_e in ((240.0 - 1e-6, 9.0), (240.0 - 1e-12, 7.0), (240.1, 5.0)):
         aux[simulate.C.ADE] = d_e
-        simulate._peaks(t, x, aux, pk, wpk)
-    assert pk[simulate.P_STEADY] == 7.0 and pk[simulate.P_STEADY_T] == 240.0 - 1e-12
-    assert pk[simulate.P_DE_INT] == pytest.approx(0.5 * (7.0 + 5.0) * (0.1 + 1e-12), rel=1e-12)
+        core._peaks(t, x, aux, pk, wpk)
+    assert pk[core.P_STEADY] == 7.0 and pk[core.P_STEADY_T] == 240.0 - 1e-12
+    assert pk[core.P_DE_INT] == pytest.approx(0.5 * (7.0 + 5.0) * (0.1 + 1e-12), rel=1e-12)
 
 
 def test_run_that_stops_before_the_steady_window_gives_null_metrics(tmp_path):
@@ -538,7 +539,7 @@ def test_an_interrupt_during_the_renames_waits_until_the_run_is_whole(tmp_path, 
             os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C between two renames
         real_replace(src, dst)
 
-    monkeypatch.setattr(report.os, "replace", replace_and_interrupt)
+    monkeypatch.setattr(os, "replace", replace_and_interrupt)
     with pytest.raises(KeyboardInterrupt):
         report.write_outputs(result, tmp_path / "out", plots=False)
     assert sent, "the renames ran"
@@ -612,19 +613,21 @@ def test_estimate_panels_draw_the_projection_bounds(short_mission, monkeypatch):
     mission = load_mission(short_mission)  # bound_spread 0.15, mu 0.05
     report._draw_plots(fake_result(mission), opener=None)
     result = fake_result(mission)  # omega_M = 1.3 |nominal| (the theta4_zero estimate: 0)
-    panel = figures["errors.png"].axes[2]
+    estimate_panels = [ax for ax in figures["errors.png"].axes if "estimates" in ax.get_title()]
+    panel = estimate_panels[0]
     flat = sorted({round(float(line.get_ydata()[0]), 6) for line in panel.lines if len(line.get_ydata()) == 2})
     assert flat == [-1.05, -1.0, 0.0, 1.0, 1.05], "omega_M and omega_M + mu_i, mu = 0.05, for every estimate"
     (legend,) = figures["errors.png"].legends  # one legend for the four estimate panels, below them
     labels = [t.get_text() for t in legend.get_texts()]
     assert labels == ["0", r"$\pm\omega_M$, the bound (13.52)",
-                      r"$\pm(\omega_M + \mu_i) = \pm$1.05 $\omega_M$: projection limit"]  # fmt: skip
+                      r"$\pm(\omega_M + \mu_i) = \pm$1.05 $\omega_M$: projection limit",
+                      "at the right: estimates that end beyond their bound"]  # fmt: skip
     # each curve is the estimate divided by its own bound; the zero bound by the final value
     (theta1,) = panel.collections
     est, bound = result.estimates, result.estimate_bound
     for c, seg in enumerate(theta1.get_segments()):
         np.testing.assert_allclose(seg[:, 1], np.interp(seg[:, 0], est[:, 0], est[:, 1 + c]) / bound[c], rtol=1e-9)
-    (theta4,) = figures["errors.png"].axes[5].collections
+    (theta4,) = estimate_panels[3].collections
     assert bound[-1] == 0.0 and est[-1, -1] == 0.0  # no bound, final value 0: divided by 1
     np.testing.assert_array_equal(theta4.get_segments()[1][:, 1], 0.0)
 

@@ -1,0 +1,87 @@
+"""The four replaceable parts of the closed loop and their tables of kinds.
+
+    environment  tau_E(t, x): forces and moments on the vehicle (13.8)
+    controller   inputs tau_c = (tau_u, tau_p, tau_q, tau_r), s' (13.43), estimate rates
+    actuators    tau = A(t, x, tau_c): the inputs the plant receives (13.7)
+    plant        (eta1', eta2', v1', v2') = f(x, tau, tau_E) (13.1)
+
+:func:`auvpf.core.closed_loop_rhs` calls them in that order. A kind is an integer
+chosen once per run (:class:`Kinds`, built from the names in the tables by
+:func:`kinds`); closed_loop_rhs branches on it, part by part, and calls the kind's
+compiled function directly. numba compiles every kind once and keeps ``cache=True``; a
+branch on a constant of the run costs nothing measurable, where a dispatch function per
+part, in between, cost 270 ns an evaluation (25 %; measured with the helix's closed loop,
+docs/architecture.md). The integrators never see the parts.
+
+Interfaces: each part receives only its own record of :class:`auvpf.core.Model` and
+writes into ``work`` (:class:`auvpf.core.Work`) or its own output:
+
+* environment, ``f(t, x, env, tau_e)`` (``env`` = model.env, :class:`auvpf.core.Environment`):
+  writes the six forces and moments tau_E (N, N m; body axes u, v, w, p, q, r) into
+  ``tau_e``. Kind ``sinusoids``: :func:`auvpf.environment.sinusoidal_disturbance`.
+* controller, ``f(t, x, phase, t0, ctl, work, dth) -> s'`` (``ctl`` = model.ctl,
+  :class:`auvpf.controller.ControlModel`): fills ``work.e`` (the error coordinates,
+  :func:`auvpf.errors.error_coordinates`, which the plant reuses for its sines, cosines
+  and J1) and ``work.aux`` (at least the commanded inputs ``aux[ATU..ATR]`` and what the
+  guards and saved columns read: ``ADE``, ``AAE``, ``AG1``, ``AG2``, ``ACG``, ``AUD``,
+  ``APD..ARD``), writes the estimate rates into ``dth`` (zeros for a controller without
+  estimates) and returns s' (13.43). Kind ``chapter13``: :func:`auvpf.controller.control`.
+* actuators, ``f(t, x, aux) -> (tau_u, tau_p, tau_q, tau_r)``: the applied inputs (N,
+  N m) from the commands in ``aux[ATU..ATR]``. Kind ``ideal``: the commands unchanged
+  (written inline in closed_loop_rhs).
+* plant, ``f(vehicle, x, cf, sf, ct, st, J1, tau, tau_e, dx)`` (``vehicle`` =
+  model.vehicle): writes dx[0:12]. Kind ``chapter13``: :func:`auvpf.vehicle.plant_rhs_trig`.
+
+Adding a kind (for example a baseline controller): write its compiled function in a
+module of its own with the interface above, give it the next integer in its table
+(``CONTROLLERS``) and one branch in :func:`auvpf.core.closed_loop_rhs`; its constants
+travel as a record in :class:`auvpf.core.Model`; the mission layer chooses it by name
+(:func:`kinds`).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+from numba import njit
+
+from . import controller as C
+from .errors import CF, CT, RJ, SF, ST
+from .controller import control
+from .environment import sinusoidal_disturbance
+from .vehicle import plant_rhs_trig
+
+__all__ = [
+    "PLANTS", "ENVIRONMENTS", "ACTUATORS", "CONTROLLERS", "Kinds", "kinds",
+]  # fmt: skip
+
+PLANTS = {"chapter13": 0}
+"""Plants: 0 = the six-degree-of-freedom underactuated vehicle (13.1), :mod:`auvpf.vehicle`."""
+ENVIRONMENTS = {"sinusoids": 0}
+"""Environments: 0 = bias plus sinusoids per axis (13.8), faded near a point
+(section 13.6.1), :func:`auvpf.environment.sinusoidal_disturbance`."""
+ACTUATORS = {"ideal": 0}
+"""Actuators: 0 = ideal, the plant receives the commanded inputs."""
+CONTROLLERS = {"chapter13": 0}
+"""Controllers: 0 = the adaptive path-following controller (13.41)-(13.61),
+:func:`auvpf.controller.control`."""
+
+PLANT_CH13 = PLANTS["chapter13"]
+ENV_SINUSOIDS = ENVIRONMENTS["sinusoids"]
+ACT_IDEAL = ACTUATORS["ideal"]
+CTL_CH13 = CONTROLLERS["chapter13"]
+
+
+class Kinds(NamedTuple):
+    """The kind of each part for one run (integers of the tables above)."""
+
+    plant: int
+    environment: int
+    actuators: int
+    controller: int
+
+
+def kinds(plant: str = "chapter13", environment: str = "sinusoids", actuators: str = "ideal",
+          controller: str = "chapter13") -> Kinds:  # fmt: skip
+    """The record of kinds from their names in the tables (KeyError for an unknown name)."""
+    return Kinds(PLANTS[plant], ENVIRONMENTS[environment], ACTUATORS[actuators], CONTROLLERS[controller])
