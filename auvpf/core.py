@@ -422,7 +422,7 @@ def evaluate(prob: Problem, t: float, x: np.ndarray, phase: int | None = None) -
 
 
 # --------------------------------------------------------------------------- compiled core
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def closed_loop_rhs(t, x, phase, t0, model, work, dx):
     """dx = f(t, x) of the whole closed loop in ``phase`` (controller.TURN or FOLLOW),
     with t0 (s) the start of path following (13.44), assembled from the four parts of
