@@ -446,7 +446,7 @@ def closed_loop_rhs(t, x, phase, t0, model, work, dx):
     dx[C.X_S] = sd  # (13.43)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _guard(x, dx, aux, gd, phase):
     """0 if the state is inside the region where the controller is defined, else a code
     of GUARD_REASONS (``gd``: :class:`Guards`). In the TURN phase the gamma conditions
@@ -525,7 +525,7 @@ def _record(row, t, x, phase, model, work, out):
         est[row, 1 + i] = x[C.X_TH + i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _peaks(t, x, aux, pk, wpk):
     """Fold the accepted state (t, x) with its inputs and errors aux into the running
     extremes pk (P_* indices) and the waypoints' closest approaches wpk (W_* columns).
@@ -574,7 +574,7 @@ def _peaks(t, x, aux, pk, wpk):
             wpk[j, W_T] = t
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _clip_estimates(x, bound, mu):
     """Keep every estimate inside the set |est| <= omega_M + mu that the exact flow of
     the projection (13.52) never leaves (property 1 after 13.52). Returns whether any
@@ -592,7 +592,7 @@ def _clip_estimates(x, bound, mu):
     return moved
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _all_finite(x, aux, e):
     acc = e[E_PD] + e[E_PD + 1] + e[E_PD + 2]
     for i in range(x.shape[0]):
@@ -603,7 +603,7 @@ def _all_finite(x, aux, e):
 
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _begin_step(t, st, model, gd, work):
     """At a step start (t, x) with k0 = st.k[0] = f(t, x) (and ``work``) evaluated in
     the current phase: change phase where section 13.5 says so, re-evaluating k0, then
@@ -648,7 +648,7 @@ def _stop(t, st, phase, model, work, out, row):
     return row + 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _stage(x, k, A, i, h, xs):
     """The state of stage i of an explicit Runge-Kutta step of size h from x:
     xs = x + h sum_{j<i} a_ij k_j (zero a_ij skipped)."""
@@ -662,7 +662,7 @@ def _stage(x, k, A, i, h, xs):
                 xs[m] += a * k[j, m]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _keep_previous(t, st):
     """Remember the step start (t, x) as the previous state (for _stop)."""
     x, xprev = st.x, st.xprev
@@ -723,7 +723,7 @@ def integrate(st, n_begin, n_end, row, steps, model, gd, tab, out, work):
 SAFE, FAC_MIN, FAC_MAX = 0.9, 0.2, 10.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _pi_step(err, h, hh, land, rejected, ctl, fs):
     """The next trial step after a step of size hh (the trial h, shortened to hh when it
     lands on an output time) with error norm err: accepted (err <= 1) by the PI
@@ -750,7 +750,7 @@ def _pi_step(err, h, hh, land, rejected, ctl, fs):
     return hnew
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _error_norm(x, xs, k, eb, hh, rtol, atol, er):
     """RMS over the states of er / (atol + rtol max(|x|, |xs|)), er = hh sum_i eb_i k_i
     the local error estimate (written into er)."""
