@@ -166,11 +166,12 @@ class SimResult:
     estimate_bound: np.ndarray | None = None  # omega_M of each estimate (13.52), as estimate_nominal
 
 
-COLD_COMPILE_S = 10
-"""How long compiling the core takes on a cold cache, s (rounded): 10.5 s on 2 shared
-cores, measured as the wall time of ``NUMBA_CACHE_DIR=$(mktemp -d) auvpf run
-missions/helix.yaml --no-plots -q`` (13.1 s) minus that of the same run on the then warm
-cache (2.5 s)."""
+COLD_COMPILE_S = 25
+"""How long compiling the core takes on a cold cache, s (rounded): 23.1 s on 2 cores,
+measured as the wall time of ``NUMBA_CACHE_DIR=$(mktemp -d) auvpf run missions/helix.yaml
+--no-plots -q`` (25.7 s) minus that of the same run on the then warm cache (2.6 s), after
+the core's per-evaluation functions were inlined (docs/architecture.md); it was 10.5 s
+before."""
 
 
 def compiled(method: str | None) -> bool:
