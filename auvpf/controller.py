@@ -147,6 +147,8 @@ THETA_MONOMIALS = tuple(_monomial(expr) for expr in THETA_EXPR)
 
 
 def _box_values(vehicle, tau_max) -> dict[str, float]:
+    """The constants the estimates are monomials of, by name: the vehicle's keys of
+    (13.3)-(13.6) (SI units) and the six disturbance bounds tau_E^max of (13.9), N and N m."""
     get = vehicle.__getitem__ if isinstance(vehicle, dict) else lambda k: getattr(vehicle, k)
     env = {k: float(get(k)) for k in VEHICLE_KEYS}
     env.update({k: float(v) for k, v in zip(TAU_MAX_KEYS, tau_max, strict=True)})
@@ -154,6 +156,8 @@ def _box_values(vehicle, tau_max) -> dict[str, float]:
 
 
 def _monomial_value(mono, env: dict[str, float], factor: dict[str, float] | None = None) -> float:
+    """prod_k (c_k f_k)^(e_k) of a monomial of :func:`_monomial`, with the constants c_k from
+    ``env`` and, where given, each scaled by its ``factor`` f_k (a corner of the box, 13.52)."""
     out = 1.0
     for name, e in mono:
         out *= (env[name] * (1.0 if factor is None else factor[name])) ** e

@@ -140,6 +140,7 @@ class EmbeddedTableau(NamedTuple):
 
 
 def _dopri5() -> EmbeddedTableau:
+    """Dormand-Prince 5(4) (Dormand and Prince, J. Comput. Appl. Math. 6, 1980), as ode45."""
     a = np.zeros((7, 7))
     a[1, :1] = [1 / 5]
     a[2, :2] = [3 / 40, 9 / 40]
@@ -153,6 +154,7 @@ def _dopri5() -> EmbeddedTableau:
 
 
 def _bs3() -> EmbeddedTableau:
+    """Bogacki-Shampine 3(2) (Bogacki and Shampine, Appl. Math. Lett. 2, 1989), as ode23."""
     a = np.zeros((4, 4))
     a[1, :1] = [1 / 2]
     a[2, :2] = [0.0, 3 / 4]
