@@ -28,9 +28,9 @@ held by a shrinking speed-scaled limit. The flags, with the applied inputs, go i
 ``work.act`` (:data:`NACT` entries: applied tau_u..tau_r, the four flags 0/1, then the
 four adaptation weights of the anti-windup).
 
-The anti-windup (``anti_windup: freeze``, :func:`auvpf.controller.limit_adaptation`)
-multiplies the updates of each loop's estimates by the weight w_i = 1 - sigma_i of its
-input, sigma_i a first-order filter (time constant AW_TIME) of the saturation measure
+The anti-windup (``anti_windup: freeze``; :func:`aw_weights`, which the chapter's
+controller receives, :func:`auvpf.controller.control`) multiplies the updates of each
+loop's estimates by the weight w_i = 1 - sigma_i of its input, sigma_i a first-order filter (time constant AW_TIME) of the saturation measure
 s_i = min(1, excess_i / band_i), band_i = AW_BAND max(|lo_i|, |hi_i|, AW_MIN) (the limits
 as scaled with speed); excess_i, in N or N m, is the largest of how far the command lies
 beyond its magnitude limits, how far beyond R_i T_i the lag's input lies from its output
@@ -49,6 +49,7 @@ once, and the loop stays as fast as the chapter's.
 from __future__ import annotations
 
 import math
+import sys
 from typing import NamedTuple
 
 from numba import njit
@@ -56,7 +57,8 @@ from numba import njit
 from .controller import ATU
 
 __all__ = ["ActuatorModel", "NO_ACTUATORS", "NACT", "A_TAU", "A_SAT", "RATE_ONLY_LAG", "TURN_SPEED_FRACTION",
-           "N_ACT_STATES", "A_W", "A_EX", "A_UF", "AW_TIME", "AW_FREE", "AW_BAND", "AW_MIN", "saturate", "apply_actuators"]  # fmt: skip
+           "N_ACT_STATES", "A_W", "A_EX", "A_UF", "AW_TIME", "AW_FREE", "AW_BAND", "AW_MIN", "saturate", "apply_actuators",
+           "aw_weights", "flush_filters", "SIGMA_TINY"]  # fmt: skip
 
 INF = math.inf
 
@@ -76,6 +78,16 @@ AW_FREE = 1e-6
 """A filter state sigma below this counts as 0 (weight 1): sigma decays towards 0 after a
 stretch at a limit but never reaches it, and a weight of 1 - 1e-6 would cost the full
 re-weighting of the updates at every evaluation for a change of a millionth."""
+
+SIGMA_TINY = sys.float_info.min
+"""The smallest normal float (2.2e-308): a filter state sigma below it counts as exactly 0,
+in the right-hand side (:func:`apply_actuators`) and in the state (:func:`flush_filters`,
+after every step). After a stretch at a limit sigma decays as exp(-t/AW_TIME) and reaches
+the subnormal floats about 35 s later, where the integrators' roundings hold it (the
+helix: at 7.4e-322 for the remaining 360 s); every operation on a subnormal float takes a
+slow path of the processor (a microcode assist), which cost up to a third of the time of
+every step of such a run. Below the smallest normal float sigma has no effect on anything
+(its weight is 1 below AW_FREE), so the outputs are the same bit for bit."""
 
 AW_BAND = 0.1
 """The anti-windup weight falls from 1 to 0 over an excess of AW_BAND times the input's
@@ -108,7 +120,7 @@ class ActuatorModel(NamedTuple):
     scaled: tuple[float, float, float, float]  # 1.0: limits scaled by (u/u_ref)^2 (moments), else 0.0
     u_ref: float  # m/s, U_REF of scale_with_speed (0: none)
     offset: int  # index of the first actuator state in x (-1: none)
-    anti_windup: int  # 1: weigh the loops' estimate updates (controller.limit_adaptation); 0: none
+    anti_windup: int  # 1: weigh the loops' estimate updates (aw_weights, controller.control); 0: none
     aw_offset: int = -1  # index of the first anti-windup filter state sigma in x (-1: none)
 
 
@@ -127,6 +139,35 @@ def saturate(am: ActuatorModel, commands, u: float) -> list[float]:
             hi, lo = k * hi, k * lo
         out.append(min(max(float(c), lo), hi))
     return out
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _aw_weight(sg):
+    """The anti-windup weight w = 1 - sigma of a filter state sigma (1 below AW_FREE)."""
+    return 1.0 if sg < AW_FREE else 1.0 - min(1.0, sg)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def aw_weights(x, am):
+    """The four anti-windup weights (tau_u, tau_p, tau_q, tau_r) of the filter states sigma
+    in x (from am.aw_offset; all 1 when there are none): they depend on the state only, so
+    the controller receives them with the state and weighs its updates as it computes them
+    (auvpf.controller.control), before the actuators see its commands."""
+    aw = am.aw_offset
+    if aw < 0:
+        return 1.0, 1.0, 1.0, 1.0
+    return _aw_weight(x[aw]), _aw_weight(x[aw + 1]), _aw_weight(x[aw + 2]), _aw_weight(x[aw + 3])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def flush_filters(x, am):
+    """Set every anti-windup filter state sigma of x (from am.aw_offset) below SIGMA_TINY
+    in magnitude to exactly 0, in place (the integrators call it after every step)."""
+    aw = am.aw_offset
+    if aw >= 0:
+        for i in range(4):
+            if abs(x[aw + i]) < SIGMA_TINY:
+                x[aw + i] = 0.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -176,8 +217,10 @@ def apply_actuators(x, aux, am, act, dx, u_flow):
         act[A_EX + i] = sm
         if aw >= 0:
             sg = x[aw + i]
+            if abs(sg) < SIGMA_TINY:  # a subnormal sigma counts as 0 (SIGMA_TINY)
+                sg = 0.0
             dx[aw + i] = (sm - sg) * inv_aw  # the filter sigma of the saturation measure
-            act[A_W + i] = 1.0 if sg < AW_FREE else 1.0 - min(1.0, sg)
+            act[A_W + i] = _aw_weight(sg)
         else:
             act[A_W + i] = 1.0
     return act[A_TAU], act[A_TAU + 1], act[A_TAU + 2], act[A_TAU + 3]

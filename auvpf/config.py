@@ -1978,7 +1978,10 @@ def load_file(path: str | Path) -> tuple[str, BaseModel]:
 
 def resolved_mission_dict(mission: Mission) -> dict:
     """The mission with every default filled in, files inlined and presets expanded,
-    so that running it again reproduces the run bit for bit."""
+    so that running it again reproduces the run bit for bit. Unset options are written as
+    None (null), except the keys added by issue 13 (``current``, ``actuators``,
+    ``gains.u_approach_max``), which are left out while unset: the file stays as it was
+    before they existed."""
     d = mission.model_dump(mode="json")
     d["nominal_vehicle"] = mission.nominal.model_dump(mode="json")
     axes = mission.disturbance_axes()
@@ -1990,6 +1993,8 @@ def resolved_mission_dict(mission: Mission) -> dict:
     }
     if d.get("current") is None:  # still water: the file stays as it was before currents existed
         d.pop("current", None)
+    if d["gains"].get("u_approach_max", 0.0) is None:  # 13.42 as printed: as before the key existed
+        del d["gains"]["u_approach_max"]
     if mission.actuators is None:
         del d["actuators"]  # ideal actuators: resolved.yaml as without the key
     else:

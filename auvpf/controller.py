@@ -53,7 +53,7 @@ __all__ = [
     "N1", "N2", "N3", "N4", "NTH", "X_S", "X_TH", "NX", "NAUX", "Gains", "SpeedLaw", "ControlModel",
     "THETA_NAMES", "THETA_EXPR", "THETA_MONOMIALS", "TAU_MAX_KEYS", "BOX_KEYS", "theta_nominal",
     "theta_bounds", "proj", "u0_law", "distance_to_end", "approach_term", "surge_virtual_control", "surge_input",
-    "attitude_virtual_control", "regressors", "attitude_input", "control", "limit_adaptation",
+    "attitude_virtual_control", "regressors", "attitude_input", "control",
     "U0_PATH", "U0_PARK", "U0_ARRIVE", "TURN", "FOLLOW",
 ]  # fmt: skip
 
@@ -532,11 +532,17 @@ def regressors(x, e, v2d, v2d_known, B, tau_u, au, F, G):
 
 
 @njit(cache=True, error_model="numpy")
-def attitude_input(x, e, v2_tilde, F, G, gains, bound, mu, aux, dth):
+def attitude_input(x, e, v2_tilde, F, G, gains, bound, mu, aux, dth, aw=(1.0, 1.0, 1.0)):
     """The attitude input and update laws, (13.59)-(13.61): tau_2 = -K3 v2~ - J2^T
     eta_2gamma - F theta3^ - the robust term (13.61, corrected: sigma_j = sum_i |g_ji|
     theta4^_i), into aux[ATP..ATR]; the rates of theta3^ and theta4^ (13.60) through the
-    projection (13.52) into dth[N1 + N2 :]."""
+    projection (13.52) into dth[N1 + N2 :].
+
+    ``aw`` are the anti-windup weights w of tau_p, tau_q, tau_r (a departure, docs/controller.md
+    section 9.3; 1 while an input is free, the default): row j's own blocks of F and G
+    update at w_j times (13.60), the shared theta3 entries from the rows weighted by their
+    w_j, varpi_i = sum_j F_ji (w_j v2~_j), through the projection as before. A weight of 1
+    leaves every update exactly as (13.60) gives it."""
     phi = x[3]
     cf, sf, ct, st = e[E.CF], e[E.SF], e[E.CT], e[E.ST]
     gamma1, gamma2 = e[E.G1], e[E.G2]
@@ -564,24 +570,32 @@ def attitude_input(x, e, v2_tilde, F, G, gains, bound, mu, aux, dth):
             sg += abs(G[j, i]) * th4[i]
         robj = rob * sg * math.tanh(vt[j] * sg / gains.epsilon_4[j])
         aux[ATP + j] = -gains.K3[j] * vt[j] - j2t[j] - ft - robj  # tau_p, tau_q, tau_r
-    # update laws (13.60) with projection (13.52)
+    # update laws (13.60) with projection (13.52); the shared theta3 entries learn from the
+    # rows weighted by the anti-windup (w_j v2~_j: v2~_j itself at w_j = 1), each row's own
+    # block at w_j times its rate (multiplied only when w_j < 1)
+    vw1, vw2, vw3 = vt1 * aw[0], vt2 * aw[1], vt3 * aw[2]
     for i in range(N3):
         k = N1 + N2 + i
         if i < N_SHARED:
-            varpi = F[0, i] * vt1 + F[1, i] * vt2 + F[2, i] * vt3
+            varpi = F[0, i] * vw1 + F[1, i] * vw2 + F[2, i] * vw3
+            dth[k] = gamma_th3 * proj(varpi, th3[i], bound[k], mu[k])
         else:
             jb = (i - N_SHARED) // N_ROW  # the one row whose block holds column i
             varpi = F[jb, i] * vt[jb]
-        dth[k] = gamma_th3 * proj(varpi, th3[i], bound[k], mu[k])
+            dth[k] = gamma_th3 * proj(varpi, th3[i], bound[k], mu[k])
+            if aw[jb] < 1.0:
+                dth[k] *= aw[jb]
     for i in range(N4):
         k = N1 + N2 + N3 + i
         jb = i // N_G_ROW  # the one row that uses column i of G
         varpi = abs(vt[jb] * G[jb, i])
         dth[k] = gamma_th4 * proj(varpi, th4[i], bound[k], mu[k])
+        if aw[jb] < 1.0:
+            dth[k] *= aw[jb]
 
 
 @njit(cache=True, error_model="numpy")
-def control(t, x, phase, t0, cm, work, dth):
+def control(t, x, phase, t0, cm, work, dth, aw=(1.0, 1.0, 1.0, 1.0)):
     """Evaluate the controller at time t (s) and closed-loop state x, in ``phase``
     (FOLLOW: the path-following controller; TURN: section 13.5's manoeuvre, with surge
     off (tau_u = 0), the virtual vessel waiting (s' = 0), theta1 and theta2 frozen, and
@@ -599,6 +613,13 @@ def control(t, x, phase, t0, cm, work, dth):
     :mod:`auvpf.errors`), F (3 x N3) and G (3 x N4) regressors, aux (virtual controls,
     inputs and diagnostics, indices A*); and dth (the N1+N2+N3+N4 estimate rates of
     13.49 and 13.60). Returns s' (13.43).
+
+    ``aw``: the anti-windup weights w of tau_u, tau_p, tau_q, tau_r (a departure from the
+    chapter, docs/controller.md section 9.3; auvpf.actuators.aw_weights; all 1, the
+    default, without actuators or remedy): no estimate learns from a loop whose input is
+    held at a limit, since its error then reflects the limit, not the parameters.
+    theta1^' and theta2^' (13.49) are multiplied by w_u; the attitude loop's updates are
+    weighted by :func:`attitude_input`. A weight of 1 changes nothing, bit for bit.
     FOLLOW requires the feasible region (13.40), (13.45): d_e, a_e > 0, a1 > 0,
     |theta| < pi/2; TURN requires d_e, a_e > 0 and |theta| < pi/2.
     """
@@ -629,6 +650,9 @@ def control(t, x, phase, t0, cm, work, dth):
         du0 = du0_dt + du0_dde * ed[E.DDE] + du0_ddep * ddep_ds * sd
         ud, ut, dudv, dudw, udk, dsd = surge_virtual_control(x, e, ed, sd, u0, du0, gains)
         tau_u = surge_input(x, ud, ut, dudv, dudw, udk, gains, bound, mu, dth)
+        if aw[0] < 1.0:  # the anti-windup of the surge loop
+            for j in range(N1 + N2):
+                dth[j] *= aw[0]
     else:
         # TURN (section 13.5): surge off; u_d is undefined there (a1 may be <= 0) and is
         # reported as 0; the surge-loop estimates are frozen.
@@ -643,7 +667,7 @@ def control(t, x, phase, t0, cm, work, dth):
     # |u| of F's b_j0 |u| u columns: 0 in TURN, as before (the surge loop's |u| is not
     # computed there); kept so that the outputs stay those of earlier versions
     regressors(x, e, v2d, v2dk, B, tau_u, abs(u) if follow else 0.0, F, G)
-    attitude_input(x, e, vt, F, G, gains, bound, mu, aux, dth)
+    attitude_input(x, e, vt, F, G, gains, bound, mu, aux, dth, (aw[1], aw[2], aw[3]))
 
     aux[AU0], aux[ASD], aux[AUD], aux[AUT] = u0, sd, ud, ut
     aux[APD], aux[AQD], aux[ARD] = v2d
@@ -657,40 +681,3 @@ def control(t, x, phase, t0, cm, work, dth):
     for i in range(9):
         aux[AB + i] = B[i]
     return sd
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def limit_adaptation(x, w, cm, work, dth):
-    """Anti-windup (a departure from the chapter, docs/controller.md "Actuators"): no
-    estimate learns from a loop whose input is held at a limit, since its error then
-    reflects the limit, not the parameters. ``w`` holds the four weights of the actuators
-    (auvpf.actuators: 1 while the input is free, 0 once it is beyond its limit by the
-    band, continuous in between), for tau_u, tau_p, tau_q, tau_r; dth are the estimate
-    rates that :func:`control` wrote (13.49), (13.60), changed in place:
-
-    * tau_u: theta1^' and theta2^' (13.49) times w_u (frozen at w_u = 0);
-    * tau_{p,q,r}, row j of tau_2 (13.59): the estimates of row j's own blocks of F and G
-      (13.58) times w_j, and the shared theta3 entries updated (13.60) from the rows
-      weighted by their w_j: varpi_i = sum_j w_j F_ji v2~_j, through the projection (13.52)
-      as before (0 when every row is frozen).
-
-    With every weight 1 nothing changes."""
-    if w[0] < 1.0:
-        for j in range(N1 + N2):
-            dth[j] *= w[0]
-    if w[1] == 1.0 and w[2] == 1.0 and w[3] == 1.0:
-        return
-    F, aux = work.F, work.aux
-    bound, mu, gamma_th3 = cm.bound, cm.mu, cm.gains.gamma_theta3
-    vt = (aux[AVT1] * w[1], aux[AVT2] * w[2], aux[AVT3] * w[3])
-    for i in range(N_SHARED):
-        varpi = F[0, i] * vt[0] + F[1, i] * vt[1] + F[2, i] * vt[2]
-        k = N1 + N2 + i
-        dth[k] = gamma_th3 * proj(varpi, x[X_TH + k], bound[k], mu[k])
-    for j in range(3):
-        wj = w[1 + j]
-        if wj < 1.0:
-            for i in range(N_SHARED + N_ROW * j, N_SHARED + N_ROW * (j + 1)):
-                dth[N1 + N2 + i] *= wj
-            for i in range(N_G_ROW * j, N_G_ROW * (j + 1)):
-                dth[N1 + N2 + N3 + i] *= wj

@@ -43,8 +43,10 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from . import controller as C
-from .actuators import A_SAT, A_TAU, A_UF, A_W, NACT, NO_ACTUATORS, ActuatorModel, apply_actuators
-from .controller import NAUX, NTH, ControlModel, Gains, SpeedLaw, control, limit_adaptation
+from .actuators import (
+    A_SAT, A_TAU, A_UF, A_W, NACT, NO_ACTUATORS, ActuatorModel, apply_actuators, aw_weights, flush_filters,
+)  # fmt: skip
+from .controller import NAUX, NTH, ControlModel, Gains, SpeedLaw, control
 from .environment import sinusoidal_disturbance
 from .errors import NE, NED_
 from .errors import CF as E_CF
@@ -58,7 +60,7 @@ from .alos import NO_ALOS, AlosModel, alos_anti_windup, alos_control
 from .currents import NCUR, NO_CURRENT, Current, current_at
 from .parts import ACT_IDEAL, CTL_ALOS, CTL_DO_PAN, ENV_CURRENT, ENV_SINUSOIDS, PLANT_CH13, Kinds
 from .paths import path_segment
-from .vehicle import VehicleParams, plant_rhs_current, plant_rhs_trig
+from .vehicle import VehicleParams, body_current_velocity, plant_rhs_current, plant_rhs_trig
 
 __all__ = [
     "RK4", "DOPRI5", "BS3", "ADAPTIVE", "Tableau", "EmbeddedTableau", "check_tableau",
@@ -524,24 +526,23 @@ def closed_loop_rhs(t, x, phase, t0, model, work, dx):
         current_at(t, x[2], model.current, work.current)  # V_c(t, z), docs/controller.md section 8
     sd = 0.0
     if kd.controller == CTL_DO_PAN:
-        sd = control(t, x, phase, t0, model.ctl, work, dx[C.X_TH :])  # (13.41)-(13.61)
+        if kd.actuators == ACT_IDEAL:
+            sd = control(t, x, phase, t0, model.ctl, work, dx[C.X_TH :])  # (13.41)-(13.61)
+        else:  # with the anti-windup's weights, functions of the state (auvpf.actuators.aw_weights)
+            sd = control(t, x, phase, t0, model.ctl, work, dx[C.X_TH :], aw_weights(x, model.act))
     elif kd.controller == CTL_ALOS:
         sd = alos_control(t, x, t0, model.alos, work, dx[C.X_TH :])  # auvpf.alos (Fossen and Aguiar 2024)
     e, aux = work.e, work.aux
     if kd.actuators == ACT_IDEAL:
         tau = (aux[C.ATU], aux[C.ATP], aux[C.ATQ], aux[C.ATR])
-    else:  # limits, rates, lags (auvpf.actuators); then the controller's anti-windup
+    else:  # limits, rates, lags (auvpf.actuators); then alos_pid's anti-windup (do_pan's is in control)
         am = model.act
         u_flow = x[6]  # the surge speed through the water (the fins' flow)
-        if kd.environment == ENV_CURRENT:  # u - u_c, u_c = (J1^T V_c)_1
-            cur, R = work.current, e[E_RJ : E_RJ + 9]
-            u_flow -= R[0] * cur[0] + R[3] * cur[1] + R[6] * cur[2]
+        if kd.environment == ENV_CURRENT:  # u - u_c, u_c = (J1^T V_c)_1, the plant's (vehicle.body_current)
+            u_flow -= body_current_velocity(work.current, e[E_RJ : E_RJ + 9])[0]
         tau = apply_actuators(x, aux, am, work.act, dx, u_flow)
-        if am.anti_windup != 0:
-            if kd.controller == CTL_DO_PAN:
-                limit_adaptation(x, work.act[A_W:], model.ctl, work, dx[C.X_TH :])
-            elif kd.controller == CTL_ALOS:
-                alos_anti_windup(work.act[A_W:], dx[C.X_TH :])  # conditional integration of the PIDs
+        if am.anti_windup != 0 and kd.controller == CTL_ALOS:
+            alos_anti_windup(work.act[A_W:], dx[C.X_TH :])  # conditional integration of the PIDs
     if kd.plant == PLANT_CH13:
         if kd.environment == ENV_CURRENT:  # (13.1) on nu_r = nu - nu_c, docs/controller.md section 8
             plant_rhs_current(model.vehicle, x, (e[E_CF], e[E_SF], e[E_CT], e[E_ST]), e[E_RJ : E_RJ + 9], tau,
@@ -897,6 +898,7 @@ def integrate(st, n_begin, n_end, row, steps, model, gd, tab, out, work):
             for m in range(nx):
                 x[m] += bi * k[i, m]
         _clip_estimates(x, model.ctl.bound, model.ctl.mu)
+        flush_filters(x, model.act)  # no subnormal anti-windup filter state (actuators.SIGMA_TINY)
     return 0, n_end, row
 
 
@@ -1013,6 +1015,8 @@ def integrate_adaptive(st, j_begin, j_end, row, grid, model, gd, pair, out, work
                 fs[F_NACC] += 1.0
                 fs[F_HMIN] = min(fs[F_HMIN], hh)
                 fs[F_HMAX] = max(fs[F_HMAX], hh)
+                # no subnormal anti-windup filter state (actuators.SIGMA_TINY): f(t, x) stays k[0]
+                flush_filters(x, model.act)
                 if _clip_estimates(x, model.ctl.bound, model.ctl.mu):
                     _closed_loop_call(t, x, phase, fs[F_T0], model, work, k[0])
                 phase, code = _begin_step(t, st, model, gd, work)

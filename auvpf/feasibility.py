@@ -8,7 +8,9 @@ and its margin (positive when it holds):
 * (13.45) |gamma| < pi/2, gamma = arccos(a1/d_e) (13.16);
 * (13.2)  |theta| < pi/2 (J2 is singular there);
 * (13.77) sigma2 > 2 k1, delta_e >= d_e* + rho_u/k1, and
-          d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u;
+          d_e(t0) >= alpha_u/(sigma2/2 - k1) + delta_e - rho_u; with the gains key
+          u_approach_max the second with kappa k1 (:func:`approach_slope`,
+          docs/controller.md section 4.16);
 * (13.93) sqrt(|eta_2gamma|^2 + lambda_max(M2)|v2~|^2 + sum_i |theta~_i|^2/gamma_i)
           + sqrt(2 rho1/sigma1) < arccos(0.5);
 * (13.95) a_e(t0) >= a_e^0;
@@ -51,7 +53,7 @@ from .core import GUARD_REASONS, Problem, _guard, evaluate, start_ok
 from .vehicle import VEHICLE_KEYS
 
 __all__ = ["ROLES", "prepare", "nearest_s", "start_conditions", "premise_conditions", "rho_bounds", "choose_s",
-           "format_conditions", "verdict", "start_failure"]
+           "format_conditions", "verdict", "start_failure", "approach_slope"]
 
 _TANH_BOUND = 0.2785  # |x| - x tanh(x/eps) <= 0.2785 eps (text after 13.64)
 
@@ -75,6 +77,18 @@ def _cond(name: str, equation: str, value: float | None, limit: float, margin: f
     clean = lambda v: None if v is None or not math.isfinite(v) else float(v)  # noqa: E731
     return {"name": name, "equation": equation, "value": clean(value), "limit": clean(limit),
             "margin": clean(margin), "holds": bool(holds), "unit": unit, "role": role}  # fmt: skip
+
+
+def approach_slope(k1: float, delta_e: float, u_max: float) -> float:
+    """kappa of docs/controller.md section 4.16: with the bounded approach term U tanh(k1
+    d~_e/U) of u_d (``u_max`` = U > 0, m/s; controller.approach_term), the term is at least
+    kappa times the printed k1 d~_e in magnitude for -delta_e <= d~_e < 0, kappa =
+    tanh(k1 delta_e/U)/(k1 delta_e/U) <= 1, so (13.75)-(13.77) hold there with kappa k1 in
+    place of k1. 1.0 without the bound (U = 0: 13.42 as printed) or when k1 delta_e = 0."""
+    if u_max <= 0.0:
+        return 1.0
+    a = k1 * delta_e / u_max
+    return 1.0 if a == 0.0 else math.tanh(a) / a
 
 
 def _eta_norm(x: np.ndarray, aux: np.ndarray) -> float:
@@ -111,8 +125,14 @@ def start_conditions(prob: Problem, mission) -> list[dict]:
     sigma2 = min(1.0, 2.0 * (g.c1 + (1 - spread) * nom.d11) / ((1 - spread) * nom.m11))  # (13.72)
     rho_u = math.sqrt(2.0 * rho2 / sigma2)  # (13.74)
     out.append(_cond("sigma2 > 2 k1", "13.77", sigma2, 2 * k1, sigma2 - 2 * k1, "1/s", "proof"))
-    out.append(_cond("delta_e >= d_e* + rho_u/k1 (rho2 over the projection set)", "13.77", delta,
-                     gd.de_star + rho_u / k1, delta - gd.de_star - rho_u / k1, "m", "proof"))  # fmt: skip
+    kappa = approach_slope(k1, delta, prob.gains.u_approach_max)
+    if kappa == 1.0:
+        out.append(_cond("delta_e >= d_e* + rho_u/k1 (rho2 over the projection set)", "13.77", delta,
+                         gd.de_star + rho_u / k1, delta - gd.de_star - rho_u / k1, "m", "proof"))  # fmt: skip
+    else:  # the bounded approach term (docs/controller.md 4.16): slope kappa k1 below delta_e
+        need = gd.de_star + rho_u / (kappa * k1)
+        out.append(_cond("delta_e >= d_e* + rho_u/(kappa k1) (u_approach_max; rho2 over the projection set)", "13.77",
+                         delta, need, delta - need, "m", "proof"))  # fmt: skip
     if cg > 0.0 and sigma2 > 2 * k1:
         ut = x[6] - aux[C.AUD]
         v2 = 0.5 * nom.m11 * ut * ut + 0.5 * s12  # (13.69)

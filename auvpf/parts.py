@@ -22,13 +22,14 @@ writes into ``work`` (:class:`auvpf.core.Work`) or its own output:
   ``current``: the same, and the current ``f(t, z, cur, out)`` (``cur`` = model.current,
   :class:`auvpf.currents.Current`) writes V_c, dV_c/dt and dV_c/dz (earth frame) into
   ``work.current`` (:func:`auvpf.currents.current_at`).
-* controller, ``f(t, x, phase, t0, ctl, work, dth) -> s'`` (``ctl`` = model.ctl,
+* controller, ``f(t, x, phase, t0, ctl, work, dth[, aw]) -> s'`` (``ctl`` = model.ctl,
   :class:`auvpf.controller.ControlModel`): fills ``work.e`` (the error coordinates,
   :func:`auvpf.errors.error_coordinates`, which the plant reuses for its sines, cosines
   and J1) and ``work.aux`` (at least the commanded inputs ``aux[ATU..ATR]`` and what the
   guards and saved columns read: ``ADE``, ``AAE``, ``AG1``, ``AG2``, ``ACG``, ``AUD``,
   ``APD..ARD``), writes the estimate rates into ``dth`` (zeros for a controller without
-  estimates) and returns s' (13.43). Kind ``do_pan`` (the chapter's): :func:`auvpf.controller.control`;
+  estimates) and returns s' (13.43); ``aw``, with actuators, the four anti-windup weights.
+  Kind ``do_pan`` (the chapter's): :func:`auvpf.controller.control`;
   kind ``alos_pid`` (adaptive line-of-sight guidance with PID autopilots), ``f(t, x, t0,
   alos, work, dc) -> s'`` (``alos`` = model.alos, :class:`auvpf.alos.AlosModel`):
   :func:`auvpf.alos.alos_control`, its own states (:data:`auvpf.alos.STATE_NAMES`) in the
@@ -39,9 +40,11 @@ writes into ``work`` (:class:`auvpf.core.Work`) or its own output:
   flags into ``act`` (``work.act``), and the rates of the actuator states (the last 4
   entries of x, when there are any) into dx. Kind ``ideal``: the commands unchanged
   (written inline in closed_loop_rhs); kind ``limited``: magnitude limits (speed-scaled
-  for fins), rate limits and first-order lags, :func:`auvpf.actuators.apply_actuators`,
-  then the controller's anti-windup (do_pan: :func:`auvpf.controller.limit_adaptation`;
-  alos_pid: :func:`auvpf.alos.alos_anti_windup`).
+  for fins), rate limits and first-order lags, :func:`auvpf.actuators.apply_actuators`;
+  the anti-windup weights are functions of the state (:func:`auvpf.actuators.aw_weights`):
+  do_pan receives them with the state (the last argument of
+  :func:`auvpf.controller.control`), alos_pid's anti-windup
+  (:func:`auvpf.alos.alos_anti_windup`) follows the actuators.
 * plant, ``f(vehicle, x, cf, sf, ct, st, J1, tau, tau_e, dx)`` (``vehicle`` =
   model.vehicle): writes dx[0:12]. Kind ``chapter13``: :func:`auvpf.vehicle.plant_rhs_trig`;
   in a current (environment kind ``current``) :func:`auvpf.vehicle.plant_rhs_current`,

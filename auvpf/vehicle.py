@@ -40,6 +40,7 @@ __all__ = [
     "plant_rhs_current",
     "plant_rhs_with_current",
     "body_current",
+    "body_current_velocity",
     "j1_trig",
     "disturbance",
 ]
@@ -207,6 +208,17 @@ def _dynamics(vp, u, v, w, p, q, r, sf, ct, st, tau, tau_e, dx):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def body_current_velocity(cur, R):
+    """nu_c = R^T V_c (m/s), the current in the body frame, with ``cur`` of
+    :func:`auvpf.currents.current_at` (V_c, NED, first) and R = J1 (13.2, 9 entries
+    row-major); its first entry u_c is the surge part (the fins' flow is u - u_c)."""
+    c0 = R[0] * cur[0] + R[3] * cur[1] + R[6] * cur[2]
+    c1 = R[1] * cur[0] + R[4] * cur[1] + R[7] * cur[2]
+    c2 = R[2] * cur[0] + R[5] * cur[1] + R[8] * cur[2]
+    return c0, c1, c2
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def body_current(cur, R, p, q, r, z_dot):
     """The current seen in the body frame, nu_c = R^T V_c (m/s), and its derivative along
     the motion (m/s^2), docs/controller.md section 8 (Fossen's Handbook, 2nd ed., the
@@ -221,9 +233,7 @@ def body_current(cur, R, p, q, r, z_dot):
     a0 = cur[3] + cur[6] * z_dot
     a1 = cur[4] + cur[7] * z_dot
     a2 = cur[5] + cur[8] * z_dot
-    c0 = R[0] * cur[0] + R[3] * cur[1] + R[6] * cur[2]
-    c1 = R[1] * cur[0] + R[4] * cur[1] + R[7] * cur[2]
-    c2 = R[2] * cur[0] + R[5] * cur[1] + R[8] * cur[2]
+    c0, c1, c2 = body_current_velocity(cur, R)
     d0 = R[0] * a0 + R[3] * a1 + R[6] * a2 - (q * c2 - r * c1)
     d1 = R[1] * a0 + R[4] * a1 + R[7] * a2 - (r * c0 - p * c2)
     d2 = R[2] * a0 + R[5] * a1 + R[8] * a2 - (p * c1 - q * c0)

@@ -3,7 +3,8 @@ and per evaluation of the closed loop, and the real-time factor.
 
     python benchmarks/bench_helix.py [--repeat N] [--mission missions/helix.yaml]
                                      [--method rk4|bs3|dopri5] [--step H]
-                                     [--current N,E,D [--gauss-markov]] [--actuators binding|wide]
+                                     [--current N,E,D [--gauss-markov]]
+                                     [--actuators binding|limits|wide [--anti-windup freeze|none]]
                                      [--controller do_pan|alos_pid]
 
 By default the mission runs as it is written (missions/helix.yaml: adaptive bs3 steps).
@@ -15,7 +16,10 @@ limits, rate limits and lags to the mission (ACTUATORS below: tau_u <= 10 kN, 20
 start-up transient and change the run. ``--actuators wide`` adds limits a million times
 larger, with the anti-windup on (its 4 filter states), which never bind: the run is that
 of the mission (its steps differ only through the error norm, an RMS over 4 more states),
-and the difference per step is the cost of the actuators' code alone.
+and the difference per step is the cost of the actuators' code alone. ``--actuators
+limits`` adds ACTUATORS' magnitude limits alone (LIMITS: they bind, no actuator states).
+``--anti-windup none`` turns the remedy off (default freeze, the key's default).
+benchmarks/bench_parts.py runs every variant interleaved, and at fixed states.
 
 ``--controller alos_pid`` runs the mission with the baseline controller (its shipped gains,
 configs/gains/alos_pid.yaml, when the mission's are do_pan's; docs/controller.md section
@@ -52,6 +56,51 @@ ACTUATORS = {
 WIDE = {n: {"max": 1e6 * v["max"]} for n, v in ACTUATORS.items()}
 """The actuators of ``--actuators wide``: limits that never bind (no rate limit and no lag,
 which would change the run: a rate limit acts as a lag of 0.01 s)."""
+LIMITS = {n: {"max": v["max"]} for n, v in ACTUATORS.items()}
+"""The actuators of ``--actuators limits``: the magnitude limits of ACTUATORS alone (they
+bind; no actuator states)."""
+
+
+def variant(mission, method=None, step=0.0005, current=None, gauss_markov=False, actuators=None,
+            anti_windup=None, controller=None):  # fmt: skip
+    """``mission`` (a validated :class:`auvpf.config.Mission`) with the options of this
+    script: ``method`` (rk4 at ``step`` s, or bs3/dopri5 at the mission's tolerances),
+    ``current`` (N, E, D m/s; with ``gauss_markov`` a Gauss-Markov current about it),
+    ``actuators`` ("binding", "limits": ACTUATORS' magnitude limits only, "wide"),
+    ``anti_windup`` ("freeze", "none"; default the key's default, freeze) and
+    ``controller``."""
+    from auvpf.config import Actuators, AdaptiveSimulation, Simulation
+
+    sim = mission.simulation
+    if method == "rk4":
+        sim = Simulation(step=step, output_step=sim.output_step, duration=sim.duration)
+    elif method is not None:
+        tol = {"rtol": sim.rtol, "atol": sim.atol} if sim.method != "rk4" else {}
+        sim = AdaptiveSimulation(method=method, output_step=sim.output_step, duration=sim.duration, **tol)
+    mission = mission.model_copy(update={"simulation": sim})
+    if current is not None:
+        import math
+
+        from auvpf.config import ConstantCurrent, GaussMarkovCurrent
+
+        vc = [float(v) for v in current]
+        if gauss_markov:
+            speed, az = math.hypot(vc[0], vc[1]), math.atan2(vc[1], vc[0])
+            cur = GaussMarkovCurrent(model="gauss_markov", seed=1, step=0.1,
+                                     speed=dict(mean=speed, time_constant=60.0, noise=0.01, limits=[0.0, 2 * speed]),
+                                     azimuth=dict(mean=az, time_constant=60.0, noise=0.01, limits=[az - 1, az + 1]))  # fmt: skip
+        else:
+            cur = ConstantCurrent(model="constant", velocity=vc)
+        mission = mission.model_copy(update={"current": cur})
+    if actuators is not None:
+        spec = {"binding": ACTUATORS, "wide": WIDE, "limits": LIMITS}[actuators]
+        extra = {} if anti_windup is None else {"anti_windup": anti_windup}
+        mission = mission.model_copy(update={"actuators": Actuators(**spec, **extra)})
+    if controller is not None:
+        from auvpf.missions import with_controller
+
+        mission = with_controller(mission, controller)[0]
+    return mission
 
 
 def main() -> None:
@@ -62,47 +111,26 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=0.0005, help="RK4 step, s (with --method rk4)")
     ap.add_argument("--current", default=None, help="constant current N,E,D in m/s")
     ap.add_argument("--gauss-markov", action="store_true", help="with --current: a Gauss-Markov current about it")
-    ap.add_argument("--actuators", choices=["binding", "wide"], default=None,
-                    help="add limited, rate-limited, lagged actuators (binding) or limits that never bind (wide)")
+    ap.add_argument("--actuators", choices=["binding", "limits", "wide"], default=None,
+                    help="add limited, rate-limited, lagged actuators (binding), their limits alone (limits) or "
+                         "limits that never bind (wide)")
+    ap.add_argument("--anti-windup", choices=["freeze", "none"], default=None,
+                    help="with --actuators: the remedy (default freeze)")
     ap.add_argument("--controller", choices=["do_pan", "alos_pid"], default=None,
                     help="run with this controller (default: the mission's)")
     args = ap.parse_args()
 
     t0 = time.perf_counter()
     from auvpf import simulate as S
-    from auvpf.config import Actuators, AdaptiveSimulation, Simulation, load_mission
+    from auvpf.config import load_mission
     from auvpf.feasibility import prepare
 
     t_import = time.perf_counter() - t0
-    mission = load_mission(args.mission)
+    current = None if args.current is None else [float(v) for v in args.current.split(",")]
+    mission = variant(load_mission(args.mission), method=args.method, step=args.step, current=current,
+                      gauss_markov=args.gauss_markov, actuators=args.actuators, anti_windup=args.anti_windup,
+                      controller=args.controller)  # fmt: skip
     sim = mission.simulation
-    if args.method == "rk4":
-        sim = Simulation(step=args.step, output_step=sim.output_step, duration=sim.duration)
-    elif args.method is not None:
-        tol = {"rtol": sim.rtol, "atol": sim.atol} if sim.method != "rk4" else {}
-        sim = AdaptiveSimulation(method=args.method, output_step=sim.output_step, duration=sim.duration, **tol)
-    mission = mission.model_copy(update={"simulation": sim})
-    if args.current is not None:
-        import math
-
-        from auvpf.config import ConstantCurrent, GaussMarkovCurrent
-
-        vc = [float(v) for v in args.current.split(",")]
-        if args.gauss_markov:
-            speed, az = math.hypot(vc[0], vc[1]), math.atan2(vc[1], vc[0])
-            cur = GaussMarkovCurrent(model="gauss_markov", seed=1, step=0.1,
-                                     speed=dict(mean=speed, time_constant=60.0, noise=0.01, limits=[0.0, 2 * speed]),
-                                     azimuth=dict(mean=az, time_constant=60.0, noise=0.01, limits=[az - 1, az + 1]))  # fmt: skip
-        else:
-            cur = ConstantCurrent(model="constant", velocity=vc)
-        mission = mission.model_copy(update={"current": cur})
-    if args.actuators:
-        spec = ACTUATORS if args.actuators == "binding" else WIDE
-        mission = mission.model_copy(update={"actuators": Actuators(**spec)})
-    if args.controller is not None:
-        from auvpf.missions import with_controller
-
-        mission = with_controller(mission, args.controller)[0]
     prob, _ = prepare(S.build_problem(mission), mission)
 
     short = prob._replace(n_steps=1, every=1, t_end=prob.out_dt) if prob.adaptive else prob._replace(n_steps=10, every=10)
@@ -124,7 +152,8 @@ def main() -> None:
     evals = (n + res.rejected) * per_step
     simulated = res.t_end - prob.t0
     print(f"mission            {mission.name} ({args.mission}), controller {mission.controller}"
-          + (f", with --actuators {args.actuators}" if args.actuators else ""))  # fmt: skip
+          + (f", with --actuators {args.actuators}" if args.actuators else "")
+          + (f", anti_windup {mission.actuators.anti_windup}" if args.actuators else ""))  # fmt: skip
     print(f"current            {mission.current.model_dump() if mission.current is not None else 'none'}")
     if prob.adaptive:
         print(f"method             {sim.method}, rtol {sim.rtol:g}, atol {sim.atol:g}")

@@ -13,11 +13,13 @@ import pytest
 
 from auvpf import controller as C
 from auvpf import simulate as S
-from auvpf.actuators import A_EX, A_W, AW_BAND, AW_FREE, AW_TIME, RATE_ONLY_LAG
+from auvpf.actuators import A_EX, A_UF, A_W, AW_BAND, AW_FREE, AW_TIME, RATE_ONLY_LAG, SIGMA_TINY, flush_filters
 from auvpf.config import Actuators, ConfigError, ConstantCurrent, load_mission
-from auvpf.core import NPK, P_SAT, P_SAT_FLAG, P_SAT_LONG, P_SAT_RUN, P_SAT_T, saturation_account
+from auvpf.core import NPK, P_SAT, P_SAT_FLAG, P_SAT_LONG, P_SAT_RUN, P_SAT_T, Steps, integrate, saturation_account
 from auvpf.feasibility import prepare
+from auvpf.errors import RJ
 from auvpf.layout import N_G_ROW, N_ROW, N_SHARED, TRAJECTORY_COLUMNS
+from auvpf.vehicle import body_current
 
 from helpers import ROOT, helix_mission
 from mission_files import helix_text, write_mission
@@ -150,6 +152,24 @@ def test_speed_scaled_moment_limits(current):
     assert res.peaks["saturation"]["tau_u"]["fraction"] == 0.0, "tau_u is not scaled (and has no limit)"
 
 
+def test_the_fins_flow_is_the_plants_relative_surge_speed():
+    """The flow speed over the fins (work.act[A_UF], which scales their limits) is u - u_c
+    with u_c the surge entry of the body-frame current the plant meets
+    (vehicle.body_current, docs/controller.md section 8): exactly, at a state where the
+    vehicle is rolled, pitched and yawed in a current with a vertical part."""
+    m = with_actuators(helix_mission(duration=1.0), tau_r={"max": 5.0}, scale_with_speed=2.0)
+    m = m.model_copy(update={"current": ConstantCurrent(model="constant", velocity=[0.3, -0.6, 0.2])})
+    prob = S.build_problem(m)
+    x = prob.x0.copy()
+    x[3:12] = (0.2, -0.3, 0.9, 1.7, 0.1, -0.1, 0.05, -0.05, 0.05)
+    ev = S.evaluate(prob, 0.5, x)
+    nuc, _ = body_current(ev.current, ev.e[RJ : RJ + 9], x[9], x[10], x[11], ev.dx[2])
+    assert abs(nuc[0]) > 0.2, "the current has a surge part at this attitude"
+    assert ev.act[A_UF] == x[6] - nuc[0]
+    limit = 5.0 * (ev.act[A_UF] / 2.0) ** 2
+    assert abs(ev.tau[3]) > limit and ev.tau_applied[3] == math.copysign(limit, ev.tau[3])
+
+
 def test_turn_first_with_speed_scaled_fins_stops_with_its_reason():
     m = with_actuators(load_mission(ROOT / "missions" / "helix-turn-first.yaml"),
                        tau_r={"max": 500.0}, scale_with_speed=2.0)  # fmt: skip
@@ -230,6 +250,36 @@ def test_anti_windup_freezes_exactly_the_saturated_loops_estimates():
     x[aw] = 1.0  # and sigma_u = 1
     d2 = S.evaluate(frozen, t, x).dx[C.X_TH : C.NX]
     assert np.all(d2[:n12] == 0.0) and np.count_nonzero(d0[:n12]) > n12 // 2
+
+
+
+def test_a_subnormal_filter_state_counts_as_zero_and_is_flushed():
+    """A sigma below the smallest normal float (actuators.SIGMA_TINY) counts as 0 in the
+    right-hand side and is set to 0 after every step: left to decay, sigma would reach the
+    subnormal floats, where the roundings of the stages hold it and every operation on it
+    is slow (docs/controller.md 9.4). Above it nothing changes."""
+    prob = S.build_problem(with_actuators(helix_mission(step=0.0005, duration=1.0), tau_q={"max": 1e6}))
+    aw = prob.act.aw_offset
+    t, x = 0.5, prob.x0.copy()
+    ev0 = S.evaluate(prob, t, x)
+    assert np.all(ev0.act[A_EX : A_EX + 4] == 0.0), "free: sigma' = -sigma / AW_TIME"
+    for tiny in (5e-324, 7.4e-322, -1e-310):
+        x[aw + 1] = tiny
+        assert np.array_equal(S.evaluate(prob, t, x).dx, ev0.dx), tiny
+    x[aw + 1] = 4 * SIGMA_TINY
+    assert S.evaluate(prob, t, x).dx[aw + 1] == -4 * SIGMA_TINY / AW_TIME
+    v = np.array([5e-324, -1e-310, 1e-300, 0.5])
+    x[aw : aw + 4] = v
+    flush_filters(x, prob.act)
+    assert list(x[aw : aw + 4]) == [0.0, 0.0, 1e-300, 0.5]
+    # one second of steps from sigma = 1e-306, free: exp(-20 t) takes it below 2.2e-308 at
+    # t = 0.3 s, and it ends at exactly 0 (the stages alone would hold it subnormal)
+    st, out, work = S._buffers(prob, prob.n_steps // prob.every + 2, 4)
+    st.x[aw : aw + 4] = 1e-306
+    code, n, _ = integrate(st, 0, prob.n_steps, 0, Steps(prob.t0, prob.dt, prob.n_steps, prob.every), prob.model,
+                           prob.guards, S.RK4, out, work)  # fmt: skip
+    assert (code, n) == (0, prob.n_steps)
+    assert list(st.x[aw : aw + 4]) == [0.0] * 4
 
 
 # ------------------------------------------------------------------ bad input

@@ -56,6 +56,25 @@ def test_resolved_mission_round_trips_through_yaml_bit_for_bit(tmp_path):
     assert second["path"]["start_angle"] == math.pi
 
 
+
+def test_resolved_mission_omits_an_unset_u_approach_max_and_keeps_a_set_one(tmp_path):
+    """Keys that issue 13 added are left out of resolved.yaml while unset (current,
+    actuators, gains.u_approach_max), so that the file stays as it was before them; a set
+    bound is written and reloads to the same mission."""
+    plain = resolved_mission_dict(load_mission(HELIX))
+    assert "u_approach_max" not in plain["gains"] and "current" not in plain and "actuators" not in plain
+    assert "null" not in yaml.safe_dump(plain["gains"]), "no other gains key is written as null"
+    (tmp_path / "gains.yaml").write_text(GAINS.read_text() + "u_approach_max: 8.0\n")
+    bounded = load_mission(write_mission(tmp_path, helix_text().replace(GAINS.as_posix(), "gains.yaml")))
+    d = resolved_mission_dict(bounded)
+    assert d["gains"]["u_approach_max"] == 8.0
+    assert {k: v for k, v in d["gains"].items() if k != "u_approach_max"} == plain["gains"]
+    again = load_mission(write_mission(tmp_path, yaml.safe_dump(d, sort_keys=False), "resolved.yaml"))
+    assert again.gains == bounded.gains
+    reloaded = load_mission(write_mission(tmp_path, yaml.safe_dump(plain, sort_keys=False), "plain.yaml"))
+    assert reloaded.gains.u_approach_max is None and reloaded.gains == load_mission(HELIX).gains
+
+
 # --------------------------------------------------------------------------- bad files
 def test_unknown_key_is_rejected_with_its_line(tmp_path):
     text = helix_text().replace("  radius: 90.0", "  radius: 90.0\n  radiuss: 3.0")

@@ -14,7 +14,9 @@ from auvpf import feasibility as FZ
 from auvpf import simulate as S
 from auvpf.batch import Dispersion, draw_mission
 from auvpf.cli import main
-from auvpf.config import AXES
+from auvpf.config import AXES, load_mission
+from auvpf.core import DE_STAR
+from mission_files import GAINS, helix_text, write_mission
 
 SPREAD = 0.15
 
@@ -178,6 +180,40 @@ def test_check_says_where_rho_comes_from():
     rows = {c["equation"] + " " + c["name"]: c for c in FZ.prepare(S.build_problem(helix_mission()), helix_mission())[1]}
     assert "13.77 delta_e >= d_e* + rho_u/k1 (rho2 over the projection set)" in rows
     assert "13.93 bound on |eta_2gamma(t)| < arccos(0.5) (rho1 over the projection set)" in rows
+
+
+def _check_rows(path):
+    """The conditions `auvpf check` prints for the mission file ``path`` (feasibility.prepare), by equation and name."""
+    m = load_mission(path)
+    return {c["equation"] + " " + c["name"]: c for c in FZ.prepare(S.build_problem(m), m)[1]}
+
+
+def test_check_takes_kappa_k1_with_the_bounded_approach_term(tmp_path):
+    """With gains.u_approach_max = U the second condition of (13.77) is delta_e >= d_e* +
+    rho_u/(kappa k1), kappa = tanh(k1 delta_e/U)/(k1 delta_e/U) (docs/controller.md 4.16);
+    the other conditions and rho_u are those of the printed term. U = 0.05 m/s on the helix
+    (k1 = 0.5/s, delta_e = 0.2 m): k1 delta_e/U = 2, kappa = tanh(2)/2 = 0.482."""
+    (tmp_path / "gains.yaml").write_text(GAINS.read_text() + "u_approach_max: 0.05\n")
+    bounded_path = write_mission(tmp_path, helix_text().replace(GAINS.as_posix(), "gains.yaml"))
+    plain, bounded = _check_rows(HELIX), _check_rows(bounded_path)
+    kappa = math.tanh(2.0) / 2.0
+    assert FZ.approach_slope(0.5, 0.2, 0.05) == pytest.approx(kappa, rel=1e-15)
+    assert FZ.approach_slope(0.5, 0.2, 0.0) == 1.0, "unset: the printed slope"
+    old = "13.77 delta_e >= d_e* + rho_u/k1 (rho2 over the projection set)"
+    new = "13.77 delta_e >= d_e* + rho_u/(kappa k1) (u_approach_max; rho2 over the projection set)"
+    assert old in plain and new not in plain
+    assert new in bounded and old not in bounded
+    a, b = plain[old], bounded[new]
+    assert a["value"] == b["value"] == 0.2
+    assert b["limit"] - DE_STAR == pytest.approx((a["limit"] - DE_STAR) / kappa, rel=1e-12)
+    assert b["margin"] == pytest.approx(0.2 - b["limit"], rel=1e-12) and not b["holds"]
+    same = [k for k in plain if k != old]
+    assert [k for k in bounded if k != new] == same
+    for k in ("13.77 sigma2 > 2 k1",):
+        assert bounded[k] == plain[k]
+    res = CliRunner().invoke(main, ["check", str(bounded_path)])
+    assert res.exit_code == 0, res.output
+    assert any(ln.startswith("13.77") and "rho_u/(kappa k1) (u_approach_max" in ln for ln in res.stdout.splitlines())
 
 
 def test_sigma1_uses_the_smallest_damping_of_the_box_plus_k3():
