@@ -237,7 +237,9 @@ def _kind_part(summary: dict) -> str:
             each = ", ".join(f"{i} ({_fmt(near[i], 'm')} > {_plain(within[i], 'm')})" if near[i] is not None
                              else f"{i} (never near)" for i in missed)  # fmt: skip
             gone = f"; not reached: waypoint{'s' if len(missed) > 1 else ''} {each}"
-        return f"; waypoints {order}" + (f", {worst}" if worst else "") + gone
+        end = (f"; arrived within {_plain(wp['end_within_m'], 'm')} of the last waypoint at t = "
+               f"{_plain(summary['t_end'], 's')}") if wp.get("arrived") else ""  # fmt: skip
+        return f"; waypoints {order}" + (f", {worst}" if worst else "") + gone + end
     return ""
 
 
@@ -753,6 +755,9 @@ radius_option = click.option("--radius", type=click.FloatRange(min=0.0), default
 corners_option = click.option("--corners", type=click.Choice(["through", "cut"]), default=None,
                               help="Corner curves: 'through' each waypoint, or 'cut': one arc inside it "
                                    "[default: through].")  # fmt: skip
+end_within_option = click.option("--end-within", type=click.FloatRange(min=0.0, min_open=True), default=None,
+                                  help="End the run, status ok, when the vehicle comes within this distance of the "
+                                       "last waypoint, m [default: run for --duration and park there].")  # fmt: skip
 PARK_DURATION = 300.0  # s, the default duration of a parking mission built from options
 
 
@@ -768,10 +773,10 @@ def _duration_option(default: str):
 
 
 _WAYPOINTS_DURATION = "the route length at 1.5 m/s plus 120 s"
-_BUILD_KEYS = ("target", "heading", "pitch", "points", "radius", "corners", "start", "attitude", "duration", "name",
-               "vehicle", "gains")  # fmt: skip
+_BUILD_KEYS = ("target", "heading", "pitch", "points", "radius", "corners", "end_within", "start", "attitude",
+               "duration", "name", "vehicle", "gains")  # fmt: skip
 _PARK_KEYS = ("target", "heading", "pitch")
-_WAYPOINT_KEYS = ("points", "radius", "corners")
+_WAYPOINT_KEYS = ("points", "radius", "corners", "end_within")
 
 # field path of a built mission -> the option that set it (the longest matching prefix wins)
 _OPTION_OF = {
@@ -787,6 +792,7 @@ _OPTION_OF = {
     ("parking", "attitude", 2): "--heading",
     ("waypoints", "radius"): "--radius",
     ("waypoints", "corners"): "--corners",
+    ("waypoints", "end_within"): "--end-within",
 }
 
 
@@ -910,7 +916,8 @@ def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
         pts = _read_points(o["points"])
         mapping = waypoints_mission_mapping(o["start"] or pts.points[0], attitude, pts.points,
                                             DEFAULT_CORNER_RADIUS if o["radius"] is None else o["radius"], vehicle,
-                                            gains, o["duration"], corners=o["corners"] or "through", **name)  # fmt: skip
+                                            gains, o["duration"], corners=o["corners"] or "through",
+                                            end_within=o["end_within"], **name)  # fmt: skip
         where = _labeller(command, o["points"], pts.lines)
     if controller != "do_pan":
         mapping = {**mapping, "controller": controller}
@@ -1006,17 +1013,18 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, duration
 
 @main.command()
 @click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
-@_stack(points_option, radius_option, corners_option,
+@_stack(points_option, radius_option, corners_option, end_within_option,
         _vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint]."), attitude_option,
         _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
-def waypoints(mission: Path | None, points, radius, corners, start, attitude, duration, name, vehicle, gains, save,
-              outdir, plots, quiet, force, controller) -> None:  # fmt: skip
+def waypoints(mission: Path | None, points, radius, corners, end_within, start, attitude, duration, name, vehicle,
+              gains, save, outdir, plots, quiet, force, controller) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
     build a mission from a POINTS file (a CSV file with the header x,y,z or a YAML list
     of [x, y, z], told apart from a mission by its content; or --points FILE) and the
     other options."""
-    o = _options(points=points, radius=radius, corners=corners, start=start, attitude=attitude, duration=duration,
-                 name=name, vehicle=vehicle, gains=gains, save=save, controller=controller)  # fmt: skip
+    o = _options(points=points, radius=radius, corners=corners, end_within=end_within, start=start,
+                 attitude=attitude, duration=duration, name=name, vehicle=vehicle, gains=gains, save=save,
+                 controller=controller)  # fmt: skip
     m = _mission_or_build("waypoints", mission, o, "waypoints")[0]
     simulate_and_report(_with_controller(m, controller, quiet), outdir, plots, quiet, force)
 

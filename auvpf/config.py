@@ -579,6 +579,14 @@ class Waypoints(_Strict):
         "last waypoint, m: the vehicle stops there, which it cannot do against a steady disturbance "
         "(Remark 13.4).",
     )
+    end_within: Num | None = Field(
+        None,
+        gt=0,
+        description="The run ends, status ok, when the vehicle first comes within this distance of the last "
+        "waypoint while the virtual vessel is past the second to last one, m (a survey that is over); unset: "
+        "the run lasts simulation.duration (the chapter's: the vehicle parks at the last waypoint). The steady "
+        "window stays the last 40 % of simulation.duration: set duration a little above the arrival time.",
+    )
     turn_angle: Num = Field(
         1.2,
         gt=0,

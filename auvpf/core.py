@@ -65,7 +65,7 @@ __all__ = [
     "Environment", "Model", "Guards", "Work", "Stepper", "Output", "Steps", "Grid", "Problem",
     "Evaluation", "evaluate", "closed_loop_rhs", "start_ok", "turn_again", "integrate", "integrate_adaptive",
     "new_work",
-    "GUARD_MARGIN", "SPEED_LIMIT", "RATE_LIMIT", "STEADY_FRACTION", "DE_STAR", "AE_STAR", "GUARD_REASONS",
+    "GUARD_MARGIN", "SPEED_LIMIT", "RATE_LIMIT", "STEADY_FRACTION", "DE_STAR", "AE_STAR", "GUARD_REASONS", "ARRIVED",
 ]  # fmt: skip
 
 
@@ -219,6 +219,9 @@ GUARD_REASONS = {
         "fins (actuators.scale_with_speed) give under 1 % of their moments (docs/controller.md, Actuators)",
 }
 INTERRUPTED = -1
+ARRIVED = -2
+"""Not a guard: the vehicle came within Guards.end_radius of the end point (waypoints.end_within);
+the run is over, status ok."""
 
 # indices of the integer state istate: phase, whether xprev holds the previous state
 I_PHASE, I_PREV = range(2)
@@ -347,6 +350,11 @@ class Guards(NamedTuple):
     rate: float  # rad/s, RATE_LIMIT
     turn_speed: float = 0.0  # m/s: the TURN phase stops as stalled below this |u| (speed-scaled fins; 0: never)
     chapter: bool = True  # the chapter's guards of d_e, a_e, gamma (13.40, 13.45): do_pan's only
+    end_radius: float = 0.0  # m: the run ends (ARRIVED) within it of (end_x, end_y, end_z) (0: never)
+    end_s: float = 0.0  # m: ... once s, the virtual vessel's path parameter, is at least this
+    end_x: float = 0.0  # m, NED: the end point (waypoints: the last waypoint)
+    end_y: float = 0.0
+    end_z: float = 0.0
 
 
 class Work(NamedTuple):
@@ -593,6 +601,10 @@ def _guard(x, dx, aux, gd, phase, u_flow=0.0):
             return 6
     if abs(x[4]) >= lim:
         return 7
+    if gd.end_radius > 0.0 and x[C.X_S] >= gd.end_s:  # waypoints.end_within: the survey is over
+        ex, ey, ez = x[0] - gd.end_x, x[1] - gd.end_y, x[2] - gd.end_z
+        if ex * ex + ey * ey + ez * ez <= gd.end_radius * gd.end_radius:
+            return ARRIVED
     if phase == C.TURN and abs(u_flow) < gd.turn_speed:  # u_flow: the surge speed through the water
         return 12
     return 0

@@ -212,9 +212,11 @@ def waypoint_metrics(result) -> dict:
     does not count twice. It is reached when its closest approach is at most its
     ``reached_within_m`` (a list, per waypoint): delta_e + :data:`REACH_MARGIN`, plus,
     with ``corners: cut``, the depth R (1/cos(a/2) - 1) by which the arc of its corner
-    passes inside it by design; ``not_reached`` lists the
+    passes inside it by design, and for the last waypoint at least ``waypoints.end_within``
+    when it is set; ``not_reached`` lists the
     indices of the others, and ``in_order`` means every waypoint reached, at increasing
-    times."""
+    times. ``end_within_m`` is ``waypoints.end_within`` (null: unset) and ``arrived``
+    whether the run ended there (at t_end, within end_within_m of the last waypoint)."""
     cols = {n: i for i, n in enumerate(result.columns)}
     last = result.trajectory[-1]
     pts = np.asarray(result.mission.waypoints.points, dtype=float)
@@ -224,12 +226,15 @@ def waypoint_metrics(result) -> dict:
     if wp.corners == "cut":  # the arc passes inside the waypoint by R (1/cos(a/2) - 1) by design
         for i, a, radius, _ in waypoint_turns(wp.points, wp.radius, wp.corners, result.mission.initial.position):
             within[i] = base + radius * (1.0 / math.cos(0.5 * a) - 1.0)
+    if wp.end_within is not None:  # arriving within end_within of the last waypoint reaches it
+        within[-1] = max(within[-1], float(wp.end_within))
     missed = [w["index"] for w, lim in zip(out, within) if w["closest_approach"] is None or not w["closest_approach"] <= lim]
     times = [w["t"] for w in out]
     in_order = not missed and all(a <= b for a, b in zip(times, times[1:]))
     final = float(np.linalg.norm(last[[cols["x"], cols["y"], cols["z"]]] - pts[-1]))
     return {"waypoints": out, "reached_within_m": within, "not_reached": missed, "in_order": in_order,
-            "final_distance_to_last": final}  # fmt: skip
+            "final_distance_to_last": final, "end_within_m": wp.end_within,
+            "arrived": bool(getattr(result, "arrived", False))}  # fmt: skip
 
 
 # --------------------------------------------------------------------------- building missions
@@ -370,7 +375,8 @@ def parking_mission_mapping(start, attitude, target, heading, pitch=0.0, vehicle
 
 
 def waypoints_mission_mapping(start, attitude, points, radius=DEFAULT_CORNER_RADIUS, vehicle=None, gains=None,
-                              duration=None, name=BUILT_NAMES["waypoints"], corners="through") -> dict:  # fmt: skip
+                              duration=None, name=BUILT_NAMES["waypoints"], corners="through",
+                              end_within=None) -> dict:  # fmt: skip
     """A waypoints mission (section 13.6.2) as a mapping, with defaults from configs/.
     The default duration allows the route at 1.5 m/s plus 120 s."""
     if duration is None:
@@ -378,4 +384,6 @@ def waypoints_mission_mapping(start, attitude, points, radius=DEFAULT_CORNER_RAD
         duration = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / 1.5 + 120.0)
     m = _common(name, "waypoints", start, attitude, vehicle, gains, round(duration, 1))
     m["waypoints"] = {"points": [list(map(float, p)) for p in points], "radius": radius, "corners": corners}
+    if end_within is not None:
+        m["waypoints"]["end_within"] = end_within
     return m

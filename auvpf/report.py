@@ -196,8 +196,9 @@ def summarise(result: Any) -> dict:
       ``final_roll`` (rad), ``final_speed`` |v1| (m/s) and ``t`` (s).
     * ``waypoints`` (waypoints missions, :func:`auvpf.missions.waypoint_metrics`): for each
       waypoint its ``index``, ``closest_approach`` (m) and the time ``t`` (s) of it, sought
-      while the virtual vessel is between the neighbouring waypoints; ``in_order`` and
-      ``final_distance_to_last`` (m).
+      while the virtual vessel is between the neighbouring waypoints; ``in_order``,
+      ``final_distance_to_last`` (m), ``end_within_m`` (``waypoints.end_within``, m, null
+      when unset) and ``arrived`` (the run ended there, status ok).
 
     * ``current`` (missions with a ``current``): the ocean current at the vehicle over the
       saved samples (trajectory columns ``current_x``, ``current_y``, ``current_z``):

@@ -23,7 +23,7 @@ from .config import AXES, Mission
 from .controller import NTH, THETA_NAMES, Gains, SpeedLaw, theta_bounds, theta_nominal
 from .core import (
     ADAPTIVE, AE_STAR, BS3, DE_STAR, DOPRI5, F_ERROLD, F_H, F_HMAX, F_HMIN, F_NACC, F_NREJ, F_SWITCH, F_T, F_T0,
-    F_TPREV, GUARD_MARGIN, GUARD_REASONS, INTERRUPTED, NEF, NFS, NPK, NWPK, P_DE_INT, P_EF_INT, P_EF_T, P_EF_WIN,
+    F_TPREV, GUARD_MARGIN, GUARD_REASONS, INTERRUPTED, ARRIVED, NEF, NFS, NPK, NWPK, P_DE_INT, P_EF_INT, P_EF_T, P_EF_WIN,
     P_FROM, P_STEADY, P_STEADY_T,
     P_SAT, P_SAT_FLAG, P_SAT_LONG, P_SAT_RUN, P_SAT_T,
     P_TAU, P_TAU_T, P_TAU_U, P_TAUC, P_WIN_DE, P_WIN_N, P_WIN_T0, P_WIN_T1, RATE_LIMIT, RK4, SPEED_LIMIT,
@@ -144,13 +144,24 @@ def build_problem(mission: Mission) -> Problem:
     ini = mission.initial
     back = mission.waypoints.turn_angle if mission.kind == "waypoints" else 0.0
     guards = Guards(DE_STAR, AE_STAR, GUARD_MARGIN, float(ini.cone_half_angle), float(ini.a_e_min), float(back),
-                    SPEED_LIMIT, RATE_LIMIT, TURN_SPEED_FRACTION * act.u_ref)  # fmt: skip
+                    SPEED_LIMIT, RATE_LIMIT, TURN_SPEED_FRACTION * act.u_ref, **_end_guard(mission, mp))  # fmt: skip
     return Problem(
         x0=x0, vp=pack_vehicle(mission.vehicle), gains=gains, speed=speed, pkind=mp.kind, pprm=mp.prm, bound=bound,
         mu=mu, env=env, kinds=_kinds(mission), guards=guards,
         t0=0.0, nominal=nominal, phase0=C.FOLLOW, steady_from=(1.0 - STEADY_FRACTION) * mission.simulation.duration,
         wpk=wpk, current=pack_current(mission.current, 0.0, timing["t_end"]), act=act, **timing,
     )  # fmt: skip
+
+
+def _end_guard(mission: Mission, mp) -> dict:
+    """The Guards fields of ``waypoints.end_within`` (ARRIVED): the run ends when the
+    vehicle is within end_within of the last waypoint once s has passed the second to
+    last one (so that a route coming back near its end earlier does not stop it)."""
+    if mission.kind != "waypoints" or mission.waypoints.end_within is None:
+        return {}
+    ex, ey, ez = mp.end_point
+    return {"end_radius": float(mission.waypoints.end_within), "end_s": float(mp.s_waypoints[-2]),
+            "end_x": float(ex), "end_y": float(ey), "end_z": float(ez)}  # fmt: skip
 
 
 def _kinds(mission: Mission):
@@ -176,7 +187,8 @@ def _build_alos(mission: Mission) -> Problem:
     states[I_THF], states[I_PSF] = mission.initial.attitude[1], mission.initial.attitude[2]
     x0, env, timing, wpk, act = _common(mission, mp, states)
     alos = AlosModel(derived_gains(mission.gains, mission.nominal), speed, mp.kind, mp.prm)
-    guards = Guards(-math.inf, -math.inf, GUARD_MARGIN, 0.0, 0.0, 0.0, SPEED_LIMIT, RATE_LIMIT, chapter=False)
+    guards = Guards(-math.inf, -math.inf, GUARD_MARGIN, 0.0, 0.0, 0.0, SPEED_LIMIT, RATE_LIMIT, chapter=False,
+                    **_end_guard(mission, mp))  # fmt: skip
     return Problem(
         x0=x0, vp=pack_vehicle(mission.vehicle), gains=_NO_GAINS, speed=speed, pkind=mp.kind, pprm=mp.prm,
         bound=np.zeros(0), mu=np.zeros(0), env=env, kinds=_kinds(mission), guards=guards, t0=0.0,
@@ -276,6 +288,7 @@ class SimResult:
     peaks: dict = field(default_factory=dict)  # extremes over every accepted step (peak_figures)
     estimate_bound: np.ndarray | None = None  # omega_M of each estimate (13.52), as estimate_nominal
     path_errors: np.ndarray | None = None  # (rows, 3): PATH_ERROR_COLUMNS of each saved sample
+    arrived: bool = False  # the run ended by waypoints.end_within (core.ARRIVED) at t_end
 
 
 COLD_COMPILE_S = 25
@@ -506,7 +519,7 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
     traj[:, _DIST] = errors[:, 0]
     t_end = float(traj[-1, 0]) if len(traj) else prob.t0
     guard: dict = {}
-    if res.code == 0:
+    if res.code in (0, ARRIVED):
         status, reason = "ok", ""
     elif res.code == INTERRUPTED:
         status, reason = "interrupted", f"interrupted by the user at t = {t_end:.6g} s"
@@ -560,4 +573,5 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         integration=integration,
         peaks=peak_figures(prob, res),
         path_errors=errors[:, 1:],
+        arrived=res.code == ARRIVED,
     )

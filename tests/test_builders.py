@@ -366,3 +366,23 @@ def test_save_mission_refuses_a_missing_folder_and_says_where_it_saved(tmp_path)
     res = runner().invoke(main, ["check", "--target", "50", "20", "10", "--save-mission", str(saved)])
     assert res.exit_code == 0 and saved.is_file()
     assert res.stderr.endswith(f"auvpf: mission saved to {saved} (rerun it with auvpf run {saved})\n")
+
+
+def test_waypoints_end_within_ends_the_run_at_the_last_waypoint(tmp_path):
+    """--end-within M sets waypoints.end_within: the run ends ok within M m of the last
+    waypoint, and the summary line says when; 0 is refused by the option itself."""
+    (tmp_path / "route.csv").write_text("x,y,z\n0,0,0\n40,0,0\n40,40,2\n")
+    out = tmp_path / "o"
+    res = runner().invoke(main, ["waypoints", str(tmp_path / "route.csv"), "--end-within", "1", "--no-plots",
+                                 "-o", str(out)])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    summary = json.loads((out / "summary.json").read_text())
+    wp = summary["waypoints"]
+    assert summary["status"] == "ok" and wp["arrived"] and wp["end_within_m"] == 1.0 and wp["in_order"]
+    assert wp["final_distance_to_last"] <= 1.0 and summary["t_end"] < 150.0
+    line = res.stdout.splitlines()[-1]
+    assert f"; arrived within 1 m of the last waypoint at t = {summary['t_end']:.4g} s;" in line
+    assert yaml.safe_load((out / "resolved.yaml").read_text())["waypoints"]["end_within"] == 1.0
+    res = runner().invoke(main, ["waypoints", str(tmp_path / "route.csv"), "--end-within", "0", "-o", str(tmp_path / "z")])
+    assert res.exit_code == 2 and "Invalid value for '--end-within': 0.0 is not in the range x>0." in res.stderr
+    assert not (tmp_path / "z").exists()

@@ -255,3 +255,52 @@ def test_a_start_far_outside_the_path_range_is_refused(tmp_path):
         assert any(message in m for m in exc.value.messages), exc.value.messages
         data["initial"]["s"] = 0.0 if name != "waypoints.yaml" else 10.0
         mission_from_mapping(data, tmp_path / name)  # inside the range: accepted
+
+
+# ---------------------------------------------------------------- waypoints.end_within
+def _end_within_run(tmp_path, pts, end_within, duration):
+    m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], pts, 4.0, VEHICLE, GAINS, duration=duration)
+    m["waypoints"]["end_within"] = end_within
+    return S.run(mission_from_mapping(m, tmp_path / "end.yaml"))
+
+
+def test_end_within_ends_the_run_ok_at_the_last_waypoint(tmp_path):
+    """waypoints.end_within: the run ends (status ok, not a guard) at the first step start
+    within end_within of the last waypoint, and that waypoint counts as reached."""
+    pts = [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0], [40.0, 40.0, 2.0]]
+    r = _end_within_run(tmp_path, pts, 1.0, 150.0)
+    assert r.status == "ok" and r.reason == "" and r.guard == {} and r.arrived
+    last = r.trajectory[-1]
+    d_end = np.linalg.norm(last[1:4] - np.array(pts[-1]))
+    assert d_end <= 1.0 and r.t_end < 150.0
+    d_before = np.linalg.norm(r.trajectory[-2, 1:4] - np.array(pts[-1]))
+    assert d_before > 1.0  # the sample before, 0.1 s earlier, was still outside
+    out = M.waypoint_metrics(r)
+    assert out["arrived"] and out["end_within_m"] == 1.0 and out["in_order"] and out["not_reached"] == []
+    assert out["reached_within_m"][-1] == 1.0 and out["final_distance_to_last"] == pytest.approx(d_end)
+    # unset, the same route runs to the duration and does not report an arrival
+    m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], pts, 4.0, VEHICLE, GAINS, duration=150.0)
+    full = S.run(mission_from_mapping(m, tmp_path / "full.yaml"))
+    assert full.status == "ok" and not full.arrived and full.t_end == pytest.approx(150.0)
+    assert not M.waypoint_metrics(full)["arrived"] and M.waypoint_metrics(full)["end_within_m"] is None
+    # up to the arrival the two runs are the same run
+    n = len(r.trajectory) - 1
+    assert np.array_equal(r.trajectory[:n], full.trajectory[:n])
+
+
+def test_end_within_waits_for_the_last_leg(tmp_path):
+    """A route that starts next to its last waypoint does not end at once: the arrival
+    counts only once s has passed the second to last waypoint."""
+    pts = [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0], [40.0, 30.0, 0.0], [0.0, 2.0, 0.0]]
+    r = _end_within_run(tmp_path, pts, 3.0, 200.0)
+    assert r.status == "ok" and r.arrived and r.t_end > 60.0
+    assert M.waypoint_metrics(r)["in_order"]
+
+
+def test_end_within_must_be_positive(tmp_path):
+    m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0]], 4.0,
+                                    VEHICLE, GAINS, duration=10.0)  # fmt: skip
+    m["waypoints"]["end_within"] = 0.0
+    with pytest.raises(ConfigError) as exc:
+        mission_from_mapping(m, tmp_path / "bad.yaml")
+    assert exc.value.messages == [f"{tmp_path / 'bad.yaml'}: waypoints.end_within: must be > 0 (got 0.0)"]
