@@ -655,6 +655,24 @@ def _number_points(axis: Any, xs: Sequence[float], ys: Sequence[float], zs: Sequ
             axis.text(x, y, zs[i], f" {i}", color="r", fontsize="small")
 
 
+def _current_arrow(axis: Any, c: dict) -> None:
+    """In a plan view (east right, north up): an arrow in the upper left corner along the
+    mean horizontal current over the run, labelled with its mean speed (m/s); nothing in
+    still water. The arrow's length is fixed (30 points): it shows the direction."""
+    if "current_x" not in c or not len(c["current_x"]):
+        return
+    north, east = float(np.mean(c["current_x"])), float(np.mean(c["current_y"]))
+    speed = float(np.mean(np.hypot(c["current_x"], c["current_y"])))
+    mean = math.hypot(north, east)
+    if not (speed > 0.0 and mean > 0.0):
+        return
+    tip = (0.04 + 0.07 * (1 + east / mean) / 2, 0.8 + 0.07 * (1 + north / mean) / 2)
+    axis.annotate("", xy=tip, xycoords="axes fraction", xytext=(-30 * east / mean, -30 * north / mean),
+                  textcoords="offset points", arrowprops={"arrowstyle": "-|>", "color": "C9", "lw": 1.5})  # fmt: skip
+    axis.text(0.02, 0.97, f"current {speed:.2g} m/s", transform=axis.transAxes, color="C9", fontsize="small",
+              va="top")  # fmt: skip
+
+
 def _virtual_speed(result: Any, c: dict) -> np.ndarray:
     """u0, the speed of the virtual vessel along the path (m/s), at every sample: (13.44)
     u0* (1 - chi1 e^(-chi2 (t - t0))) e^(-chi3 d_e), t0 the start of path following;
@@ -934,6 +952,7 @@ def _draw_all(result: Any, opener: Callable[[str], Any]) -> None:
     a.set_xlabel("y, east [m]")
     a.set_ylabel("x, north [m]")
     _plane_limits(a, [c["y"], c["y_d"], *(p[:, 1] for p in extra)], [c["x"], c["x_d"], *(p[:, 0] for p in extra)])
+    _current_arrow(a, c)
     _title_and_legend(a, "a) from above", ncol=2)
     b.plot(t, _positive(c["d_e"]), lw=1.0, label=r"$d_e$, to $p_d(s)$ (13.11)")
     if "dist_path" in c:

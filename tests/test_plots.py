@@ -325,3 +325,23 @@ def test_no_warning_or_log_message_of_the_drawing_reaches_stderr(tmp_path, monke
     assert caught == []
     out, err = capfd.readouterr()
     assert out == "" and err == ""
+
+
+@pytest.mark.parametrize("north,east", [(0.0, 0.25), (0.1, 0.0), (-0.06, -0.08)])
+def test_the_plan_view_shows_the_mean_current_as_an_arrow_along_it(north, east):
+    """horizontal_and_error.png a): an arrow along the mean horizontal current (east right,
+    north up: its tail 30 points behind its tip), labelled with the mean speed; nothing
+    in still water."""
+    ax = Figure().subplots()
+    n = 5
+    c = {"current_x": np.full(n, north), "current_y": np.full(n, east)}
+    report._current_arrow(ax, c)
+    (arrow,) = [t for t in ax.texts if getattr(t, "arrow_patch", None) is not None]
+    speed = np.hypot(north, east)
+    tail = np.array(arrow.xyann)  # offset of the tail from the tip, points: (east, north)
+    assert tail == pytest.approx([-30.0 * east / speed, -30.0 * north / speed])
+    assert [t.get_text() for t in ax.texts if getattr(t, "arrow_patch", None) is None] == [f"current {speed:.2g} m/s"]
+    still = Figure().subplots()
+    report._current_arrow(still, {"current_x": np.zeros(n), "current_y": np.zeros(n)})
+    report._current_arrow(still, {})
+    assert len(still.texts) == 0
