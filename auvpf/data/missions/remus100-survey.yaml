@@ -1,14 +1,14 @@
 # A lawnmower survey by the REMUS 100 (configs/vehicles/remus100.yaml) at a constant depth
 # of 15 m: three 150 m lanes 60 m apart, joined by U-turns of radius 30 m (two cut corners
 # each), at 1.5 m/s through the water, with its actuator limits, in a Gauss-Markov current
-# of about 0.1 m/s flowing north-east that the controller is not told about. The virtual vessel stops at the
-# last waypoint (13.96); the run ends at 374 s, about 1 m before it, while the vehicle
-# still moves at about 0.3 m/s: a torpedo vehicle cannot hold station in a current (no sway
-# or heave thrust, fins idle at rest), and runs that went on to the stop failed there, in
-# the Monte Carlo of suites/ci.yaml, at t = 375.2-375.4 s (the turn of section 13.5
-# stalled), where the nominal run comes within 0.5 m of the waypoint at 375.3 s. A faster
-# stop (chi1 = 0.5 or 1 1/m) meets the guard d_e >= d_e* of (13.40) instead: the propeller
-# (14 N, 1 s lag) cannot brake the vehicle as fast as the virtual vessel stops.
+# of about 0.1 m/s flowing north-east that the controller is not told about. The virtual
+# vessel stops at the last waypoint (13.96), and the run ends when the vehicle comes within
+# 1 m of it (waypoints.end_within: the survey is over), at t = 373.8 s. A torpedo vehicle
+# cannot hold station there in a current (no sway or heave thrust, fins idle at rest):
+# runs that went on past the arrival failed in the Monte Carlo of suites/ci.yaml at
+# t = 375.2-375.4 s (the turn of section 13.5 stalled, guard 12). A faster stop (chi1 =
+# 0.5 or 1 1/m) meets the guard d_e >= d_e* of (13.40) instead: the propeller (14 N, 1 s
+# lag) cannot brake the vehicle as fast as the virtual vessel stops.
 name: remus100-survey
 kind: waypoints
 vehicle: ../configs/vehicles/remus100.yaml
@@ -26,6 +26,8 @@ waypoints:
   # turn asked more than the fins give and the run stalled in a turn of section 13.5.
   radius: 30.0
   corners: cut
+  end_within: 1.0                # m: the run ends within 1 m of the last waypoint, the survey done (CHOSEN: the
+                                 # dispersed runs of suites/ci.yaml stall 0.60-0.68 m from it; see the top of the file)
 initial:
   # 30 m before the first lane, on its line, crabbing into the current's mean (0.1 m/s
   # toward 0.8 rad) as a vehicle under way would: heading asin(-0.0717/1.5) = -0.0478 rad,
@@ -87,6 +89,6 @@ actuators:
   tau_r: {max: 3.62, time_constant: 0.1}      # N m at 1.5 m/s
   scale_with_speed: 1.5                       # m/s: fin moments scale with (u_r/1.5)^2, u_r the surge speed through the water
 simulation:
-  duration: 374.0                # s: see the top of the file
+  duration: 420.0                # s: the arrival comes at 373.8 s (376.3 s at most in suites/ci.yaml); the steady window is the last 40 %
   step: 0.005                    # s, RK4 (the fastest lag is 0.1 s)
   output_step: 0.1

@@ -157,13 +157,14 @@ scenarios:
     expectations:
       - status == ok
       - converged == true
-      # no waypoints.in_order: the run ends 0.94 m before the last waypoint, still moving
-      # (the mission file says why); the corners are cut, by 12.4 m at each U-turn
-      - waypoints.final_distance_to_last <= 1.5  # m; 0.940
-      - steady.dist_path_max <= 0.05     # m; 0.0214
-      - steady.d_e_max <= 0.3            # m; 0.2089
-      - steady.phi_abs_max <= 0.1        # rad; 0.0630 (the propeller torque, 0.543 N m)
-      - saturation.tau_r.fraction <= 0.06    # 0.0249
+      # the run ends within 1 m of the last waypoint (waypoints.end_within), at 373.8 s;
+      # the corners are cut, by 12.4 m at each U-turn (reached within 12.9 m)
+      - waypoints.arrived == true
+      - waypoints.in_order == true
+      - steady.dist_path_max <= 0.05     # m; 0.0204
+      - steady.d_e_max <= 0.3            # m; 0.2109
+      - steady.phi_abs_max <= 0.1        # rad; 0.0607 (the propeller torque, 0.543 N m)
+      - saturation.tau_r.fraction <= 0.06    # 0.0256
       - saturation.tau_p.fraction <= 0.03    # 0.0075
       - saturation.tau_u.fraction <= 0.01    # 0
 
@@ -179,10 +180,11 @@ scenarios:
     expectations:
       - status == ok
       - converged == true
-      - waypoints.final_distance_to_last <= 3.0  # m, every run; 2.34 at most
-      - steady.dist_path_max <= 0.12     # m, every run; 0.0728 at most
-      - steady.d_e_max <= 0.4            # m, every run; 0.2596 at most
-      - saturation.tau_r.fraction <= 0.1 # 0.0538 at most
+      - waypoints.arrived == true        # every run, at 374.1-376.3 s
+      - waypoints.in_order == true
+      - steady.dist_path_max <= 0.12     # m, every run; 0.0740 at most
+      - steady.d_e_max <= 0.4            # m, every run; 0.2142 at most
+      - saturation.tau_r.fraction <= 0.1 # 0.0495 at most
 
   - name: lauv-dock
     mission: ../missions/lauv-dock.yaml
