@@ -8,6 +8,7 @@ each, so that a batch takes a few seconds, most of it starting the worker proces
 from __future__ import annotations
 
 import csv
+import json
 import math
 import os
 import signal
@@ -15,6 +16,7 @@ import subprocess
 import sys
 import time
 import xml.etree.ElementTree as ET
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +25,7 @@ from click.testing import CliRunner
 
 from auvpf import batch as B
 from auvpf.cli import main
-from auvpf.config import ConfigError, load_mission, resolved_mission_dict
+from auvpf.config import AdaptiveSimulation, ConfigError, load_mission, resolved_mission_dict
 from helpers import HELIX, ROOT
 from mission_files import line_of
 
@@ -74,6 +76,11 @@ def small_reference(tmp_path_factory) -> tuple[Path, Path]:
 
 
 # --------------------------------------------------------------------------- expectations
+GRAMMAR = ("expected 'METRIC OP VALUE', 'pQ(METRIC) OP VALUE' or 'fraction(METRIC OP VALUE) OP NUMBER', OP one "
+           "of <=, <, >=, >, ==, for example 'steady.d_e_max <= 1.0', 'p95(steady.d_e_max) <= 0.5' or "
+           "'fraction(status == ok) >= 0.9'")  # fmt: skip
+NESTED = ("a fraction holds one 'METRIC OP VALUE', not a percentile or another fraction (expected for example "
+          "'fraction(status == ok) >= 0.9')")  # fmt: skip
 @pytest.mark.parametrize(
     "text, metric, op, value, quantile",
     [
@@ -86,7 +93,24 @@ def small_reference(tmp_path_factory) -> tuple[Path, Path]:
 )
 def test_expectations_parse(text, metric, op, value, quantile):
     e = B.parse_expectation(text)
-    assert (e.metric, e.op, e.value, e.quantile) == (metric, op, value, quantile), text
+    assert (e.metric, e.op, e.value, e.quantile, e.inner) == (metric, op, value, quantile, None), text
+
+
+@pytest.mark.parametrize(
+    "text, shown, op, value, inner",
+    [
+        ("fraction(status == ok) >= 0.85", "fraction(status == ok) >= 0.85", ">=", 0.85, ("status", "==", "ok")),
+        (" fraction ( steady.dist_path_max<=0.1 )>1e-1 ", "fraction(steady.dist_path_max <= 0.1) > 1e-1", ">", 0.1,
+         ("steady.dist_path_max", "<=", 0.1)),
+        ("fraction(waypoints.in_order == true) == 1", "fraction(waypoints.in_order == true) == 1", "==", 1.0,
+         ("waypoints.in_order", "==", "true")),
+    ],
+)  # fmt: skip
+def test_fraction_expectations_parse(text, shown, op, value, inner):
+    e = B.parse_expectation(text)
+    assert (e.text, e.op, e.value, e.quantile) == (shown, op, value, None), text
+    assert (e.inner.metric, e.inner.op, e.inner.value, e.inner.quantile, e.inner.inner) == (*inner, None, None)
+    assert e.metric == e.inner.metric, "a fraction names its inner metric (so that status is named)"
 
 
 @pytest.mark.parametrize(
@@ -95,9 +119,17 @@ def test_expectations_parse(text, metric, op, value, quantile):
         ("status <= ok", "the word 'ok' can only be compared with =="),
         ("p101(steady.d_e_max) < 1", "the percentile p101 is out of range (expected 0 <= Q <= 100)"),
         ("p50(status) == ok", "a percentile is a number; compare it with a number"),
-        ("steady.d_e_max != 1", "expected 'METRIC OP VALUE' or 'pQ(METRIC) OP VALUE', OP one of <=, <, >=, >, ==, "
-         "for example 'steady.d_e_max <= 1.0' or 'p95(steady.d_e_max) <= 0.5'"),
+        ("steady.d_e_max != 1", GRAMMAR),
         ("steady.d_e_max <= 1,0", "the value '1,0' must be a number or a word"),
+        ("fraction(status == ok) >= 1.5", "the fraction 1.5 is out of range (expected 0 <= NUMBER <= 1)"),
+        ("fraction(status == ok) > -0.1", "the fraction -0.1 is out of range (expected 0 <= NUMBER <= 1)"),
+        ("fraction(status == ok) >= ok", "a fraction is a number from 0 to 1; compare it with a number (got 'ok')"),
+        ("fraction(status <= ok) >= 0.9", "inside fraction( ): the word 'ok' can only be compared with =="),
+        ("fraction(status) >= 0.9", "the expectation 'status' inside fraction( ) is not 'METRIC OP VALUE' (OP one "
+         "of <=, <, >=, >, ==; for example 'fraction(status == ok) >= 0.9')"),
+        ("fraction(p95(steady.d_e_max) <= 1) >= 0.5", NESTED),
+        ("fraction(fraction(status == ok) >= 0.5) >= 0.9", NESTED),
+        ("fraction(status == ok)", GRAMMAR),
     ],
 )  # fmt: skip
 def test_expectations_refused(text, message):
@@ -119,9 +151,7 @@ def test_suite_unknown_key_and_bad_expectation_reported_with_lines(tmp_path):
     text = suite.read_text()
     msgs = problems(suite)
     assert msgs == [
-        f"{suite}: scenarios.0.expectations.1: expected 'METRIC OP VALUE' or 'pQ(METRIC) OP VALUE', OP one "
-        "of <=, <, >=, >, ==, for example 'steady.d_e_max <= 1.0' or 'p95(steady.d_e_max) <= 0.5' "
-        f"(got 'd_e <= x y') (line {line_of(text, 'x y')})",
+        f"{suite}: scenarios.0.expectations.1: {GRAMMAR} (got 'd_e <= x y') (line {line_of(text, 'x y')})",
         f"{suite}: scenarios.0.colour: unknown key (not part of the schema) (line {line_of(text, 'colour')})",
     ], msgs
 
@@ -142,6 +172,42 @@ def test_unknown_metric_and_duplicate_name_are_errors(tmp_path):
                        f"scenario 0) (line {[i for i, x in enumerate(text.splitlines(), 1) if x == '  - name: a'][1]})")  # fmt: skip
     assert msgs[2] == (f"{suite}: scenarios.1.expectations.1: steady.d_e_max is a number; compare it with a "
                        f"number (got 'steady.d_e_max == ok') (line {second})")  # fmt: skip
+
+
+def test_bad_fractions_are_reported_by_validate(tmp_path):
+    exps = ("['fraction(status == ok) >= 1.5', 'fraction(steady.nope <= 1) >= 0.5', "
+            "'fraction(status == 1) >= 0.5', 'fraction(fraction(status == ok) > 0) > 0']")  # fmt: skip
+    suite = write_suite(tmp_path, "scenarios:\n" + scenario("a", expectations=exps))
+    line = line_of(suite.read_text(), "fraction(")
+    res = CliRunner().invoke(main, ["validate", str(suite)])
+    assert res.exit_code == 2, res.output
+    got = res.output.splitlines()
+    assert got[0] == (f"{suite}: scenarios.0.expectations.0: the fraction 1.5 is out of range (expected 0 <= "
+                      f"NUMBER <= 1) (got 'fraction(status == ok) >= 1.5') (line {line})")  # fmt: skip
+    assert got[1] == (f"{suite}: scenarios.0.expectations.3: {NESTED} "
+                      f"(got 'fraction(fraction(status == ok) > 0) > 0') (line {line})")  # fmt: skip
+    # the metrics are checked once the grammar holds everywhere
+    fixed = write_suite(tmp_path, "scenarios:\n" + scenario("a", expectations=exps.replace(">= 1.5", ">= 1")
+                        .replace("'fraction(fraction(status == ok) > 0) > 0'", "'fraction(t_end > 1) >= 0.5'")),
+                        "fixed.yaml")  # fmt: skip
+    res = CliRunner().invoke(main, ["validate", str(fixed)])
+    assert res.exit_code == 2, res.output
+    got = res.output.splitlines()
+    assert len(got) == 2, got
+    assert got[0].startswith(f"{fixed}: scenarios.0.expectations.1: unknown metric 'steady.nope' (expected one of: "
+                             "mission, controller, status, "), got[0]  # fmt: skip
+    assert got[1] == (f"{fixed}: scenarios.0.expectations.2: status is a word; compare it with == and a word "
+                      f"(got 'fraction(status == 1) >= 0.5') (line {line})")  # fmt: skip
+    good = write_suite(tmp_path, "scenarios:\n" + scenario("a", expectations="['fraction(status == ok) >= 0.85', "
+                       "'fraction(steady.dist_path_max <= 0.1) >= 0.9']"), "good.yaml")  # fmt: skip
+    res = CliRunner().invoke(main, ["validate", str(good)])
+    assert (res.exit_code, res.output) == (0, f"{good}: OK (suite)\n")
+    (sc,) = B.load_suite(good).scenarios
+    assert [e.text for e in sc.expectations] == ["fraction(status == ok) >= 0.85", "fraction(steady.dist_path_max <= 0.1) >= 0.9"], \
+        "a fraction of status replaces the implied status == ok"  # fmt: skip
+    other = write_suite(tmp_path, "scenarios:\n" + scenario("a", expectations="['fraction(t_end > 1) >= 0.5']"), "o.yaml")
+    (sc,) = B.load_suite(other).scenarios
+    assert [e.text for e in sc.expectations] == ["status == ok", "fraction(t_end > 1) >= 0.5"]
 
 
 def test_override_errors_point_at_the_suite(tmp_path):
@@ -426,6 +492,56 @@ def test_faults_are_recorded_and_the_batch_goes_on(tmp_path, monkeypatch):
     assert cases["raises"].find("error").get("message") == "run 1: raised: RuntimeError: injected fault"
 
 
+def guard_runner(task: B.Task) -> dict:
+    """run_task, except that run 1 of every scenario runs with bs3 and max_steps = 5, so that
+    the run-time guard stops it (status failed, guard code 9): a run that fails, not one that
+    raises."""
+    if task.run == 1:
+        sim = task.mission.simulation
+        short = AdaptiveSimulation(method="bs3", duration=sim.duration, output_step=sim.output_step, max_steps=5)
+        task = replace(task, mission=task.mission.model_copy(update={"simulation": short}))
+    return B.run_task(task)
+
+
+def test_a_fraction_of_status_lets_a_guarded_run_pass_its_scenario(tmp_path):
+    body = ("name: frac\nscenarios:\n" + scenario("loose", runs=4, expectations="['fraction(status == ok) >= 0.75']")
+            + scenario("strict", runs=4, expectations="['fraction(status == ok) >= 0.8']")
+            + scenario("implied", runs=4, expectations="['fraction(t_end == 2) >= 0.5']"))  # fmt: skip
+    suite = write_suite(tmp_path, body)
+    out = tmp_path / "out"
+    outcome = B.run_suite(suite, out, workers=2, plots=False, runner=guard_runner)
+    lines = outcome.lines()
+    assert lines[:-1] == [
+        "loose: pass, 4 run(s), 1 failed",
+        "  fraction: status == ok = 0.75",
+        "strict: FAIL, 4 run(s), 1 failed",
+        "  fraction: status == ok = 0.75",
+        "  failed: fraction(status == ok) >= 0.8: got 0.75 (3 of 4 runs)",
+        "implied: FAIL, 4 run(s), 1 failed",
+        "  fraction: t_end == 2 = 0.75",
+        "  failed: status == ok: got failed (run 1)",
+    ], lines
+    got = {(r["scenario"], int(r["run"])): r for r in rows(out)}
+    guarded = got[("loose", 1)]
+    assert (guarded["result"], guarded["status"], guarded["error"], guarded["failed"]) == (
+        "fail", "failed", "", "status == ok: got failed"), guarded  # fmt: skip
+    assert json.loads(guarded["guard"])["code"] == 9 and float(guarded["t_end"]) < 2.0, guarded
+    t_end = float(got[("implied", 1)]["t_end"])
+    assert got[("implied", 1)]["failed"] == f"status == ok: got failed; t_end == 2: got {t_end:.6g}"
+    assert all(got[(name, i)]["result"] == "pass" for name in ("loose", "strict", "implied") for i in (0, 2, 3))
+    ts = ET.parse(out / B.JUNIT_FILE).getroot().find("testsuite")
+    assert (ts.get("tests"), ts.get("failures"), ts.get("errors")) == ("3", "2", "0")
+    cases = {tc.get("name"): tc for tc in ts.findall("testcase")}
+    assert cases["loose"].find("failure") is None
+    assert cases["loose"].find("system-out").text == "loose: pass, 4 run(s), 1 failed\n  fraction: status == ok = 0.75"
+    assert cases["strict"].find("failure").get("message") == "fraction(status == ok) >= 0.8: got 0.75 (3 of 4 runs)"
+    res = CliRunner().invoke(main, ["batch", str(write_suite(tmp_path, "scenarios:\n" + scenario(
+        "ok", runs=2, expectations="['fraction(status == ok) >= 1']"), "ok.yaml")), "-o", str(tmp_path / "ok"),
+        "--workers", "1", "--no-plots"])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    assert res.output.splitlines()[:2] == ["ok: pass, 2 run(s), 0 failed", "  fraction: status == ok = 1"]
+
+
 def test_a_run_that_raises_on_dask_is_recorded(tmp_path):
     distributed = pytest.importorskip("distributed")
     suite = write_suite(tmp_path, "scenarios:\n" + scenario("raises", runs=3))
@@ -495,6 +611,20 @@ def test_histogram_axis_holds_the_values_and_the_thresholds_it_says_are_on_it(tm
             assert any(list(line.get_xdata()) == [x, x] for line in ax.lines)
         else:
             assert not on
+
+
+def test_histogram_draws_the_threshold_of_a_fraction_not_its_fraction(tmp_path, monkeypatch):
+    suite = B.load_suite(ROOT / "suites" / "ci.yaml")
+    sc = next(s for s in suite.scenarios if s.name == "helix-monte-carlo")
+    sc = replace(sc, expectations=(B.parse_expectation("fraction(steady.d_e_max <= 0.2) >= 0.5"),))
+    figures = {}
+    monkeypatch.setattr(B.plots, "_save_figure", lambda fig, path: figures.setdefault(path.name, fig))
+    B.write_plots(tmp_path, sc, [{"steady.d_e_max": repr(v)} for v in (0.1, 0.15, 0.25)], {})
+    (ax,) = figures[f"{sc.name}-d_e_max.png"].axes
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["fraction(steady.d_e_max <= 0.2) >= 0.5"]
+    ref, scale, _ = B.plots._histogram_scale([0.1, 0.15, 0.25])
+    x = (0.2 - ref) * scale
+    assert [list(line.get_xdata()) for line in ax.lines] == [[x, x]], "the line is at 0.2 m, not at 0.5"
 
 
 def test_batch_plots_print_no_warning(tmp_path, monkeypatch, capfd):

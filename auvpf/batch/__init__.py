@@ -29,7 +29,7 @@ at ``SUITE: scenarios.N.overrides.PATH``.
 
 Expectations
 ------------
-``METRIC OP VALUE`` or ``pQ(METRIC) OP VALUE``:
+``METRIC OP VALUE``, ``pQ(METRIC) OP VALUE`` or ``fraction(METRIC OP VALUE) OP NUMBER``:
 
 * METRIC is a path into the summary dict of :func:`auvpf.report.summarise` (``status``,
   ``steady.d_e_max``, ``max_abs_tau.tau_u``, ...; the paths are those of a short probe run
@@ -39,11 +39,21 @@ Expectations
   metric such as ``status``, or ``true``/``false`` for a flag such as
   ``waypoints.in_order`` (both compared with ``==`` only). A list or a mapping in the
   summary (``feasibility``) is written to results.csv as JSON and is not compared.
-* Without ``pQ( )`` the expectation holds for every run; a null value (a run that stopped
-  before the steady window, or that raised) fails it. ``pQ(METRIC)``, 0 <= Q <= 100, is the
-  Q-th percentile over the scenario's runs (:func:`numpy.quantile`, linear interpolation);
-  it fails when any run has no value.
-* Unless an expectation names ``status``, ``status == ok`` is implied.
+* Without ``pQ( )`` or ``fraction( )`` the expectation holds for every run; a null value
+  (a run that stopped before the steady window, or that raised) fails it. ``pQ(METRIC)``,
+  0 <= Q <= 100, is the Q-th percentile over the scenario's runs (:func:`numpy.quantile`,
+  linear interpolation); it fails when any run has no value.
+* ``fraction(METRIC OP VALUE)`` is the fraction of the scenario's runs for which the inner
+  ``METRIC OP VALUE`` holds (held / runs; a null value, a run that raised and a run
+  without a row do not hold), compared with NUMBER, 0 <= NUMBER <= 1: for example
+  ``fraction(status == ok) >= 0.85``. The inner expectation is one ``METRIC OP VALUE``
+  (not a percentile nor another fraction). A run for which it does not hold is a ``fail``
+  row of results.csv (its ``failed`` column names the inner expectation), while the
+  scenario passes as long as the fraction holds. A run that raised or whose worker died
+  still fails the scenario (an error).
+* Unless an expectation names ``status`` (a fraction of ``status`` included), ``status ==
+  ok`` is implied on every run; ``fraction(status == ok) >= 0.9`` thus lets a run that
+  ended on a guard (status ``failed``) pass its scenario, within that fraction.
 
 Monte Carlo draws
 -----------------
@@ -92,7 +102,8 @@ series.jsonl       one JSON line per run: d_e(t) every :func:`series_step` secon
                    run's wall time (the one value here that changes between batches)
 junit.xml          JUnit XML: one testcase per scenario, a <failure> with the first failed
                    expectation and its value, an <error> when a run raised or its worker
-                   died; <system-out> lists every failure and the percentiles
+                   died; <system-out> lists every failure, the percentiles and the
+                   fractions
 plots/             per scenario: ``NAME-d_e.png``, d_e(t) of all runs with the median and the
                    5-95 % band; ``NAME-d_e_max.png``, the histogram of steady.d_e_max
 batch.json         fingerprint of the suite's runs, checked by ``--resume``

@@ -92,8 +92,9 @@ def _draw(folder: Path, sc: LoadedScenario, rows: list[dict[str, str]], series: 
     near = (lo - 3.0 * width, hi + 3.0 * width)  # a threshold farther would squeeze the bars flat
     lines = []
     for exp in sc.expectations:
-        if exp.metric == "steady.d_e_max" and exp.numeric:
-            x = (float(exp.value) - ref) * scale
+        one = exp.inner if exp.inner is not None else exp  # a fraction's threshold is its inner one's
+        if one.metric == "steady.d_e_max" and one.numeric:
+            x = (float(one.value) - ref) * scale
             lines.append((exp.text, x, near[0] <= x <= near[1]))
     left = min([lo - 0.1 * width] + [x for _, x, on in lines if on])
     right = max([hi + 0.1 * width] + [x for _, x, on in lines if on])

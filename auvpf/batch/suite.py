@@ -82,7 +82,8 @@ class Dispersion(StrictModel):
 ExpectationText = Annotated[
     str,
     AfterValidator(_expectation_text),
-    Field(description="'METRIC OP VALUE' or 'pQ(METRIC) OP VALUE' (module auvpf.batch)."),
+    Field(description="'METRIC OP VALUE', 'pQ(METRIC) OP VALUE' or 'fraction(METRIC OP VALUE) OP NUMBER' "
+          "(module auvpf.batch)."),
 ]
 
 
@@ -113,9 +114,10 @@ class Scenario(StrictModel):
     )
     expectations: list[ExpectationText] = Field(
         default_factory=list,
-        description="Checks on each run's summary ('steady.d_e_max <= 1.0', m) or on a percentile "
-        "over the runs ('p95(steady.d_e_max) <= 0.5'); 'status == ok' is implied unless status "
-        "is named.",
+        description="Checks on each run's summary ('steady.d_e_max <= 1.0', m), on a percentile "
+        "over the runs ('p95(steady.d_e_max) <= 0.5'), or on the fraction of the runs, 0 to 1, for "
+        "which a check holds ('fraction(status == ok) >= 0.9'); 'status == ok' is implied on every "
+        "run unless status is named (a fraction that names status replaces it).",
     )
 
 

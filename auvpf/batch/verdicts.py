@@ -1,5 +1,5 @@
 """Pass and fail: each row of results.csv against the per-run expectations, and each
-scenario over its runs (percentiles, errors), as :class:`ScenarioVerdict`."""
+scenario over its runs (percentiles, fractions, errors), as :class:`ScenarioVerdict`."""
 
 from __future__ import annotations
 
@@ -55,13 +55,16 @@ def _show(value: Any) -> str:
 
 
 def _judge_row(row: dict[str, str], sc: LoadedScenario) -> None:
-    """Fill ``result`` and ``failed`` of one row from the per-run expectations."""
+    """Fill ``result`` and ``failed`` of one row from the per-run expectations and the
+    inner expectations of the fractions (a row that fails one of these is ``fail``, though
+    the scenario passes while the fraction holds)."""
     failed = []
     for exp in sc.expectations:
-        if exp.quantile is None:
-            got = _value(row, exp.metric, sc.metrics.get(exp.metric, "number"))
-            if not exp.holds(got):
-                failed.append(f"{exp.text}: got {_show(got)}")
+        one = exp.inner if exp.inner is not None else exp
+        if one.quantile is None:
+            got = _value(row, one.metric, sc.metrics.get(one.metric, "number"))
+            if not one.holds(got) and f"{one.text}: got {_show(got)}" not in failed:
+                failed.append(f"{one.text}: got {_show(got)}")
     row["failed"] = "; ".join(failed)
     row["result"] = "error" if row["error"] else ("fail" if failed else "pass")
 
@@ -75,6 +78,7 @@ class ScenarioVerdict:
     failures: list[str] = field(default_factory=list)  # failed expectations, with values
     errors: list[str] = field(default_factory=list)  # runs that raised or whose worker died
     percentiles: dict[str, float | None] = field(default_factory=dict)
+    fractions: dict[str, float] = field(default_factory=dict)  # inner expectation: fraction of runs
     failed_runs: int = 0
     time_s: float = 0.0
 
@@ -85,6 +89,7 @@ class ScenarioVerdict:
     def lines(self) -> list[str]:
         out = [f"{self.name}: {'pass' if self.passed else 'FAIL'}, {self.runs} run(s), {self.failed_runs} failed"]
         out += [f"  percentile: {k} = {_show(v)}" for k, v in self.percentiles.items()]
+        out += [f"  fraction: {k} = {_show(v)}" for k, v in self.fractions.items()]
         out += [f"  error: {e}" for e in self.errors]
         out += [f"  failed: {f}" for f in self.failures]
         return out
@@ -106,6 +111,13 @@ def _verdict(sc: LoadedScenario, rows: list[dict[str, str]], times: dict[int, fl
         v.errors.append(f"run {first['run']}: {first['error']}: {first['reason']}{more}")
     for exp in sc.expectations:
         kind = sc.metrics.get(exp.metric, "number")
+        if exp.inner is not None:  # runs without a row (missing) count as not holding
+            held = sum(1 for r in rows if exp.inner.holds(_value(r, exp.metric, kind)))
+            frac = held / sc.spec.runs
+            v.fractions[exp.inner.text] = frac
+            if not exp.holds(frac):
+                v.failures.append(f"{exp.text}: got {_show(frac)} ({held} of {sc.spec.runs} runs)")
+            continue
         if exp.quantile is None:
             bad = [(r, _value(r, exp.metric, kind)) for r in rows if not exp.holds(_value(r, exp.metric, kind))]
             if bad:
