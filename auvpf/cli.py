@@ -758,6 +758,8 @@ corners_option = click.option("--corners", type=click.Choice(["through", "cut"])
 end_within_option = click.option("--end-within", type=click.FloatRange(min=0.0, min_open=True), default=None,
                                   help="End the run, status ok, when the vehicle comes within this distance of the "
                                        "last waypoint, m [default: run for --duration and park there].")  # fmt: skip
+current_option = _vec("--current", "N E D", "A constant ocean current (north, east, down), m/s, NED, that the "
+                                            "controller is not told about [default: none, still water].")  # fmt: skip
 PARK_DURATION = 300.0  # s, the default duration of a parking mission built from options
 
 
@@ -774,7 +776,7 @@ def _duration_option(default: str):
 
 _WAYPOINTS_DURATION = "the route length at 1.5 m/s plus 120 s"
 _BUILD_KEYS = ("target", "heading", "pitch", "points", "radius", "corners", "end_within", "start", "attitude",
-               "duration", "name", "vehicle", "gains")  # fmt: skip
+               "current", "duration", "name", "vehicle", "gains")  # fmt: skip
 _PARK_KEYS = ("target", "heading", "pitch")
 _WAYPOINT_KEYS = ("points", "radius", "corners", "end_within")
 
@@ -793,6 +795,7 @@ _OPTION_OF = {
     ("waypoints", "radius"): "--radius",
     ("waypoints", "corners"): "--corners",
     ("waypoints", "end_within"): "--end-within",
+    ("current",): "--current",
 }
 
 
@@ -921,6 +924,8 @@ def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
         where = _labeller(command, o["points"], pts.lines)
     if controller != "do_pan":
         mapping = {**mapping, "controller": controller}
+    if o.get("current") is not None:
+        mapping = {**mapping, "current": {"model": "constant", "velocity": [float(v) for v in o["current"]]}}
     try:
         m = mission_from_mapping(mapping, Path("options"), where=where)  # relative files: from the current folder
     except ConfigError as exc:
@@ -1000,13 +1005,14 @@ def _options(**kw) -> dict:
 @main.command()
 @click.argument("mission", required=False, type=click.Path(path_type=Path))
 @_stack(target_option, heading_option, pitch_option, _vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0]."),
-        attitude_option, _duration_option(f"{PARK_DURATION:g}"), _name_option("parking"), *_RUN_OPTIONS)
-def park(mission: Path | None, target, heading, pitch, start, attitude, duration, name, vehicle, gains, save,
+        attitude_option, current_option, _duration_option(f"{PARK_DURATION:g}"), _name_option("parking"),
+        *_RUN_OPTIONS)  # fmt: skip
+def park(mission: Path | None, target, heading, pitch, start, attitude, current, duration, name, vehicle, gains, save,
          outdir, plots, quiet, force, controller) -> None:  # fmt: skip
     """Park the vehicle (section 13.6.1): run the parking MISSION file, or build one from
     --target (and the other options)."""
-    o = _options(target=target, heading=heading, pitch=pitch, start=start, attitude=attitude, duration=duration,
-                 name=name, vehicle=vehicle, gains=gains, save=save, controller=controller)  # fmt: skip
+    o = _options(target=target, heading=heading, pitch=pitch, start=start, attitude=attitude, current=current,
+                 duration=duration, name=name, vehicle=vehicle, gains=gains, save=save, controller=controller)  # fmt: skip
     m = _mission_or_build("park", mission, o, "parking")[0]
     simulate_and_report(_with_controller(m, controller, quiet), outdir, plots, quiet, force)
 
@@ -1015,16 +1021,16 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, duration
 @click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
 @_stack(points_option, radius_option, corners_option, end_within_option,
         _vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint]."), attitude_option,
-        _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
-def waypoints(mission: Path | None, points, radius, corners, end_within, start, attitude, duration, name, vehicle,
-              gains, save, outdir, plots, quiet, force, controller) -> None:  # fmt: skip
+        current_option, _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
+def waypoints(mission: Path | None, points, radius, corners, end_within, start, attitude, current, duration, name,
+              vehicle, gains, save, outdir, plots, quiet, force, controller) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
     build a mission from a POINTS file (a CSV file with the header x,y,z or a YAML list
     of [x, y, z], told apart from a mission by its content; or --points FILE) and the
     other options."""
     o = _options(points=points, radius=radius, corners=corners, end_within=end_within, start=start,
-                 attitude=attitude, duration=duration, name=name, vehicle=vehicle, gains=gains, save=save,
-                 controller=controller)  # fmt: skip
+                 attitude=attitude, current=current, duration=duration, name=name, vehicle=vehicle, gains=gains,
+                 save=save, controller=controller)  # fmt: skip
     m = _mission_or_build("waypoints", mission, o, "waypoints")[0]
     simulate_and_report(_with_controller(m, controller, quiet), outdir, plots, quiet, force)
 

@@ -386,3 +386,25 @@ def test_waypoints_end_within_ends_the_run_at_the_last_waypoint(tmp_path):
     res = runner().invoke(main, ["waypoints", str(tmp_path / "route.csv"), "--end-within", "0", "-o", str(tmp_path / "z")])
     assert res.exit_code == 2 and "Invalid value for '--end-within': 0.0 is not in the range x>0." in res.stderr
     assert not (tmp_path / "z").exists()
+
+
+def test_current_option_adds_a_constant_current_to_a_built_mission(tmp_path):
+    """--current N E D (park and waypoints) writes current: {model: constant, velocity};
+    the run's summary reports it, and with a mission file the option is refused."""
+    out = tmp_path / "o"
+    res = runner().invoke(main, ["park", "--start", "0", "0", "5", "--target", "50", "20", "10", "--current", "0.1",
+                                 "0.05", "0", "--duration", "4", "--no-plots", "-q", "-o", str(out)])  # fmt: skip
+    assert res.exit_code == 0, res.output
+    current = yaml.safe_load((out / "resolved.yaml").read_text())["current"]
+    assert current == {"model": "constant", "velocity": [0.1, 0.05, 0.0], "depth_profile": None}
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["current"]["mean"] == pytest.approx([0.1, 0.05, 0.0], abs=1e-15) and summary["current"]["model"] == "constant"
+    (tmp_path / "route.csv").write_text("x,y,z\n0,0,0\n40,0,0\n")
+    m = runner().invoke(main, ["waypoints", str(tmp_path / "route.csv"), "--current", "0", "0.2", "0",
+                                                 "--duration", "2", "--no-plots", "-q", "-o", str(tmp_path / "w")])  # fmt: skip
+    assert m.exit_code == 0, m.output
+    assert json.loads((tmp_path / "w" / "summary.json").read_text())["current"]["mean"] == pytest.approx([0.0, 0.2, 0.0], abs=1e-15)
+    res = runner().invoke(main, ["park", str(ROOT / "missions/parking.yaml"), "--current", "0", "0.2", "0",
+                                 "-o", str(tmp_path / "z")])  # fmt: skip
+    assert res.exit_code == 2 and not (tmp_path / "z").exists()
+    assert res.stderr.endswith("Error: give a parking MISSION file or the options that build one, not both (--current)\n")
