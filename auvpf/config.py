@@ -1017,6 +1017,13 @@ class Mission(_Strict):
         "alos_pid (adaptive line-of-sight guidance with PID autopilots); the gains must be of its kind.",
     )
     gains: GainsSpec = Field(description="Controller constants of the mission's controller; a mapping or a file path.")
+    gains_for: dict[Literal["do_pan", "alos_pid"], GainsSpec] | None = Field(
+        None,
+        description="The gains of another controller, keyed by its name, each a mapping or a file path, e.g. "
+        "{alos_pid: ../configs/gains/alos_pid-lauv.yaml}: used when the mission is run by that controller "
+        "(auvpf run --controller, auvpf compare, a suite's override controller: NAME). Absent: the shipped "
+        "gains of that controller.",
+    )
     path: Path_ | None = Field(
         None, description="Reference path p_d(s) (13.13), regular (13.14); path_following missions only."
     )
@@ -1056,6 +1063,13 @@ class Mission(_Strict):
                 f"{self.controller} (expected a gains file with 'controller: {self.controller}'"
                 + (", as configs/gains/alos_pid.yaml)" if self.controller == "alos_pid" else ", or without a 'controller' key)")
             )
+        for name, g in (self.gains_for or {}).items():
+            if name == self.controller:
+                raise ValueError(f"gains_for.{name}: {name} is the mission's controller, whose gains are 'gains' "
+                                 "(expected only other controllers)")
+            if g.controller != name:
+                raise ValueError(f"gains_for.{name}: these gains are for controller {g.controller} (expected gains "
+                                 f"of {name})")
         need = {"path_following": "path", "parking": "parking", "waypoints": "waypoints"}[self.kind]
         for section in ("path", "parking", "waypoints"):
             present = getattr(self, section) is not None
@@ -1779,7 +1793,8 @@ def located(file: str | Path, field: str, text: str, line: int | None = None) ->
 
 _FIELDS_OF_TEXT = ("waypoints.points", "waypoints.radius", "initial.s", "speed.law", "current.step",
                    "current.speed.limits", "current.elevation.limits") + tuple(
-    f"actuators.{i}.{k}" for i in INPUTS for k in ("time_constant", "rate")) + ("actuators.anti_windup",)
+    f"actuators.{i}.{k}" for i in INPUTS for k in ("time_constant", "rate")) + ("actuators.anti_windup",) + tuple(
+    f"gains_for.{c}" for c in CONTROLLER_KINDS)
 """Field paths that a model-level validator names at the start of its message (``initial.s:
 ...``): the message is filed under that field (its line, its option)."""
 
@@ -1852,7 +1867,7 @@ def load_gains(path: str | Path) -> Gains | AlosPidGains:
     return _load_model(Path(path), Gains, "gains")
 
 
-def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field: str,
+def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field: str | tuple,
                line: int | None, mission_file: str, where: Where | None = None,
                ) -> tuple[BaseModel | None, list[str]]:  # fmt: skip
     """Validate the file that a mission's ``field`` refers to: (model or None, messages)."""
@@ -1866,7 +1881,8 @@ def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field:
     if not exists or not is_file:
         text = (f"file not found: {shown} (expected an existing {what} file)" if not exists
                 else f"not a file: {shown} (expected a {what} file)")  # fmt: skip
-        return None, _messages([((field,), line, text)], mission_file, where=where)
+        loc = field if isinstance(field, tuple) else (field,)
+        return None, _messages([(loc, line, text)], mission_file, where=where)
     try:
         return _load_model(path, model, what), []
     except ConfigError as exc:
@@ -1883,19 +1899,28 @@ def _kind_text(value: str, got: str, wanted: str) -> str:
     return f"{value} holds gains for controller {got}, but the mission's controller is {wanted} (expected {how})"
 
 
+def _kind_text_for(value: str, got: str, wanted: str) -> str:
+    """The problem of a ``gains_for`` entry whose file holds another controller's gains."""
+    return _kind_text(value, got, wanted).replace("the mission's controller is", "the key names")
+
+
 def switch_controller(mission: "Mission", controller: str, gains: BaseModel | None = None) -> "Mission":
     """``mission`` run by ``controller`` (a name of :data:`CONTROLLER_KINDS`): its gains
     kept when they are of that controller's kind, else ``gains`` (validated gains of that
-    kind; required then). Validated again as a whole (ValidationError if it does not hold)."""
+    kind; required then), the replaced gains kept in ``gains_for`` under their controller.
+    Validated again as a whole (ValidationError if it does not hold)."""
     if controller == mission.controller:
         return mission
+    others = dict(mission.gains_for or {})
     if mission.gains.controller != controller:
         if gains is None or gains.controller != controller:
             raise ValueError(f"switch_controller: gains of kind {controller} needed")
+        others.pop(controller, None)
+        others[mission.gains.controller] = mission.gains  # kept, for a switch back
     else:
         gains = mission.gains
     fields = {k: getattr(mission, k) for k in type(mission).model_fields}
-    return Mission.model_validate({**fields, "controller": controller, "gains": gains})
+    return Mission.model_validate({**fields, "controller": controller, "gains": gains, "gains_for": others or None})
 
 
 def mission_from_mapping(data: dict, file: Path, where: Where | None = None) -> Mission:
@@ -1916,12 +1941,14 @@ def mission_from_mapping(data: dict, file: Path, where: Where | None = None) -> 
             got, msgs = _load_part(value, base, model, what, key, lines.get(key), shown, where)
             errors.extend(msgs)
             wanted = data.get("controller", "do_pan")
-            if key == "gains" and got is not None and wanted in CONTROLLER_KINDS and got.controller != wanted:
+            if key == "gains" and got is not None and wanted in CONTROLLER_KINDS and got.controller != wanted \
+                    and not (isinstance(data.get("gains_for"), dict) and wanted in data["gains_for"]):
                 errors.extend(_messages([((key,), lines.get(key), _kind_text(value, got.controller, wanted))],
                                         shown, where=where))  # fmt: skip
                 got = None
             # keep the key present so that "missing" is not reported on top
             resolved[key] = _Placeholder if got is None else got
+    errors.extend(_gains_for(data, resolved, base, lines, shown, where))
     problems = _duplicates(data)
     try:
         mission = Mission.model_validate(resolved)
@@ -1932,6 +1959,37 @@ def mission_from_mapping(data: dict, file: Path, where: Where | None = None) -> 
     if errors:
         raise ConfigError(errors)
     return mission
+
+
+def _gains_for(data: dict, resolved: dict, base: Path, lines: dict, shown: str, where: Where | None) -> list[str]:
+    """Load the files that ``gains_for`` names into ``resolved`` (messages of those that
+    fail), and when the mission's ``controller`` has its gains there while ``gains`` are
+    another controller's (a suite's override ``controller: alos_pid``), swap the two."""
+    spec = data.get("gains_for")
+    if not isinstance(spec, dict):
+        return []
+    errors: list[str] = []
+    table = dict(spec)
+    inner = spec.lines if isinstance(spec, _LinedDict) else {}
+    wanted = data.get("controller", "do_pan")
+    for name, value in spec.items():
+        if isinstance(value, str):
+            got, msgs = _load_part(value, base, Gains, "gains", ("gains_for", name), inner.get(name), shown, where)
+            if got is not None and name in CONTROLLER_KINDS and got.controller != name:
+                msgs = _messages([(("gains_for", name), inner.get(name), _kind_text_for(value, got.controller, name))],
+                                 shown, where=where)  # fmt: skip
+                got = None
+            errors.extend(msgs)
+            table[name] = _Placeholder if got is None else got
+    resolved["gains_for"] = table
+    gains = resolved.get("gains")
+    kind = gains.controller if isinstance(gains, BaseModel) else (
+        gains.get("controller", "do_pan") if isinstance(gains, dict) else None)  # fmt: skip
+    if wanted in table and kind is not None and kind != wanted and kind not in table:
+        table[kind] = gains
+        resolved["gains"] = table.pop(wanted)
+        resolved["gains_for"] = table
+    return errors
 
 
 def load_mission(path: str | Path) -> Mission:
@@ -1990,6 +2048,8 @@ def resolved_mission_dict(mission: Mission) -> dict:
     }
     if d.get("current") is None:  # still water: the file stays as it was before currents existed
         d.pop("current", None)
+    if d.get("gains_for") is None:  # resolved.yaml as before the key existed
+        d.pop("gains_for", None)
     if mission.actuators is None:
         del d["actuators"]  # ideal actuators: resolved.yaml as without the key
     else:
@@ -2021,6 +2081,9 @@ def mission_schema() -> dict:
             o for o in options if o.get("type") == "null"
         ]
         prop["anyOf"] = options
+    each = schema["properties"]["gains_for"]["anyOf"][0]["additionalProperties"]
+    each.pop("discriminator", None)
+    each["oneOf" if "oneOf" in each else "anyOf"].append({"type": "string", "description": _FILE_FORM["gains"]})
     return schema
 
 

@@ -67,8 +67,9 @@ class MissionPath(NamedTuple):
 
 def with_controller(mission, controller: str):
     """``mission`` run by ``controller`` ('do_pan' or 'alos_pid') and a note for the user
-    (None if there is nothing to say): gains of the other kind are replaced by the shipped
-    gains of ``controller`` (:data:`auvpf.shipped.DEFAULTS`); the note names that file.
+    (None if there is nothing to say): gains of the other kind are replaced by the mission's
+    ``gains_for`` entry of ``controller``, or without one by the shipped gains of
+    ``controller`` (:data:`auvpf.shipped.DEFAULTS`); the note names that file.
     ConfigError (one line) when it is missing or the mission cannot take the controller."""
     from pydantic import ValidationError
 
@@ -78,7 +79,9 @@ def with_controller(mission, controller: str):
     if controller == mission.controller:
         return mission, None
     gains, note = None, None
-    if mission.gains.controller != controller:
+    if mission.gains.controller != controller and controller in (mission.gains_for or {}):
+        gains = mission.gains_for[controller]  # the mission's own gains of that controller
+    elif mission.gains.controller != controller:
         what = "alos_pid gains" if controller == "alos_pid" else "gains"
         path = shipped.default_file(what)
         if path is None:

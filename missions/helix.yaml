@@ -36,3 +36,5 @@ simulation:
   rtol: 1.0e-6          # per-step error tolerances
   atol: 1.0e-6
   output_step: 0.1      # s
+gains_for:                       # the baseline's gains for this vehicle (README, `gains_for`)
+  alos_pid: ../configs/gains/alos_pid.yaml

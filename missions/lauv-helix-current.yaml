@@ -52,3 +52,5 @@ simulation:
   duration: 200.0        # s: two and a half turns
   step: 0.002            # s, RK4
   output_step: 0.1
+gains_for:                       # the baseline's gains for this vehicle (README, `gains_for`)
+  alos_pid: ../configs/gains/alos_pid-lauv.yaml

@@ -24,3 +24,5 @@ simulation:
   duration: 300.0                # s
   step: 0.002                    # s: stable with these gains (docs/controller.md, "Integration and step size")
   output_step: 0.1               # s
+gains_for:                       # the baseline's gains for this vehicle (README, `gains_for`)
+  alos_pid: ../configs/gains/alos_pid.yaml

@@ -262,7 +262,7 @@ def test_cli_bad_actuators_exit_2_without_traceback(tmp_path):
     assert p.returncode == 2 and p.stdout == ""
     assert p.stderr == (f"{path}: actuators.tau_u.time_constant: a lag of 0.001 s is shorter than the RK4 step of "
                         "0.01 s, which would make the integration unstable (expected a time_constant of at least "
-                        "the step, a smaller simulation.step, or method: bs3) (line 38)\n")  # fmt: skip
+                        "the step, a smaller simulation.step, or method: bs3) (line 40)\n")  # fmt: skip
     assert list(tmp_path.iterdir()) == [path]
 
 

@@ -136,13 +136,18 @@ def test_pid_gains_follow_from_the_nominal_vehicle(vehicle):
         assert kp == pytest.approx(mjj * band.omega**2, rel=1e-15)
         assert kd == pytest.approx(2 * band.zeta * band.omega * mjj, rel=1e-15)
         assert ki == pytest.approx(mjj * band.omega**3 / 10, rel=1e-15)
-    assert (gf.pitch.omega, gf.pitch.zeta, gf.yaw.omega, gf.yaw.zeta) == (0.6, 0.8, 1.0, 0.8)  # MSS's values
+    # the shipped file's rule: zeta chosen so that the closed loop M e'' + (K_d + d) e' + K_p e
+    # has MSS's damping ratio 0.8 with the vehicle's own damping (configs/gains/alos_pid.yaml)
+    for band, mjj, djj in ((gf.pitch, m.vehicle.m55, m.vehicle.d55), (gf.yaw, m.vehicle.m66, m.vehicle.d66)):
+        assert band.zeta + djj / (2 * band.omega * mjj) == pytest.approx(0.8, abs=0.005)
     assert g.kp_phi == pytest.approx(nominal.m44 * gf.roll.omega**2)
     assert g.kd_phi == pytest.approx(2 * gf.roll.zeta * gf.roll.omega * nominal.m44)
     assert g.kp_u == pytest.approx(nominal.m11 * gf.surge.omega)
     assert g.ki_u == pytest.approx(nominal.m11 * gf.surge.omega**2 / 10)
     assert (g.d11, g.d_u2, g.d_u3) == (nominal.d11, nominal.d_u2, nominal.d_u3)
-    assert g.m_theta == pytest.approx(math.radians(20.0)) and g.delta_h == g.delta_v == 20.0
+    assert g.m_theta == pytest.approx(math.radians(20.0)) and (g.delta_h, g.delta_v) == (gf.delta_h, gf.delta_v)
+    # the crab-angle adaptation of the shipped file: gamma = U / (2 Delta^2) at U = 5 m/s
+    assert (g.gamma_h, g.gamma_v) == pytest.approx((5.0 / (2 * g.delta_h**2), 5.0 / (2 * g.delta_v**2)))
 
 
 def _mission(name: str, **update):
@@ -236,7 +241,8 @@ def test_a_bad_alos_gains_file_names_the_field(tmp_path):
 
 
 def test_run_controller_option_and_summary_name_the_controller(tmp_path):
-    r = _cli("run", ROOT / "missions" / "helix.yaml", "--controller", "alos_pid", "--no-plots", "-o", "h",
+    # helix-turn-first.yaml names no alos_pid gains (gains_for): the shipped ones are used
+    r = _cli("run", ROOT / "missions" / "helix-turn-first.yaml", "--controller", "alos_pid", "--no-plots", "-o", "h",
              cwd=tmp_path)  # fmt: skip
     assert r.returncode == 0, r.stderr
     assert r.stderr.endswith("auvpf: --controller alos_pid: the mission's gains are for do_pan; running with the "

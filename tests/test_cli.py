@@ -639,7 +639,7 @@ def test_schema_mission_is_json_with_the_mission_sections():
     res = runner().invoke(main, ["schema", "mission"])
     assert res.exit_code == 0
     schema = json.loads(res.stdout)
-    assert set(schema["properties"]) == {"name", "kind", "controller", "vehicle", "nominal_vehicle", "gains", "path",
+    assert set(schema["properties"]) == {"name", "kind", "controller", "vehicle", "nominal_vehicle", "gains", "gains_for", "path",
                                          "parking", "waypoints", "initial", "speed", "disturbance", "current",
                                          "actuators", "simulation"}  # fmt: skip
     assert "Surge mass" in schema["$defs"]["Vehicle"]["properties"]["m11"]["description"]

@@ -30,8 +30,10 @@ def _runner() -> CliRunner:
     return CliRunner()
 
 
-def _parking(tmp_path, duration=12.0, extra=""):
+def _parking(tmp_path, duration=12.0, extra="", gains_for=True):
     text = (ROOT / "missions" / "parking.yaml").read_text(encoding="utf-8").replace("../configs/", f"{CONFIGS}/")
+    if not gains_for:  # without the mission's alos_pid gains: the shipped ones, and a note
+        text = re.sub(r"(?m)^gains_for:.*\n  alos_pid:.*\n", "", text)
     text = re.sub(r"(?m)^(\s+duration:\s*)[^\s#]+", rf"\g<1>{duration!r}", text) + extra
     path = tmp_path / "p.yaml"
     path.write_text(text, encoding="utf-8")
@@ -213,7 +215,7 @@ def test_compare_both_controllers_same_mission(tmp_path):
     which a note says); the table's better column names the lower value."""
     from auvpf.missions import with_controller
 
-    path = _parking(tmp_path, 8.0)
+    path = _parking(tmp_path, 8.0, gains_for=False)
     out = tmp_path / "both"
     res = _runner().invoke(main, ["compare", str(path), "-o", str(out), "--workers", "2", "--controllers",
                                   "do_pan,alos_pid"])  # fmt: skip

@@ -108,6 +108,7 @@ def _outside(tmp_path, factor=1.3):
     data["vehicle"] = {**vehicle, "m22": vehicle["m22"] * factor}
     data["nominal_vehicle"] = vehicle
     data["gains"] = str(HELIX.parent / data["gains"])
+    data["gains_for"] = {k: str(HELIX.parent / v) for k, v in data["gains_for"].items()}
     path = tmp_path / "outside.yaml"
     path.write_text(yaml.safe_dump(data))
     return path

@@ -251,6 +251,10 @@ def _load_scenario(spec: Scenario, index: int, suite_file: Path, suite_data: Any
     try:
         raw = _config.read_yaml(mission_file, "mission")
         merged = _merge(raw, spec.overrides, mission_file.parent)
+        ctrl, table = merged.get("controller", "do_pan"), merged.get("gains_for")
+        if "gains" in spec.overrides and isinstance(table, dict) and ctrl in table:
+            # overridden gains are the mission's gains of its controller: its gains_for entry goes
+            merged["gains_for"] = {k: v for k, v in table.items() if k != ctrl} or None
         return _config.mission_from_mapping(merged, mission_file), []
     except ConfigError as exc:
         return None, _attribute(exc.messages, mission_file, spec.overrides, suite_file, suite_data, index, spec.name)

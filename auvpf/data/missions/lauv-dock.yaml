@@ -38,3 +38,5 @@ simulation:
   duration: 150.0
   step: 0.002
   output_step: 0.1
+gains_for:                       # the baseline's gains for this vehicle (README, `gains_for`)
+  alos_pid: ../configs/gains/alos_pid-lauv.yaml

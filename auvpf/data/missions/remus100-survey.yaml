@@ -90,3 +90,5 @@ simulation:
   duration: 374.0                # s: see the top of the file
   step: 0.005                    # s, RK4 (the fastest lag is 0.1 s)
   output_step: 0.1
+gains_for:                       # the baseline's gains for this vehicle (README, `gains_for`)
+  alos_pid: ../configs/gains/alos_pid-remus100.yaml

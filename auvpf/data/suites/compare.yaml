@@ -6,9 +6,10 @@
 #
 #     auvpf batch suites/compare.yaml --workers 2
 #
-# A scenario switches the controller with overrides {controller: alos_pid, gains:
-# ../configs/gains/alos_pid.yaml} (a gains file of the controller's kind; the path is
-# relative to the mission file). The expectations hold what was measured, with a margin.
+# A scenario switches the controller with overrides {controller: alos_pid}: each mission
+# names the alos_pid gains tuned for its vehicle in its key gains_for
+# (configs/gains/alos_pid.yaml, alos_pid-lauv.yaml, alos_pid-remus100.yaml). The
+# expectations hold what was measured, with a margin.
 name: compare
 scenarios:
   # --- the section 13.7 helix on the stand-in vehicle --------------------------------
@@ -21,7 +22,7 @@ scenarios:
       - status == ok
   - name: helix-alos_pid
     mission: ../missions/helix.yaml
-    overrides: {controller: alos_pid, gains: ../configs/gains/alos_pid.yaml}
+    overrides: {controller: alos_pid}
     runs: 20
     seed: 14
     dispersion: {parameter_spread: 0.15}
@@ -38,7 +39,7 @@ scenarios:
       - status == ok
   - name: lauv-current-alos_pid
     mission: ../missions/lauv-helix-current.yaml
-    overrides: {controller: alos_pid, gains: ../configs/gains/alos_pid.yaml}
+    overrides: {controller: alos_pid}
     runs: 10
     seed: 14
     dispersion: {parameter_spread: 0.15, current_speed_spread: 0.2, current_direction_spread: 0.5}
@@ -55,7 +56,7 @@ scenarios:
       - status == ok
   - name: survey-alos_pid
     mission: ../missions/remus100-survey.yaml
-    overrides: {controller: alos_pid, gains: ../configs/gains/alos_pid.yaml}
+    overrides: {controller: alos_pid}
     runs: 10
     seed: 14
     dispersion: {parameter_spread: 0.15}
@@ -85,7 +86,6 @@ scenarios:
     overrides:
       <<: *off_nominal
       controller: alos_pid
-      gains: ../configs/gains/alos_pid.yaml
     runs: 10
     seed: 14
     dispersion: *off_nominal_mc
