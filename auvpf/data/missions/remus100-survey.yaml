@@ -92,3 +92,5 @@ simulation:
   duration: 420.0                # s: the arrival comes at 373.8 s (376.3 s at most in suites/ci.yaml); the steady window is the last 40 %
   step: 0.005                    # s, RK4 (the fastest lag is 0.1 s)
   output_step: 0.1
+gains_for:                       # the baseline's gains for this vehicle (README, `gains_for`)
+  alos_pid: ../configs/gains/alos_pid-remus100.yaml
