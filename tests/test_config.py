@@ -58,8 +58,8 @@ def test_resolved_mission_round_trips_through_yaml_bit_for_bit(tmp_path):
 
 
 def test_resolved_mission_omits_an_unset_u_approach_max_and_keeps_a_set_one(tmp_path):
-    """Keys that issue 13 added are left out of resolved.yaml while unset (current,
-    actuators, gains.u_approach_max), so that the file stays as it was before them; a set
+    """Keys added later are left out of resolved.yaml while unset (current, actuators,
+    gains_for, gains.u_approach_max), so that the file stays as it was before them; a set
     bound is written and reloads to the same mission."""
     plain = resolved_mission_dict(load_mission(HELIX))
     assert "u_approach_max" not in plain["gains"] and "current" not in plain and "actuators" not in plain

@@ -82,7 +82,8 @@ class Dispersion(StrictModel):
 ExpectationText = Annotated[
     str,
     AfterValidator(_expectation_text),
-    Field(description="'METRIC OP VALUE' or 'pQ(METRIC) OP VALUE' (module auvpf.batch)."),
+    Field(description="'METRIC OP VALUE', 'pQ(METRIC) OP VALUE' or 'fraction(METRIC OP VALUE) OP NUMBER' "
+          "(module auvpf.batch)."),
 ]
 
 
@@ -113,9 +114,10 @@ class Scenario(StrictModel):
     )
     expectations: list[ExpectationText] = Field(
         default_factory=list,
-        description="Checks on each run's summary ('steady.d_e_max <= 1.0', m) or on a percentile "
-        "over the runs ('p95(steady.d_e_max) <= 0.5'); 'status == ok' is implied unless status "
-        "is named.",
+        description="Checks on each run's summary ('steady.d_e_max <= 1.0', m), on a percentile "
+        "over the runs ('p95(steady.d_e_max) <= 0.5'), or on the fraction of the runs, 0 to 1, for "
+        "which a check holds ('fraction(status == ok) >= 0.9'); 'status == ok' is implied on every "
+        "run unless status is named (a fraction that names status replaces it).",
     )
 
 
@@ -251,6 +253,10 @@ def _load_scenario(spec: Scenario, index: int, suite_file: Path, suite_data: Any
     try:
         raw = _config.read_yaml(mission_file, "mission")
         merged = _merge(raw, spec.overrides, mission_file.parent)
+        ctrl, table = merged.get("controller", "do_pan"), merged.get("gains_for")
+        if "gains" in spec.overrides and isinstance(table, dict) and ctrl in table:
+            # overridden gains are the mission's gains of its controller: its gains_for entry goes
+            merged["gains_for"] = {k: v for k, v in table.items() if k != ctrl} or None
         return _config.mission_from_mapping(merged, mission_file), []
     except ConfigError as exc:
         return None, _attribute(exc.messages, mission_file, spec.overrides, suite_file, suite_data, index, spec.name)
