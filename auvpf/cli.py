@@ -585,9 +585,14 @@ def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | No
 @click.option("-o", "--output", "outdir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Output folder [default: runs/compare/<mission name>/ under the current directory].")
 @click.option("--runs", type=click.IntRange(min=1), default=None,
-              help="Monte Carlo runs per controller, the same draws for each (the plant's parameters x "
-                   "U(1 +- 0.15)) [default: none, the nominal run only].")
+              help="Monte Carlo runs per controller, the same draws for each (by default the plant's "
+                   "parameters x U(1 +- 0.15)) [default: none, the nominal run only].")
 @click.option("--seed", type=click.IntRange(min=0), default=None, help="Seed of the draws (with --runs) [default: 0].")
+@click.option("--dispersion", "dispersion", multiple=True, metavar="KEY=VALUE",
+              help="With --runs: a key of the Monte Carlo dispersion, as a suite scenario's dispersion "
+                   "(parameter_spread, disturbance_amplitude_spread, disturbance_phase, position_sigma, "
+                   "attitude_sigma, current_speed_spread, current_direction_spread, current_seed); "
+                   "repeatable; a key not given keeps its default (parameter_spread 0.15, the others off).")
 @click.option("--workers", type=click.IntRange(min=1), default=None,
               help="Local worker processes [default: the CPUs available].")
 @plots_option
@@ -595,7 +600,8 @@ def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | No
 @force_option
 @click.pass_context
 def compare(ctx: click.Context, mission: Path, controllers: str | None, outdir: Path | None, runs: int | None,
-            seed: int | None, workers: int | None, plots: bool, quiet: bool, force: bool) -> None:
+            seed: int | None, dispersion: tuple[str, ...], workers: int | None, plots: bool, quiet: bool,
+            force: bool) -> None:
     """Run the MISSION with each controller (and a Monte Carlo with --runs) and compare the
     common metrics: comparison.csv, comparison.json, figures, and a table on stdout.
     Exit code 0 when every run ended ok, 1 when one failed, 2 for invalid input."""
@@ -603,9 +609,12 @@ def compare(ctx: click.Context, mission: Path, controllers: str | None, outdir: 
 
     if seed is not None and runs is None:
         raise click.UsageError("--seed needs --runs")
+    if dispersion and runs is None:
+        raise click.UsageError("--dispersion needs --runs")
     m = _load(mission)
     try:
         names = compare_.parse_controllers(controllers) if controllers is not None else compare_.default_controllers()
+        drawn = compare_.parse_dispersion(dispersion, m) if dispersion else None
     except ConfigError as exc:
         raise InputError(exc.messages) from None
     outdir = outdir if outdir is not None else Path("runs") / "compare" / m.name
@@ -615,8 +624,8 @@ def compare(ctx: click.Context, mission: Path, controllers: str | None, outdir: 
     with _sigterm_interrupts():
         try:
             with _progress(1, not quiet and _interactive()) as progress:
-                result = compare_.compare(m, names, outdir, runs=runs or 0, seed=seed or 0, workers=workers,
-                                          force=force, plots=plots, progress=progress)  # fmt: skip
+                result = compare_.compare(m, names, outdir, runs=runs or 0, seed=seed or 0, dispersion=drawn,
+                                          workers=workers, force=force, plots=plots, progress=progress)  # fmt: skip
         except ConfigError as exc:
             raise InputError(exc.messages) from None
         except OSError as exc:

@@ -2,10 +2,12 @@
 
 :func:`compare` runs the mission once per controller as given (the *nominal* run) and,
 with ``runs`` N, a Monte Carlo of N runs per controller with the **same draws** for
-each (:func:`auvpf.batch.draw_mission` with the batch dispersion's defaults: every true
-vehicle parameter x U(1 +- 0.15), the controller keeps the nominal vehicle; run i of
-every controller draws from the same ``SeedSequence(seed, spawn_key=(i, k))``). The
-runs go to the batch package's local worker processes (:mod:`auvpf.batch.local`).
+each (:func:`auvpf.batch.draw_mission` with a :class:`auvpf.batch.Dispersion`, by default
+the batch dispersion's defaults: every true vehicle parameter x U(1 +- 0.15), the
+controller keeps the nominal vehicle; ``--dispersion KEY=VALUE`` sets its keys, parsed by
+:func:`parse_dispersion`; run i of every controller draws from the same
+``SeedSequence(seed, spawn_key=(i, k))``). The runs go to the batch package's local
+worker processes (:mod:`auvpf.batch.local`).
 
 Every metric compared is a common one, defined the same way for every controller
 (:data:`METRICS`: the true distance to the path, the depth and heading errors against
@@ -21,7 +23,8 @@ staged and moved into place together (:func:`auvpf.folders.commit`), comparison.
 comparison.csv        one row per controller and run (``nominal``, then 0 .. N-1): the
                       controller, run, seed, status, reason, then every metric of
                       :data:`METRICS` and the wall time
-comparison.json       the mission, the controllers, runs and seed, the metrics (unit, which
+comparison.json       the mission, the controllers, runs, seed and dispersion (every key of
+                      :class:`auvpf.batch.Dispersion`; null without runs), the metrics (unit, which
                       way is better), the table printed (per metric and controller: the
                       nominal value, or with runs the median and 95th percentile over the
                       runs that ended ok) and every row
@@ -69,6 +72,7 @@ __all__ = [
     "controller_names",
     "default_controllers",
     "parse_controllers",
+    "parse_dispersion",
     "with_controller",
     "run_compare_task",
 ]
@@ -157,6 +161,54 @@ def parse_controllers(text: str) -> tuple[str, ...]:
     if problems:
         raise ConfigError(list(dict.fromkeys(problems)))
     return names
+
+
+def parse_dispersion(items: Sequence[str], mission: Mission) -> Any:
+    """The :class:`auvpf.batch.Dispersion` of ``--dispersion KEY=VALUE`` options (a key
+    not given keeps its default, as in a suite scenario; VALUE read as a YAML scalar, so
+    ``true``, ``0.05``), validated by that model; ConfigError with one line per problem,
+    each naming the option and the key: an item without ``=``, an unknown key, a key given
+    twice, a value the model refuses, a current dispersion for a mission without one."""
+    from pydantic import ValidationError
+
+    from auvpf import config as _config
+    from auvpf.batch import Dispersion
+
+    keys = list(Dispersion.model_fields)
+    data: dict[str, Any] = {}
+    raw: dict[str, str] = {}
+    problems = []
+    for item in items:
+        key, eq, text = (part.strip() for part in item.partition("="))
+        if not eq or not key:
+            problems.append(f"--dispersion {item!r}: expected KEY=VALUE, for example parameter_spread=0.05")
+        elif key not in keys:
+            close = _config.close_key(key, keys)
+            hint = f"did you mean {close!r}? " if close else ""
+            problems.append(f"--dispersion {key}: unknown key ({hint}expected one of: {', '.join(keys)})")
+        elif key in data:
+            problems.append(f"--dispersion {key}: given twice (expected each key once)")
+        else:
+            try:
+                data[key] = _config.parse_yaml(text, f"--dispersion {key}", "value") if text else None
+            except ConfigError:
+                data[key] = text  # not a YAML scalar: the model says what it expected
+            raw[key] = text
+    if not problems:
+        try:
+            dispersion = Dispersion.model_validate(data)
+        except ValidationError as exc:
+            problems += [f"--dispersion {'.'.join(map(str, loc))}: {text}"
+                         for loc, _, text in _config._problems(exc, data, model=Dispersion)]  # fmt: skip
+        else:
+            if dispersion.disperses_current and mission.current is None:
+                key = next(k for k in ("current_speed_spread", "current_direction_spread", "current_seed")
+                           if getattr(dispersion, k))  # fmt: skip
+                problems.append(f"--dispersion {key}: the mission has no current to disperse (expected a "
+                                "mission with a 'current' key, or no current dispersion)")  # fmt: skip
+    if problems:
+        raise ConfigError(problems)
+    return dispersion
 
 
 def with_controller(mission: Mission, name: str) -> tuple[Mission, str | None]:
@@ -251,6 +303,7 @@ class Comparison:
     wall_time_s: float
     series: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)  # controllers run with the shipped gains of their kind
+    dispersion: Any = None  # the auvpf.batch.Dispersion of the runs (None without runs)
 
     @property
     def failed(self) -> list[dict]:
@@ -273,8 +326,9 @@ class Comparison:
                for r in rows]  # fmt: skip
         n = self.table[0]["values"] if self.table else {}
         common = next((v["n"] for v in n.values() if v), 0) if mc else 0
-        what = (f"median / p95 over the {common} of {self.runs} runs (seed {self.seed}) that ended ok for "
-                f"{'every controller' if len(self.controllers) > 1 else 'it'}") if mc else "nominal run"  # fmt: skip
+        what = (f"median / p95 over the {common} of {self.runs} runs (seed {self.seed}{self._dispersion_text()}) "
+                f"that ended ok for {'every controller' if len(self.controllers) > 1 else 'it'}"
+                if mc else "nominal run")  # fmt: skip
         out.insert(0, f"{self.mission}: {' vs '.join(self.controllers)}, {what}")
         out[1:1] = [f"{self.mission}: {n}" for n in self.notes]
         for r in self.failed:
@@ -283,9 +337,25 @@ class Comparison:
         out.append(f"{self.mission}: {len(self.rows)} run(s) in {self.wall_time_s:.1f} s -> {self.outdir}")
         return out
 
+    def _dispersion_text(self) -> str:
+        """``; dispersion KEY=VALUE ...``: the keys that differ from their defaults ("" for
+        the default dispersion)."""
+        from auvpf.batch import Dispersion
+
+        if self.dispersion is None:
+            return ""
+        default = Dispersion().model_dump()
+        changed = [f"{k}={_value_text(v)}" for k, v in self.dispersion.model_dump().items() if v != default[k]]
+        return f"; dispersion {' '.join(changed)}" if changed else ""
+
     def _ok_text(self, c: str) -> str:
         mine = [r for r in self.rows if r["controller"] == c and (r["run"] != "nominal" or self.runs == 0)]
         return f"{sum(r['status'] == 'ok' for r in mine)}/{len(mine)}"
+
+
+def _value_text(v: Any) -> str:
+    """A dispersion value as written on the command line: true/false, a float's repr."""
+    return ("true" if v else "false") if isinstance(v, bool) else repr(v)
 
 
 def _cell(v: dict | None, mc: bool) -> str:
@@ -300,15 +370,15 @@ def _g(x: float | None) -> str:
     return "-" if x is None else f"{x:.4g}"
 
 
-def _tasks(mission: Mission, controllers: Sequence[str], runs: int, seed: int) -> tuple[list, list[str]]:
-    """The nominal run of each controller, then its Monte Carlo runs (the same draws); and
-    the notes of the controllers run with shipped gains."""
+def _tasks(mission: Mission, controllers: Sequence[str], runs: int, seed: int,
+           dispersion: Any) -> tuple[list, list[str]]:  # fmt: skip
+    """The nominal run of each controller, then its Monte Carlo runs (the same draws with
+    ``dispersion``); and the notes of the controllers run with shipped gains."""
     from pydantic import ValidationError
 
-    from auvpf.batch import Dispersion, Task, draw_mission, series_step
+    from auvpf.batch import Task, draw_mission, series_step
 
     tasks, notes = [], []
-    dispersion = Dispersion()
     for c in controllers:
         m, note = with_controller(mission, c)
         if note:
@@ -371,11 +441,12 @@ def _better(values: dict[str, dict | None], mc: bool) -> str | None:
 
 
 def compare(mission: Mission, controllers: Sequence[str], outdir: Path, *, runs: int = 0, seed: int = 0,
-            workers: int | None = None, force: bool = False, plots: bool = True,
+            dispersion: Any = None, workers: int | None = None, force: bool = False, plots: bool = True,
             progress: Callable[[int, int], None] | None = None,
             runner: Callable[[Any], dict] = run_compare_task) -> Comparison:  # fmt: skip
     """Run ``mission`` with each controller (and ``runs`` Monte Carlo runs each, seed
-    ``seed``) and write the outputs of the module docstring into ``outdir``. ConfigError
+    ``seed``, drawn with ``dispersion``, an :class:`auvpf.batch.Dispersion`, default
+    ``Dispersion()``) and write the outputs of the module docstring into ``outdir``. ConfigError
     for bad input (a controller the mission cannot take, a folder that holds a comparison
     without ``force`` or is in use); OSError when the outputs cannot be written. A run
     that fails or raises is a row with its status, not an exception."""
@@ -383,9 +454,12 @@ def compare(mission: Mission, controllers: Sequence[str], outdir: Path, *, runs:
     from auvpf.batch.local import _execute_local, default_workers
 
     start = time.perf_counter()
+    from auvpf.batch import Dispersion
+
     if runs < 0:
         raise ConfigError([f"--runs: must be >= 0 (got {runs})"])
-    tasks, notes = _tasks(mission, controllers, runs, seed)
+    dispersion = (dispersion if dispersion is not None else Dispersion()) if runs else None
+    tasks, notes = _tasks(mission, controllers, runs, seed, dispersion)
     outdir = Path(outdir)
     if outdir.exists() and not outdir.is_dir():
         raise ConfigError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
@@ -416,7 +490,7 @@ def compare(mission: Mission, controllers: Sequence[str], outdir: Path, *, runs:
         table = _table(rows, controllers, runs, mission)
         series = {t.scenario: outcomes[t.key]["series"] for t in tasks if t.run == NOMINAL}
         result = Comparison(mission.name, mission.kind, tuple(controllers), runs, seed, outdir, rows, table,
-                            time.perf_counter() - start, series, notes)  # fmt: skip
+                            time.perf_counter() - start, series, notes, dispersion)  # fmt: skip
         _write(result, mission, plots)
     result.wall_time_s = time.perf_counter() - start
     return result
@@ -436,8 +510,6 @@ def _csv_text(rows: list[dict]) -> str:
 
 
 def _json_text(c: Comparison, mission: Mission) -> str:
-    from auvpf.batch import Dispersion
-
     doc = {
         "mission": c.mission,
         "kind": c.kind,
@@ -445,7 +517,7 @@ def _json_text(c: Comparison, mission: Mission) -> str:
         "notes": list(c.notes),
         "runs": c.runs,
         "seed": c.seed,
-        "dispersion": Dispersion().model_dump() if c.runs else None,
+        "dispersion": c.dispersion.model_dump() if c.dispersion is not None else None,
         "steady_from_t": (1.0 - 0.4) * mission.simulation.duration,
         "metrics": [{"key": m.key, "label": m.label, "unit": m.unit, "better": "lower"}
                     for m in METRICS if m.applies(mission)],  # fmt: skip

@@ -21,6 +21,7 @@ from auvpf.cli import main
 from auvpf.config import load_mission
 
 CONFIGS = ROOT / "configs"
+DISPERSION_KEYS = ", ".join(Dispersion.model_fields)
 FIRST = CMP.controller_names()[0]
 
 
@@ -61,7 +62,7 @@ def test_compare_nominal_rows_are_the_runs_summaries(tmp_path):
         if m.applies(load_mission(path)):
             assert rows[0][m.key] == repr(_at(summary, m.key)), m.key
     doc = json.loads((out / CMP.JSON_FILE).read_text())
-    assert doc["controllers"] == [FIRST] and doc["runs"] == 0 and len(doc["rows"]) == 1
+    assert doc["controllers"] == [FIRST] and doc["runs"] == 0 and len(doc["rows"]) == 1 and doc["dispersion"] is None
     lines = res.output.splitlines()
     assert lines[0] == f"parking: {FIRST}, nominal run"
     assert re.match(r"^runs ok\s+1/1$", lines[2])
@@ -97,10 +98,37 @@ def test_compare_monte_carlo_uses_the_batch_draws(tmp_path):
         assert rows[1 + i]["steady.dist_path_max"] == repr(s["steady"]["dist_path_max"])
         energies.append(s["effort"]["energy_J"])
     assert (out / "distributions.png").stat().st_size > 0
+    assert json.loads((out / CMP.JSON_FILE).read_text())["dispersion"] == Dispersion().model_dump()
     line = next(ln for ln in res.output.splitlines() if ln.startswith("energy, int |tau_u u| dt"))
     median, p95 = sum(energies) / 2, energies[0] + 0.95 * (energies[1] - energies[0])
     assert line.split()[-4:-1] == [f"{median:.4g}", "/", f"{p95:.4g}"]
     assert res.output.splitlines()[0] == f"parking: {FIRST}, median / p95 over the 2 of 2 runs (seed 5) that ended ok for it"
+
+
+def test_compare_runs_with_the_dispersion_given(tmp_path):
+    """--dispersion KEY=VALUE (repeated): run i is drawn as a batch scenario with that
+    dispersion draws it (the keys not given at their defaults); comparison.json echoes
+    every key; the first line names the keys that differ from their defaults."""
+    path = _parking(tmp_path, 8.0)
+    out = tmp_path / "mc"
+    res = _runner().invoke(main, ["compare", str(path), "-o", str(out), "--runs", "2", "--seed", "5", "--workers", "2",
+                                  "--controllers", FIRST, "--no-plots", "--dispersion", "parameter_spread=0.05",
+                                  "--dispersion", " position_sigma = 0.5", "--dispersion", "disturbance_phase=true"])  # fmt: skip
+    assert res.exit_code == 0, res.output + res.stderr
+    dispersion = Dispersion(parameter_spread=0.05, position_sigma=0.5, disturbance_phase=True)
+    m = load_mission(path)
+    rows = _rows(out)
+    for i in (0, 1):
+        s = report.summarise(simulate.run(draw_mission(m, dispersion, 5, i)))
+        assert rows[1 + i]["effort.energy_J"] == repr(s["effort"]["energy_J"]), i
+    default = report.summarise(simulate.run(draw_mission(m, Dispersion(), 5, 0)))
+    assert rows[1]["effort.energy_J"] != repr(default["effort"]["energy_J"]), "the dispersion given is used"
+    doc = json.loads((out / CMP.JSON_FILE).read_text())
+    assert doc["dispersion"] == {**Dispersion().model_dump(), "parameter_spread": 0.05, "position_sigma": 0.5,
+                                 "disturbance_phase": True}  # fmt: skip
+    assert res.output.splitlines()[0] == (f"parking: {FIRST}, median / p95 over the 2 of 2 runs (seed 5; dispersion "
+                                          "parameter_spread=0.05 disturbance_phase=true position_sigma=0.5) that "
+                                          "ended ok for it")  # fmt: skip
 
 
 def test_compare_a_failed_run_is_a_row_and_exit_code_1(tmp_path):
@@ -132,6 +160,23 @@ def test_compare_a_failed_run_is_a_row_and_exit_code_1(tmp_path):
                                          f"commas, from: {', '.join(CMP.controller_names())})\n"),
         (["--runs", "0"], None),
         (["--seed", "1"], None),
+        (["--dispersion", "parameter_spread=0.1"], None),
+        (["--runs", "2", "--dispersion", "parameter_spread=2"], "--dispersion parameter_spread: must be < 1 (got 2)\n"),
+        (["--runs", "2", "--dispersion", "position_sigma=west"], "--dispersion position_sigma: must be a number (got 'west')\n"),
+        (["--runs", "2", "--dispersion", "attitude_sigma="], "--dispersion attitude_sigma: must be a number (got nothing)\n"),
+        (["--runs", "2", "--dispersion", "parameter_spred=0.1"], "--dispersion parameter_spred: unknown key (did you mean "
+         f"'parameter_spread'? expected one of: {DISPERSION_KEYS})\n"),
+        (["--runs", "2", "--dispersion", "colour=red"], f"--dispersion colour: unknown key (expected one of: {DISPERSION_KEYS})\n"),
+        (["--runs", "2", "--dispersion", "parameter_spread"], "--dispersion 'parameter_spread': expected KEY=VALUE, for "
+         "example parameter_spread=0.05\n"),
+        (["--runs", "2", "--dispersion", "position_sigma=1", "--dispersion", "position_sigma=2"],
+         "--dispersion position_sigma: given twice (expected each key once)\n"),
+        (["--runs", "2", "--dispersion", "current_speed_spread=0.2"], "--dispersion current_speed_spread: the mission has "
+         "no current to disperse (expected a mission with a 'current' key, or no current dispersion)\n"),
+        (["--runs", "2", "--dispersion", "parameter_spread=-1", "--dispersion", "colour=red"],
+         f"--dispersion colour: unknown key (expected one of: {DISPERSION_KEYS})\n"),
+        (["--runs", "2", "--dispersion", "parameter_spread=-1", "--dispersion", "position_sigma=-2"],
+         "--dispersion parameter_spread: must be >= 0 (got -1)\n--dispersion position_sigma: must be >= 0 (got -2)\n"),
     ],
 )  # fmt: skip
 def test_compare_bad_input_exit_2_nothing_written(tmp_path, args, message):
