@@ -245,18 +245,6 @@ def _derived(summary: dict) -> dict:
     return s
 
 
-def _surge_through_water(traj: np.ndarray, cols: list[str]) -> np.ndarray:
-    """u - u_c, m/s: the surge speed through the water, u_c = (R^T V_c)_x the body-frame
-    surge component of the current V_c (north, east, down) at attitude (theta, psi);
-    u itself without current columns."""
-    u = traj[:, cols.index("u")]
-    if "current_x" not in cols:
-        return u.copy()
-    th, psi = traj[:, cols.index("theta")], traj[:, cols.index("psi")]
-    vc = [traj[:, cols.index(f"current_{a}")] for a in "xyz"]
-    return u - (np.cos(th) * np.cos(psi) * vc[0] + np.cos(th) * np.sin(psi) * vc[1] - np.sin(th) * vc[2])
-
-
 def run_compare_task(task: Any) -> dict:
     """Simulate one run of a comparison (in a worker; ``task`` a :class:`auvpf.batch.Task`,
     ``task.run`` :data:`NOMINAL` for a nominal run). Returns ``{"summary", "series",
@@ -280,7 +268,9 @@ def run_compare_task(task: Any) -> dict:
             for n in _TAUS:  # the commanded inputs, where the actuators make them differ
                 if f"{n}_cmd" in cols:
                     series[f"{n}_cmd"] = traj[::stride, cols.index(f"{n}_cmd")].copy()
-            series["u_flow"] = _surge_through_water(traj[::stride], cols)
+            flow = ("u", "theta", "psi", "current_x", "current_y", "current_z")
+            series["u_flow"] = np.array(report._flow_speed({n: traj[::stride, cols.index(n)] for n in flow
+                                                           if n in cols}))  # fmt: skip
         return {"summary": summary, "series": series, "wall_time_s": time.perf_counter() - start,
                 "error": "", "reason": ""}  # fmt: skip
     except Exception as exc:  # noqa: BLE001 - a failing run is reported as failed
@@ -510,6 +500,8 @@ def _csv_text(rows: list[dict]) -> str:
 
 
 def _json_text(c: Comparison, mission: Mission) -> str:
+    from auvpf.simulate import steady_from
+
     doc = {
         "mission": c.mission,
         "kind": c.kind,
@@ -518,7 +510,7 @@ def _json_text(c: Comparison, mission: Mission) -> str:
         "runs": c.runs,
         "seed": c.seed,
         "dispersion": c.dispersion.model_dump() if c.dispersion is not None else None,
-        "steady_from_t": (1.0 - 0.4) * mission.simulation.duration,
+        "steady_from_t": steady_from(mission),
         "metrics": [{"key": m.key, "label": m.label, "unit": m.unit, "better": "lower"}
                     for m in METRICS if m.applies(mission)],  # fmt: skip
         "table": c.table,
@@ -541,9 +533,9 @@ def _write(c: Comparison, mission: Mission, plots: bool) -> None:
     """Stage every file, then move them into place together, comparison.json last
     (:func:`auvpf.folders.commit`); figures of an earlier comparison not drawn now are
     removed."""
-    from auvpf import folders
+    from auvpf.folders import Staging
 
-    staged: dict[str, Path] = {}
+    stage = Staging(c.outdir)
     try:
         files = {CSV_FILE: _csv_text(c.rows).encode("utf-8"), JSON_FILE: _json_text(c, mission).encode("utf-8")}
         if plots:
@@ -551,13 +543,9 @@ def _write(c: Comparison, mission: Mission, plots: bool) -> None:
 
             files.update(draw(c, mission))
         for name, data in files.items():
-            tmp = folders.temporary(c.outdir / name)
-            with open(tmp, "xb") as fh:
-                fh.write(data)
-            staged[name] = tmp
+            stage.write(name, data)
     except BaseException:
-        for tmp in staged.values():
-            tmp.unlink(missing_ok=True)
+        stage.discard()
         raise
-    remove = [n for n in FIGURES if n not in staged and os.path.lexists(c.outdir / n)]
-    folders.commit(c.outdir, staged, remove=remove, last=JSON_FILE)
+    remove = [n for n in FIGURES if n not in stage.done and os.path.lexists(c.outdir / n)]
+    stage.commit(remove=remove, last=JSON_FILE)

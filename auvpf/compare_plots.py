@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from . import report as R
+from .simulate import steady_from
 
 _TAUS = (("tau_u", "N"), ("tau_p", "N m"), ("tau_q", "N m"), ("tau_r", "N m"))
 _NAMES = {"tau_u": r"$\tau_u$ (surge)", "tau_p": r"$\tau_p$ (roll)", "tau_q": r"$\tau_q$ (pitch)",
@@ -60,18 +61,10 @@ def _path_points(mission: Any, series: dict) -> np.ndarray:
     return np.array([path_eval(mp.kind, mp.prm, v)[:3] for v in grid])
 
 
-def _marks(mission: Any) -> tuple[np.ndarray, str] | None:
-    if mission.kind == "waypoints":
-        return np.asarray(mission.waypoints.points, dtype=float), "waypoints"
-    if mission.kind == "parking":
-        return np.asarray([mission.parking.position], dtype=float), "parking point"
-    return None
-
-
 def _trajectories(c: Any, mission: Any, series: dict) -> bytes:
     col = _colours(c)
     path = _path_points(mission, series)
-    marks = _marks(mission)
+    marks = R._marks(mission)
     fig = R._figure((12.0, 5.6), left=0.06, right=0.99, bottom=0.17, top=0.9, wspace=0.08)
     a = fig.add_subplot(1, 2, 1)
     b = fig.add_subplot(1, 2, 2, projection="3d")
@@ -107,15 +100,11 @@ def _trajectories(c: Any, mission: Any, series: dict) -> bytes:
     return _png(fig)
 
 
-def _window(mission: Any) -> float:
-    return (1.0 - R.STEADY_FRACTION) * float(mission.simulation.duration)
-
-
 def _errors(c: Any, mission: Any, series: dict) -> bytes:
     """Distance to the path (log), depth error and heading error against t, whole run
     (left) and the steady window (right, where the start-up no longer sets the scale)."""
     col = _colours(c)
-    from_t = _window(mission)
+    from_t = steady_from(mission)
     fig = R._figure((12.0, 8.2), left=0.08, right=0.98, bottom=0.1, top=0.92, hspace=0.45, wspace=0.2)
     axes = fig.subplots(3, 2)
     rows = (("dist_path", "distance to the path [m]", True), ("depth_error", r"depth error $z - z_c$ [m]", False),
@@ -168,7 +157,7 @@ def _inputs(c: Any, mission: Any, series: dict) -> bytes:
     """Each input against t per controller: applied (solid), commanded where it differs
     (thin dashed), the actuator limits (grey dashed); whole run and steady window."""
     col = _colours(c)
-    from_t = _window(mission)
+    from_t = steady_from(mission)
     limits, u_ref = input_limits(mission)
     fig = R._figure((12.0, 9.5), left=0.09, right=0.98, bottom=0.12, top=0.93, hspace=0.5, wspace=0.22)
     axes = fig.subplots(4, 2)

@@ -7,6 +7,8 @@ leftovers of a killed writer cleared away.
   at once with :class:`FolderBusy`, which names the holder's process id. With the lock
   held, the leftovers of an earlier writer that was killed are cleared: a commit it
   left half-done is rolled back (see below) and its temporary files are removed.
+* :class:`Staging` writes a writer's files as temporary files in the folder and commits
+  them together (:func:`commit`), or discards them.
 * :func:`commit` moves complete temporary files into place together: the files they
   replace are first renamed aside, then the new ones are renamed in, the one named
   ``last`` at the end; if any rename fails, the new files are taken out and the old ones
@@ -36,6 +38,7 @@ __all__ = [
     "JOURNAL_FILE",
     "LOCK_FILE",
     "FolderBusy",
+    "Staging",
     "atomic",
     "claim",
     "commit",
@@ -301,6 +304,48 @@ def commit(folder: Path, staged: Mapping[str, Path], remove: Sequence[str] = (),
         finally:
             for tmp in staged.values():
                 Path(tmp).unlink(missing_ok=True)
+
+
+class Staging:
+    """Temporary files in ``outdir`` (:func:`temporary`) that :meth:`commit` moves into
+    place together; ``done`` maps each final name to its complete temporary file."""
+
+    def __init__(self, outdir: Path):
+        self.outdir = Path(outdir)
+        self.done: dict[str, Path] = {}  # final name -> complete temporary file
+
+    @contextmanager
+    def open(self, name: str) -> Iterator[BinaryIO]:
+        """A new temporary file for ``name``, open for binary writing; staged when the
+        block ends without an exception, removed otherwise."""
+        tmp = temporary(self.outdir / name)
+        try:
+            with open(tmp, "xb") as fh:
+                yield fh
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
+        self.done[name] = tmp
+
+    def write(self, name: str, data: bytes) -> None:
+        """Stage ``data`` as the file ``name``."""
+        with self.open(name) as fh:
+            fh.write(data)
+
+    def discard(self) -> None:
+        """Remove every staged file (the folder stays as it was)."""
+        for tmp in self.done.values():
+            tmp.unlink(missing_ok=True)
+        self.done.clear()
+
+    def commit(self, remove: Sequence[str] = (), last: str | None = None) -> None:
+        """Move every staged file into place and remove the files ``remove`` of an
+        earlier writer, ``last`` at the end, all or nothing (:func:`commit`): if a rename
+        fails the folder is left as it was."""
+        try:
+            commit(self.outdir, dict(self.done), remove=remove, last=last)
+        finally:
+            self.done.clear()
 
 
 def _roll_back(folder: Path, tag: str, moved: list[str], placed: list[str], journal: Path) -> None:

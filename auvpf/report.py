@@ -61,7 +61,7 @@ import yaml
 
 from auvpf import simulate
 from auvpf.config import resolved_mission_dict
-from auvpf.folders import atomic, commit, temporary, write_atomic
+from auvpf.folders import Staging, atomic, write_atomic
 
 __all__ = [
     "write_file_atomic",
@@ -313,39 +313,6 @@ def write_file_atomic(path: Path, data: bytes) -> None:
     write_atomic(path, data)
 
 
-class _Staging:
-    """Temporary files in ``outdir`` that :meth:`commit` moves into place together."""
-
-    def __init__(self, outdir: Path):
-        self.outdir = outdir
-        self.done: dict[str, Path] = {}  # final name -> complete temporary file
-
-    @contextmanager
-    def open(self, name: str) -> Iterator[Any]:
-        tmp = temporary(self.outdir / name)
-        try:
-            with open(tmp, "xb") as fh:
-                yield fh
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
-        self.done[name] = tmp
-
-    def discard(self) -> None:
-        for tmp in self.done.values():
-            tmp.unlink(missing_ok=True)
-        self.done.clear()
-
-    def commit(self, remove: Sequence[str] = (), last: str | None = None) -> None:
-        """Move every staged file into place and remove the files ``remove`` of an
-        earlier run, ``last`` at the end, all or nothing (:func:`auvpf.folders.commit`):
-        if a rename fails the folder is left as it was."""
-        try:
-            commit(self.outdir, dict(self.done), remove=remove, last=last)
-        finally:
-            self.done.clear()
-
-
 def existing_outputs(outdir: Path) -> list[str]:
     """The files of :data:`OUTPUT_FILES` present in ``outdir`` (empty if it does not exist)."""
     outdir = Path(outdir)
@@ -406,7 +373,7 @@ def write_outputs(result: Any, outdir: Path, plots: bool = True) -> dict:
     outdir.mkdir(parents=True, exist_ok=True)
     summary = summarise(result)
     resolved = yaml.safe_dump(resolved_mission_dict(result.mission), sort_keys=False)
-    stage = _Staging(outdir)
+    stage = Staging(outdir)
     try:
         with stage.open("resolved.yaml") as fh:
             _write_text(fh, resolved)
@@ -602,10 +569,10 @@ def write_plots(result: Any, outdir: Path) -> None:
     _draw_plots(result, lambda name: atomic(outdir / name))
 
 
-def _marks(result: Any):
-    """(points (N x 3), label) to mark in the path figures: the waypoints, or the
-    parking point; None for path following."""
-    m = result.mission
+def _marks(m: Any) -> tuple[np.ndarray, str] | None:
+    """(points (N x 3), label) to mark in the path figures of mission ``m`` (here and in
+    :mod:`auvpf.compare_plots`): the waypoints, or the parking point; None for path
+    following."""
     if getattr(m, "kind", "path_following") == "waypoints":
         return np.asarray(m.waypoints.points, dtype=float), "waypoints"
     if getattr(m, "kind", "path_following") == "parking":
@@ -889,7 +856,7 @@ def _draw_all(result: Any, opener: Callable[[str], Any]) -> None:
     t = c["t"]
     kind = getattr(result.mission, "kind", "path_following")
     title_3d, title_plane = _TITLES[_title_key(result.mission)]
-    marks = _marks(result)
+    marks = _marks(result.mission)
     delta_e = result.mission.gains.delta_e
     alos = getattr(result.mission, "controller", "do_pan") == "alos_pid"
     vv = "path point" if alos else "virtual vessel"  # alos_pid: p_d(s) is the vehicle's projection on the path

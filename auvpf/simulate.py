@@ -63,6 +63,7 @@ __all__ = [
     "SPEED_LIMIT",
     "RATE_LIMIT",
     "STEADY_FRACTION",
+    "steady_from",
     "peak_figures",
     "DE_STAR",
     "AE_STAR",
@@ -78,6 +79,12 @@ point p_c = p_d(s_c) of the path (the point of ``dist_path``; :func:`auvpf.paths
 the depth error z - z_c (m, positive below the path), the heading error psi - chi_c
 (rad, wrapped to [-pi, pi); chi_c the azimuth of the path's tangent at p_c) and s_c
 (the path's unit: rad on a helix, m otherwise)."""
+
+
+def steady_from(mission: Mission) -> float:
+    """The start of the steady window, s: t0 + (1 - STEADY_FRACTION) duration with t0 = 0,
+    the last 40 % of the requested duration (``steady.from_t`` of the summary)."""
+    return (1.0 - STEADY_FRACTION) * mission.simulation.duration
 
 
 def _three(values) -> tuple[float, float, float]:
@@ -148,7 +155,7 @@ def build_problem(mission: Mission) -> Problem:
     return Problem(
         x0=x0, vp=pack_vehicle(mission.vehicle), gains=gains, speed=speed, pkind=mp.kind, pprm=mp.prm, bound=bound,
         mu=mu, env=env, kinds=_kinds(mission), guards=guards,
-        t0=0.0, nominal=nominal, phase0=C.FOLLOW, steady_from=(1.0 - STEADY_FRACTION) * mission.simulation.duration,
+        t0=0.0, nominal=nominal, phase0=C.FOLLOW, steady_from=steady_from(mission),
         wpk=wpk, current=pack_current(mission.current, 0.0, timing["t_end"]), act=act, **timing,
     )  # fmt: skip
 
@@ -181,7 +188,7 @@ def _build_alos(mission: Mission) -> Problem:
         x0=x0, vp=pack_vehicle(mission.vehicle), gains=_NO_GAINS, speed=speed, pkind=mp.kind, pprm=mp.prm,
         bound=np.zeros(0), mu=np.zeros(0), env=env, kinds=_kinds(mission), guards=guards, t0=0.0,
         nominal=np.full(NC, math.nan), phase0=C.FOLLOW,
-        steady_from=(1.0 - STEADY_FRACTION) * mission.simulation.duration, wpk=wpk, alos=alos,
+        steady_from=steady_from(mission), wpk=wpk, alos=alos,
         current=pack_current(mission.current, 0.0, timing["t_end"]), act=act, **timing,
     )  # fmt: skip
 
