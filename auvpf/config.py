@@ -1589,7 +1589,9 @@ _BOUNDS = {"greater_than": (">", "gt"), "greater_than_equal": (">=", "ge"), "les
 error's context."""
 
 _PLAIN = {
-    **dict.fromkeys(("float_type", "float_parsing", "int_type", "int_parsing", "int_from_float"), "must be a number"),
+    **dict.fromkeys(("float_type", "float_parsing"), "must be a number"),
+    **dict.fromkeys(("int_type", "int_parsing", "int_from_float"), "must be an integer"),  # an int field: a seed, a count
+    **dict.fromkeys(("bool_type", "bool_parsing"), "must be true or false"),
     "finite_number": "must be a finite number",
     **dict.fromkeys(("string_type", "string_unicode"), "must be text"),
     "string_pattern_mismatch": "must contain only letters, digits, '_', '.' and '-'",

@@ -72,7 +72,7 @@ def with_controller(mission, controller: str):
     ConfigError (one line) when it is missing or the mission cannot take the controller."""
     from pydantic import ValidationError
 
-    from . import shipped
+    from . import config, shipped
     from .config import ConfigError, load_gains, switch_controller
 
     if controller == mission.controller:
@@ -90,10 +90,9 @@ def with_controller(mission, controller: str):
                 f"shipped {shipped.DEFAULTS[what]} (auvpf init writes it)")  # fmt: skip
     try:
         return switch_controller(mission, controller, gains), note
-    except ValidationError as exc:
-        raise ConfigError([f"{mission.name}: with controller {controller}: "
-                           f"{'.'.join(map(str, e['loc'])) or '(top level)'}: {e['msg'].removeprefix('Value error, ')}"
-                           for e in exc.errors()]) from None  # fmt: skip
+    except ValidationError as exc:  # worded and filed under its field as a mission file's problems are
+        problems = config._problems(exc, {}, model=config.Mission)
+        raise ConfigError(config._messages(problems, f"{mission.name}: with controller {controller}")) from None
 
 
 def parking_direction(theta_p: float, psi_p: float) -> np.ndarray:
@@ -300,9 +299,9 @@ def load_points(path: Path, text: str | None = None) -> Points:
     :func:`auvpf.config.read_text_file` and :func:`auvpf.config.parse_yaml` (``text``:
     the file's text, already read). Raises ValueError listing every problem, one line
     each, as ``FILE: line N: what is wrong (what was expected)``."""
-    from .config import ConfigError, parse_yaml, printable, read_text_file
+    from .config import ConfigError, _display, parse_yaml, printable, read_text_file
 
-    shown = printable(str(path))
+    shown = _display(Path(path))  # as every message shows a file
     try:
         if text is None:
             text = read_text_file(path, "waypoints", "CSV" if Path(path).suffix.lower() == ".csv" else "YAML")

@@ -210,6 +210,21 @@ def test_bad_fractions_are_reported_by_validate(tmp_path):
     assert [e.text for e in sc.expectations] == ["status == ok", "fraction(t_end > 1) >= 0.5"]
 
 
+def test_integer_and_flag_fields_of_a_suite_say_so_through_validate(tmp_path):
+    body = ("scenarios:\n" + scenario("a", runs=2, dispersion="{disturbance_phase: maybe}").replace("runs: 2", "runs: 2.5")
+            + "    seed: x\n")  # fmt: skip
+    suite = write_suite(tmp_path, body.replace("    seed: 0\n", ""))
+    text = suite.read_text()
+    res = CliRunner().invoke(main, ["validate", str(suite)])
+    assert res.exit_code == 2, res.output
+    assert res.output.splitlines() == [
+        f"{suite}: scenarios.0.runs: must be an integer (got 2.5) (line {line_of(text, 'runs: 2.5')})",
+        f"{suite}: scenarios.0.dispersion.disturbance_phase: must be true or false (got 'maybe') "
+        f"(line {line_of(text, 'maybe')})",
+        f"{suite}: scenarios.0.seed: must be an integer (got 'x') (line {line_of(text, 'seed: x')})",
+    ], res.output
+
+
 def test_override_errors_point_at_the_suite(tmp_path):
     body = ("scenarios:\n  - name: a\n    mission: MISSION\n    overrides:\n      simulation:\n"
             "        duration: -1.0\n      speed: {u0_star: 5.0, chi1: 0.8, chi2: 2.0, chi3: 0.5, extra: 1}\n")  # fmt: skip
@@ -456,17 +471,30 @@ FAULT_DIR = "AUVPF_TEST_FAULT_DIR"
 
 
 def faulty_runner(task: B.Task) -> dict:
-    """run_task, except: run 1 of 'raises' raises; run 1 of 'dies' kills its worker every
-    time; run 2 of 'dies' kills it on the first attempt only (a marker file remembers)."""
+    """run_task, except: run 1 of 'raises' raises; run 1 of 'dies' kills its worker on its
+    first attempt only (a marker file remembers); run 2 of 'dies' kills its worker every
+    time, but only once that marker exists.
+
+    This order and the wait make the test deterministic. When a worker dies, every run in
+    flight in its pool is charged a death, even one that was submitted but had not started
+    (the other worker still starting, under load). When the run that always dies came
+    first, the run that dies once could be submitted behind it, be charged a death it
+    never had, die on its real first attempt, and end as ``worker died``. Now the run that
+    dies once is earlier in the queue, so it starts no later than the other (the pool hands
+    out runs in order), and the other cannot kill the pool before that first attempt ran."""
     if task.scenario == "raises" and task.run == 1:
         raise RuntimeError("injected fault")
-    if task.scenario == "dies" and task.run == 1:
+    if task.scenario != "dies":
+        return B.run_task(task)
+    marker = Path(os.environ[FAULT_DIR]) / "died-once"
+    if task.run == 1 and not marker.exists():
+        marker.write_text("x")
         os._exit(9)
-    if task.scenario == "dies" and task.run == 2:
-        marker = Path(os.environ[FAULT_DIR]) / "died-once"
-        if not marker.exists():
-            marker.write_text("x")
-            os._exit(9)
+    if task.run == 2:
+        deadline = time.monotonic() + 300.0  # a safety net: run 1 always starts first
+        while not marker.exists() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        os._exit(9)
     return B.run_task(task)
 
 
@@ -478,10 +506,10 @@ def test_faults_are_recorded_and_the_batch_goes_on(tmp_path, monkeypatch):
     assert len(got) == 7
     r = got[("raises", 1)]
     assert (r["result"], r["error"], r["status"], r["reason"]) == ("error", "raised", "failed", "RuntimeError: injected fault")
-    r = got[("dies", 1)]
+    r = got[("dies", 2)]
     assert (r["result"], r["error"], r["status"]) == ("error", "worker died", "failed"), r
     assert r["reason"].startswith("its worker process died twice"), r["reason"]
-    assert got[("dies", 2)]["result"] == "pass", "a run whose worker died once is retried"
+    assert got[("dies", 1)]["result"] == "pass", "a run whose worker died once is retried"
     assert (tmp_path / "died-once").exists()
     for key in (("raises", 0), ("raises", 2), ("dies", 0), ("dies", 3)):
         assert got[key]["result"] == "pass", key

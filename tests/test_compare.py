@@ -191,6 +191,24 @@ def test_compare_bad_input_exit_2_nothing_written(tmp_path, args, message):
     assert "Traceback" not in res.stderr
 
 
+def test_a_controller_the_mission_cannot_take_is_one_line_under_its_field(tmp_path):
+    """An alos_pid waypoints mission whose corners (radius 0.3 m) the chapter's controller
+    cannot take (2.5 delta_e = 0.5 m): the message is worded and filed as a mission file's
+    (under waypoints.radius, not '(top level)'), exit 2, nothing written."""
+    text = (ROOT / "missions" / "waypoints.yaml").read_text(encoding="utf-8").replace("../configs/", f"{CONFIGS}/")
+    text = text.replace(f"gains: {CONFIGS}/gains/stand-in.yaml", f"gains: {CONFIGS}/gains/alos_pid.yaml\ncontroller: alos_pid")
+    text = re.sub(r"(?m)^  radius: 4\.0", "  radius: 0.3", text)
+    path = tmp_path / "wp.yaml"
+    path.write_text(text, encoding="utf-8")
+    assert _runner().invoke(main, ["validate", str(path)]).exit_code == 0, "the mission itself is valid"
+    res = _runner().invoke(main, ["compare", str(path), "-o", str(tmp_path / "x"), "--controllers", "do_pan"])
+    assert res.exit_code == 2
+    assert res.stderr == ("waypoints: with controller do_pan: waypoints.radius: waypoint 1: a turn of 89.6 degrees "
+                          "cannot be taken at radius 0.3 m (expected a radius >= 0.5 m = 2.5 delta_e, or turns of at "
+                          "most 45 degrees; docs/controller.md section 6.3)\n")  # fmt: skip
+    assert not (tmp_path / "x").exists()
+
+
 def test_compare_a_bad_mission_is_its_own_messages(tmp_path):
     path = _parking(tmp_path, extra="bogus: 1\n")
     res = _runner().invoke(main, ["compare", str(path), "-o", str(tmp_path / "x")])

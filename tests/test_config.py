@@ -568,7 +568,7 @@ def test_union_members_are_merged_into_one_message():
         ("  atol: 1.0e-6", "  atol: -1.0e-6", "simulation.atol", "must be > 0 (got -1e-06)"),
         ("  method: bs3", "  method: dopri5\n  step: 0.001", "simulation.step",
          "not a key of the adaptive methods bs3 and dopri5 (expected with method: rk4)"),
-        ("  method: bs3", "  method: bs3\n  max_steps: 1.5", "simulation.max_steps", "must be a number (got 1.5)"),
+        ("  method: bs3", "  method: bs3\n  max_steps: 1.5", "simulation.max_steps", "must be an integer (got 1.5)"),
     ],
 )  # fmt: skip
 def test_adaptive_settings_are_checked(tmp_path, old, new, field, text_):
@@ -576,6 +576,27 @@ def test_adaptive_settings_are_checked(tmp_path, old, new, field, text_):
     path = write_mission(tmp_path, text)
     n = line_of(text, new.strip().splitlines()[-1])
     assert messages(path) == [f"{path}: {field}: {text_} (line {n})"]
+
+
+@pytest.mark.parametrize(
+    "old, new, field, text_",
+    [
+        ("  method: bs3", "  method: bs3\n  max_steps: 1.5", "simulation.max_steps", "must be an integer (got 1.5)"),
+        ("  method: bs3", "  method: bs3\n  max_steps: 1.0e6", "simulation.max_steps", "must be an integer (got 1000000.0)"),
+        ("  method: bs3", "  method: bs3\n  max_steps: '100'", "simulation.max_steps", "must be an integer (got '100')"),
+        ("  method: bs3", "  method: bs3\n  max_steps: true", "simulation.max_steps", "must be an integer (got true)"),
+    ],
+)  # fmt: skip
+def test_an_integer_field_says_integer_through_validate(tmp_path, old, new, field, text_):
+    """An int field given a float, a string or a flag: 'must be an integer', not 'a number'."""
+    from click.testing import CliRunner
+
+    from auvpf.cli import main
+
+    text = _sub(helix_text(), old, new)
+    path = write_mission(tmp_path, text)
+    res = CliRunner().invoke(main, ["validate", str(path)])
+    assert (res.exit_code, res.output) == (2, f"{path}: {field}: {text_} (line {line_of(text, new.splitlines()[-1])})\n")
 
 
 def test_rk4_refuses_the_tolerances_of_adaptive_steps(tmp_path):
