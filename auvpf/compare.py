@@ -201,11 +201,9 @@ def parse_dispersion(items: Sequence[str], mission: Mission) -> Any:
             problems += [f"--dispersion {'.'.join(map(str, loc))}: {text}"
                          for loc, _, text in _config._problems(exc, data, model=Dispersion)]  # fmt: skip
         else:
-            if dispersion.disperses_current and mission.current is None:
-                key = next(k for k in ("current_speed_spread", "current_direction_spread", "current_seed")
-                           if getattr(dispersion, k))  # fmt: skip
-                problems.append(f"--dispersion {key}: the mission has no current to disperse (expected a "
-                                "mission with a 'current' key, or no current dispersion)")  # fmt: skip
+            problem = dispersion.current_problem(mission)
+            if problem is not None:
+                problems.append(f"--dispersion {problem[0]}: {problem[1]}")
     if problems:
         raise ConfigError(problems)
     return dispersion

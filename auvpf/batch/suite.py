@@ -78,6 +78,15 @@ class Dispersion(StrictModel):
     def disperses_current(self) -> bool:
         return self.current_speed_spread > 0 or self.current_direction_spread > 0 or self.current_seed
 
+    def current_problem(self, mission: Mission) -> tuple[str, str] | None:
+        """(key, message) when this dispersion disperses the current of ``mission``, which
+        has none (the first current key set); None otherwise."""
+        if not self.disperses_current or mission.current is not None:
+            return None
+        key = next(k for k in ("current_speed_spread", "current_direction_spread", "current_seed") if getattr(self, k))
+        return key, ("the mission has no current to disperse (expected a mission with a 'current' key, or no "
+                     "current dispersion)")  # fmt: skip
+
 
 ExpectationText = Annotated[
     str,
@@ -281,13 +290,9 @@ def load_suite(path: str | Path) -> LoadedSuite:
         errors.extend(m for m in msgs if m not in errors)
         if mission is None:
             continue
-        disp = spec.dispersion
-        if disp is not None and disp.disperses_current and mission.current is None:
-            key = next(k for k in ("current_speed_spread", "current_direction_spread", "current_seed")
-                       if getattr(disp, k))  # fmt: skip
-            errors.append(_msg(path, data, ("scenarios", i, "dispersion", key),
-                               "the mission has no current to disperse (expected a mission with a 'current' "
-                               "key, or no current dispersion)"))  # fmt: skip
+        problem = spec.dispersion.current_problem(mission) if spec.dispersion is not None else None
+        if problem is not None:
+            errors.append(_msg(path, data, ("scenarios", i, "dispersion", problem[0]), problem[1]))
             continue
         kind = (mission.kind, mission.current is not None)  # a current adds its metrics
         if kind not in probes:
