@@ -27,7 +27,7 @@ scenarios:
     seed: 14
     dispersion: {parameter_spread: 0.15}
     expectations:
-      - fraction(status == ok) >= 0.85       # measured 17/20 = 0.85 ok (3 draws stop on a guard in the start-up dive)
+      - fraction(status == ok) >= 0.85       # measured 20/20 = 1 ok with the retuned gains (17/20 with the earlier ones)
 
   # --- the LAUV helix in a 0.25 m/s cross current, with its actuator limits -----------
   - name: lauv-current-do_pan
