@@ -20,6 +20,7 @@ scenarios:
     dispersion: {parameter_spread: 0.15}     # section 13.7: true plant within +-15 % of nominal
     expectations:
       - fraction(status == ok) >= 0.85       # measured 18/20 = 0.9 ok (2 draws stop on a guard in the start-up dive)
+      - fraction(steady.dist_path_max <= 0.05) >= 0.85   # m; measured 18/20 (every draw that ended ok; at most 0.0301)
   - name: helix-alos_pid
     mission: ../missions/helix.yaml
     overrides: {controller: alos_pid}
@@ -27,7 +28,9 @@ scenarios:
     seed: 14
     dispersion: {parameter_spread: 0.15}
     expectations:
-      - fraction(status == ok) >= 0.85       # measured 17/20 = 0.85 ok (3 draws stop on a guard in the start-up dive)
+      - fraction(status == ok) >= 0.95       # measured 20/20 ok (with MSS's NPS-AUV gains 17/20)
+      - steady.dist_path_max <= 0.25         # m, every run; measured at most 0.169
+      - p95(steady.dist_path_max) <= 0.2     # m; measured p95 0.147, median 0.119
 
   # --- the LAUV helix in a 0.25 m/s cross current, with its actuator limits -----------
   - name: lauv-current-do_pan
@@ -37,6 +40,7 @@ scenarios:
     dispersion: {parameter_spread: 0.15, current_speed_spread: 0.2, current_direction_spread: 0.5}
     expectations:
       - status == ok
+      - p95(steady.dist_path_max) <= 0.08    # m; measured p95 0.0528, max 0.0549
   - name: lauv-current-alos_pid
     mission: ../missions/lauv-helix-current.yaml
     overrides: {controller: alos_pid}
@@ -45,6 +49,8 @@ scenarios:
     dispersion: {parameter_spread: 0.15, current_speed_spread: 0.2, current_direction_spread: 0.5}
     expectations:
       - status == ok
+      - steady.dist_path_max <= 0.5          # m, every run; measured at most 0.372 (MSS's gains: 50.6 median)
+      - p95(steady.dist_path_max) <= 0.45    # m; measured p95 0.369, median 0.302
 
   # --- a waypoint survey: the REMUS 100 lawnmower in a Gauss-Markov current ------------
   - name: survey-do_pan
@@ -54,6 +60,8 @@ scenarios:
     dispersion: {parameter_spread: 0.15}
     expectations:
       - status == ok
+      - waypoints.in_order == true
+      - p95(steady.dist_path_max) <= 0.05    # m; measured p95 0.0275, max 0.0277
   - name: survey-alos_pid
     mission: ../missions/remus100-survey.yaml
     overrides: {controller: alos_pid}
@@ -62,6 +70,9 @@ scenarios:
     dispersion: {parameter_spread: 0.15}
     expectations:
       - status == ok
+      - waypoints.in_order == true
+      - steady.dist_path_max <= 0.3          # m, every run; measured at most 0.204 (MSS's gains: 6.35 median)
+      - p95(steady.dist_path_max) <= 0.25    # m; measured p95 0.196, median 0.169
 
   # --- a +-15 % off-nominal plant: the helix with every mass and inertia 15 % above, -----
   # every damping coefficient 15 % below what the controller believes (the stand-in), the
@@ -81,6 +92,7 @@ scenarios:
                                  position_sigma: 2.0, attitude_sigma: 0.05}
     expectations:
       - status == ok
+      - p95(steady.dist_path_max) <= 0.05    # m; measured p95 0.0347, max 0.0348
   - name: off-nominal-alos_pid
     mission: ../missions/helix.yaml
     overrides:
@@ -91,3 +103,5 @@ scenarios:
     dispersion: *off_nominal_mc
     expectations:
       - status == ok
+      - steady.dist_path_max <= 0.25         # m, every run; measured at most 0.175 (MSS's gains: 9.59 median)
+      - p95(steady.dist_path_max) <= 0.2     # m; measured p95 0.167, median 0.131

@@ -117,7 +117,7 @@ def _steady(mission_name: str, t_from: float | None = None, t_to: float | None =
 
 @pytest.mark.parametrize("mission, t_from, t_to, within", [
     ("lauv-helix-current", None, None, 0.35),  # measured 0.295 m: a 25 m helix in a 0.25 m/s cross current
-    ("remus100-survey", 150.0, 320.0, 0.30),  # measured 0.22 m over the lanes and U-turns before the stop
+    ("remus100-survey", 150.0, 320.0, 0.30),  # measured 0.207 m over the lanes and U-turns before the stop
     ("helix", None, None, 0.15),  # measured 0.118 m: the section 13.7 helix
 ])  # fmt: skip
 def test_each_vehicles_alos_gains_capture_its_path(mission, t_from, t_to, within):

@@ -5,18 +5,23 @@
 # configs/gains/alos_pid.yaml. MSS CRAFT/AUV/SIMremus100.m (3-D ALOS, control flag 4)
 # uses Delta_h = Delta_v = 20 m, gamma = 0.001, a pitch PID of omega 0.8 rad/s, zeta 0.8
 # (K_p = M_55 omega^2), LOS observer gain K_f = 0.5, and a sliding-mode heading autopilot
-# on a Nomoto model (not a PID), on legs of 200-500 m. Here they left the survey 6 m off
-# (10 m with the pitch at 0.8): 20 m of look-ahead against 30 m turns, a crab estimate
-# that needs 15 min, and a heading loop too soft for the diagonal model's Munk moment.
-# 1. omega = 2 rad/s in pitch and yaw: stable over the +-15 % plant box (needs >= 1.5), and
-#    K_p = 8.33 x 4 = 33 N m/rad meets the fins' 3.62 N m at 0.11 rad of heading error: the
-#    most this vehicle's fins allow (3 rad/s would saturate at 0.05 rad).
-# 2. zeta = 0.8 - 3.0 / (2 x 2 x 8.33) = 0.71: the closed loop's 0.8 with d55, d66.
+# on a Nomoto model (not a PID), on legs of 200-500 m. The stand-in's former file (MSS's
+# NPS-AUV values: the same Delta and gamma, yaw PID omega 1.0) left the survey 6 m off:
+# 20 m of look-ahead against 30 m turns, a crab estimate that needs 15 min, and a heading
+# loop too soft for the diagonal model's Munk moment.
+# 1. omega = 3 rad/s in pitch and yaw: stable over the +-15 % plant box (the linearised
+#    sway-yaw loop needs omega >= 1.5), and stiff enough to hold the heading in a U-turn
+#    where the fins saturate against the Munk moment: at omega = 2 (and 2.5) one draw of the
+#    ten of suites/compare.yaml (run 8: m22 7 % above nominal, m66 6 % below) spun out in
+#    the second U-turn (117 N m asked of 3.62 N m of fins) and left the lanes for good; at 3
+#    all ten held (steady max 0.12-0.20 m). K_p = 8.33 x 9 = 75 N m/rad reaches the fins at
+#    0.048 rad of heading error: they do saturate, briefly, in the turns.
+# 2. zeta = 0.8 - 3.0 / (2 x 3 x 8.33) = 0.74: the closed loop's 0.8 with d55, d66.
 # 3. Delta_h = Delta_v = 5 m: U/Delta = 0.3 rad/s below the filter's 1 rad/s and the
-#    autopilot's 2 rad/s, a sixth of the turns' 30 m radius. Measured on the survey: 8 m ->
-#    3.5 m steady max, 5 m -> 3.2 m, both set by the drift after the stop (below).
+#    autopilot's 3 rad/s, a sixth of the turns' 30 m radius. Measured on the nominal
+#    survey (steady max distance): 10 m -> 0.55 m, 8 m -> 0.29 m, 5 m -> 0.13 m.
 # 4. gamma = U / (2 Delta^2) = 1.5 / 50 = 0.03 rad/(m s).
-# Filter: 1 rad/s, MSS's K_f = 0.5 doubled to stay above U/Delta.
+# Filter: 1 rad/s, MSS's K_f = 0.5 doubled to stay above U/Delta = 0.3 rad/s.
 controller: alos_pid
 delta_h: 5.0         # m, rule 3 (MSS SIMremus100.m: 20)
 delta_v: 5.0         # m, rule 3 (MSS: 20)
@@ -29,11 +34,11 @@ filter:              # reference filter, critically damped
   omega_theta: 1.0   # rad/s
   omega_psi: 1.0     # rad/s
 pitch:               # rules 1 and 2 (MSS SIMremus100.m: omega 0.8, zeta 0.8)
-  omega: 2.0         # rad/s
-  zeta: 0.71         # closed loop 0.8 with d55 = 3.0
+  omega: 3.0         # rad/s
+  zeta: 0.74         # closed loop 0.8 with d55 = 3.0
 yaw:                 # rules 1 and 2
-  omega: 2.0         # rad/s
-  zeta: 0.71         # closed loop 0.8 with d66 = 3.0
+  omega: 3.0         # rad/s
+  zeta: 0.74         # closed loop 0.8 with d66 = 3.0
 roll:                # PD holding phi = 0, chosen
   omega: 1.0         # rad/s
   zeta: 0.8
