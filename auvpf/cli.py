@@ -587,9 +587,14 @@ def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | No
 @click.option("-o", "--output", "outdir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Output folder [default: runs/compare/<mission name>/ under the current directory].")
 @click.option("--runs", type=click.IntRange(min=1), default=None,
-              help="Monte Carlo runs per controller, the same draws for each (the plant's parameters x "
-                   "U(1 +- 0.15)) [default: none, the nominal run only].")
+              help="Monte Carlo runs per controller, the same draws for each (by default the plant's "
+                   "parameters x U(1 +- 0.15)) [default: none, the nominal run only].")
 @click.option("--seed", type=click.IntRange(min=0), default=None, help="Seed of the draws (with --runs) [default: 0].")
+@click.option("--dispersion", "dispersion", multiple=True, metavar="KEY=VALUE",
+              help="With --runs: a key of the Monte Carlo dispersion, as a suite scenario's dispersion "
+                   "(parameter_spread, disturbance_amplitude_spread, disturbance_phase, position_sigma, "
+                   "attitude_sigma, current_speed_spread, current_direction_spread, current_seed); "
+                   "repeatable; a key not given keeps its default (parameter_spread 0.15, the others off).")
 @click.option("--workers", type=click.IntRange(min=1), default=None,
               help="Local worker processes [default: the CPUs available].")
 @plots_option
@@ -597,7 +602,8 @@ def batch(ctx: click.Context, suite: Path, outdir: Path | None, junit: Path | No
 @force_option
 @click.pass_context
 def compare(ctx: click.Context, mission: Path, controllers: str | None, outdir: Path | None, runs: int | None,
-            seed: int | None, workers: int | None, plots: bool, quiet: bool, force: bool) -> None:
+            seed: int | None, dispersion: tuple[str, ...], workers: int | None, plots: bool, quiet: bool,
+            force: bool) -> None:
     """Run the MISSION with each controller (and a Monte Carlo with --runs) and compare the
     common metrics: comparison.csv, comparison.json, figures, and a table on stdout.
     Exit code 0 when every run ended ok, 1 when one failed, 2 for invalid input."""
@@ -605,9 +611,12 @@ def compare(ctx: click.Context, mission: Path, controllers: str | None, outdir: 
 
     if seed is not None and runs is None:
         raise click.UsageError("--seed needs --runs")
+    if dispersion and runs is None:
+        raise click.UsageError("--dispersion needs --runs")
     m = _load(mission)
     try:
         names = compare_.parse_controllers(controllers) if controllers is not None else compare_.default_controllers()
+        drawn = compare_.parse_dispersion(dispersion, m) if dispersion else None
     except ConfigError as exc:
         raise InputError(exc.messages) from None
     outdir = outdir if outdir is not None else Path("runs") / "compare" / m.name
@@ -617,8 +626,8 @@ def compare(ctx: click.Context, mission: Path, controllers: str | None, outdir: 
     with _sigterm_interrupts():
         try:
             with _progress(1, not quiet and _interactive()) as progress:
-                result = compare_.compare(m, names, outdir, runs=runs or 0, seed=seed or 0, workers=workers,
-                                          force=force, plots=plots, progress=progress)  # fmt: skip
+                result = compare_.compare(m, names, outdir, runs=runs or 0, seed=seed or 0, dispersion=drawn,
+                                          workers=workers, force=force, plots=plots, progress=progress)  # fmt: skip
         except ConfigError as exc:
             raise InputError(exc.messages) from None
         except OSError as exc:
@@ -758,6 +767,8 @@ corners_option = click.option("--corners", type=click.Choice(["through", "cut"])
 end_within_option = click.option("--end-within", type=click.FloatRange(min=0.0, min_open=True), default=None,
                                   help="End the run, status ok, when the vehicle comes within this distance of the "
                                        "last waypoint, m [default: run for --duration and park there].")  # fmt: skip
+current_option = _vec("--current", "N E D", "A constant ocean current (north, east, down), m/s, NED, that the "
+                                            "controller is not told about [default: none, still water].")  # fmt: skip
 PARK_DURATION = 300.0  # s, the default duration of a parking mission built from options
 
 
@@ -774,7 +785,7 @@ def _duration_option(default: str):
 
 _WAYPOINTS_DURATION = "the route length at 1.5 m/s plus 120 s"
 _BUILD_KEYS = ("target", "heading", "pitch", "points", "radius", "corners", "end_within", "start", "attitude",
-               "duration", "name", "vehicle", "gains")  # fmt: skip
+               "current", "duration", "name", "vehicle", "gains")  # fmt: skip
 _PARK_KEYS = ("target", "heading", "pitch")
 _WAYPOINT_KEYS = ("points", "radius", "corners", "end_within")
 
@@ -793,6 +804,7 @@ _OPTION_OF = {
     ("waypoints", "radius"): "--radius",
     ("waypoints", "corners"): "--corners",
     ("waypoints", "end_within"): "--end-within",
+    ("current",): "--current",
 }
 
 
@@ -921,6 +933,8 @@ def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
         where = _labeller(command, o["points"], pts.lines)
     if controller != "do_pan":
         mapping = {**mapping, "controller": controller}
+    if o.get("current") is not None:
+        mapping = {**mapping, "current": {"model": "constant", "velocity": [float(v) for v in o["current"]]}}
     try:
         m = mission_from_mapping(mapping, Path("options"), where=where)  # relative files: from the current folder
     except ConfigError as exc:
@@ -1000,13 +1014,14 @@ def _options(**kw) -> dict:
 @main.command()
 @click.argument("mission", required=False, type=click.Path(path_type=Path))
 @_stack(target_option, heading_option, pitch_option, _vec("--start", "X Y Z", "Start position, m, NED [default: 0 0 0]."),
-        attitude_option, _duration_option(f"{PARK_DURATION:g}"), _name_option("parking"), *_RUN_OPTIONS)
-def park(mission: Path | None, target, heading, pitch, start, attitude, duration, name, vehicle, gains, save,
+        attitude_option, current_option, _duration_option(f"{PARK_DURATION:g}"), _name_option("parking"),
+        *_RUN_OPTIONS)  # fmt: skip
+def park(mission: Path | None, target, heading, pitch, start, attitude, current, duration, name, vehicle, gains, save,
          outdir, plots, quiet, force, controller) -> None:  # fmt: skip
     """Park the vehicle (section 13.6.1): run the parking MISSION file, or build one from
     --target (and the other options)."""
-    o = _options(target=target, heading=heading, pitch=pitch, start=start, attitude=attitude, duration=duration,
-                 name=name, vehicle=vehicle, gains=gains, save=save, controller=controller)  # fmt: skip
+    o = _options(target=target, heading=heading, pitch=pitch, start=start, attitude=attitude, current=current,
+                 duration=duration, name=name, vehicle=vehicle, gains=gains, save=save, controller=controller)  # fmt: skip
     m = _mission_or_build("park", mission, o, "parking")[0]
     simulate_and_report(_with_controller(m, controller, quiet), outdir, plots, quiet, force)
 
@@ -1015,16 +1030,16 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, duration
 @click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
 @_stack(points_option, radius_option, corners_option, end_within_option,
         _vec("--start", "X Y Z", "Start position, m, NED [default: the first waypoint]."), attitude_option,
-        _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
-def waypoints(mission: Path | None, points, radius, corners, end_within, start, attitude, duration, name, vehicle,
-              gains, save, outdir, plots, quiet, force, controller) -> None:  # fmt: skip
+        current_option, _duration_option(_WAYPOINTS_DURATION), _name_option("waypoints"), *_RUN_OPTIONS)
+def waypoints(mission: Path | None, points, radius, corners, end_within, start, attitude, current, duration, name,
+              vehicle, gains, save, outdir, plots, quiet, force, controller) -> None:  # fmt: skip
     """Navigate through waypoints (section 13.6.2): run the waypoints MISSION file, or
     build a mission from a POINTS file (a CSV file with the header x,y,z or a YAML list
     of [x, y, z], told apart from a mission by its content; or --points FILE) and the
     other options."""
     o = _options(points=points, radius=radius, corners=corners, end_within=end_within, start=start,
-                 attitude=attitude, duration=duration, name=name, vehicle=vehicle, gains=gains, save=save,
-                 controller=controller)  # fmt: skip
+                 attitude=attitude, current=current, duration=duration, name=name, vehicle=vehicle, gains=gains,
+                 save=save, controller=controller)  # fmt: skip
     m = _mission_or_build("waypoints", mission, o, "waypoints")[0]
     simulate_and_report(_with_controller(m, controller, quiet), outdir, plots, quiet, force)
 
