@@ -32,7 +32,9 @@ closed loop (core.closed_loop_rhs) is then evaluated at those states, ``--reps``
 each, with the variant's own model (x as recorded) and with the base's (x cut to the
 base's 109 states, no current, no actuators). Printed, CPU ns per evaluation: the
 variant's model at its states (a), the base model at the same states (b) and the base
-at its own states (c); a - b is the cost of the part's code, b - c that of the run.
+at its own states (c); a - b is the cost of the part's code, b - c that of the run; and
+how many recorded states hold a subnormal float (below 2.2e-308, on which every
+operation is slow: docs/architecture.md, "Subnormal floats").
 
 ``--states FILE.npz`` keeps the recorded states (written on the first call, read on the
 next). ``--count`` (to run under callgrind, which counts instructions reproducibly whatever the
@@ -270,11 +272,15 @@ def main() -> None:
     own_base = min(ns["base at base"])
     print(f"\nfixed states: CPU ns per evaluation of closed_loop_rhs, best of {args.rounds} interleaved rounds of "
           f"{args.reps} passes over the recorded states (every {args.stride} steps)")  # fmt: skip
-    print(f"{'variant':15s} {'(a) own':>9s} {'(b) base':>9s} {'(c) base':>9s} {'a - b':>8s} {'b - c':>8s}")
+    print(f"{'variant':15s} {'(a) own':>9s} {'(b) base':>9s} {'(c) base':>9s} {'a - b':>8s} {'b - c':>8s}"
+          "   states with a subnormal entry")
     for n in names:
         a = min(ns[f"{n} at {n}"])
         b = own_base if n == "base" else min(ns[f"base at {n}"])
-        print(f"{n:15s} {a:9.1f} {b:9.1f} {own_base:9.1f} {100 * (a / b - 1):+7.1f}% {100 * (b / own_base - 1):+7.1f}%")
+        X = rec[n][0]
+        sub = int(np.count_nonzero(((np.abs(X) < sys.float_info.min) & (X != 0.0)).any(axis=1)))
+        print(f"{n:15s} {a:9.1f} {b:9.1f} {own_base:9.1f} {100 * (a / b - 1):+7.1f}% {100 * (b / own_base - 1):+7.1f}%"
+              f"   {sub} of {X.shape[0]}")
     print(f"load average {_load()}")
 
 
