@@ -679,6 +679,7 @@ def _start_problems(file: Path | None, mission: Mission, prob=None, where=None) 
     inside the region where the controller is defined. ``prob``: the prepared problem,
     if there is one already."""
     from auvpf import config, feasibility, simulate  # deferred: numba is slow to import
+    from auvpf.core import ARRIVED
 
     if prob is None:
         prob, _ = feasibility.prepare(simulate.build_problem(mission), mission)
@@ -691,6 +692,9 @@ def _start_problems(file: Path | None, mission: Mission, prob=None, where=None) 
         loc = ("initial", "position")
     text = (f"the run would stop at t = 0: {what} (expected a start inside the region where the controller is "
             "defined; auvpf check shows the start conditions)")
+    if code == ARRIVED:
+        loc = ("waypoints", "end_within")
+        text = f"the run would end at t = 0: {what} (expected a start farther from it, or a smaller end_within)"
     if where is not None:
         return [f"{where(loc, text)}: {text}"]
     try:

@@ -876,7 +876,7 @@ def integrate(st, n_begin, n_end, row, steps, model, gd, tab, out, work):
     ``st`` (:class:`Stepper`) carries the phase, the switch time, t0 of (13.44) and xprev
     between calls. All arrays are preallocated.
 
-    Returns (status, n, row): status 0, or a guard code of GUARD_REASONS with n the step
+    Returns (status, n, row): status 0, ARRIVED, or a guard code of GUARD_REASONS with n the step
     of the last state that could be recorded (recorded as the final row)."""
     st, model, out, work, tab = borrowed(st), borrowed(model), borrowed(out), borrowed(work), borrowed(tab)
     x, k, xs, istate, fs = st.x, st.k, st.xs, st.istate, st.fs
@@ -977,7 +977,7 @@ def integrate_adaptive(st, j_begin, j_end, row, grid, model, gd, pair, out, work
     over the states of er / (atol + rtol max(|x|, |x_new|)) is at most 1, er = h sum_i
     e_i k_i.
 
-    Returns (status, j, row): status 0 or a guard code of GUARD_REASONS (8: the step
+    Returns (status, j, row): status 0, ARRIVED or a guard code of GUARD_REASONS (8: the step
     fell below grid.hmin, 9: more than grid.max_steps steps); the time of the last
     recorded row is then fs[F_T]."""
     st, model, out, work, pair = borrowed(st), borrowed(model), borrowed(out), borrowed(work), borrowed(pair)

@@ -49,7 +49,7 @@ import numpy as np
 from . import controller as C
 from .actuators import A_EX, A_UF, N_ACT_STATES, saturate
 from .config import AXES
-from .core import GUARD_REASONS, Problem, _guard, evaluate, start_ok
+from .core import ARRIVED, GUARD_REASONS, Problem, _guard, evaluate, start_ok
 from .vehicle import VEHICLE_KEYS
 
 __all__ = ["ROLES", "prepare", "nearest_s", "start_conditions", "premise_conditions", "rho_bounds", "choose_s",
@@ -396,12 +396,16 @@ def start_failure(prob: Problem) -> tuple[int, str] | None:
     """Whether the run would stop at t0: the run-time guard of :mod:`auvpf.simulate`
     (13.40, 13.45, 13.2, finite values) on the initial state, in the first phase, after
     s(t0) is chosen (:func:`prepare`). None if the start is inside the region where the
-    controller is defined; else (guard code, its reason from GUARD_REASONS)."""
+    controller is defined; else (guard code, its reason from GUARD_REASONS), or (ARRIVED,
+    why) for a waypoints mission that would end at once (``waypoints.end_within``)."""
     ev = evaluate(prob, prob.t0, prob.x0)
     u_flow = 0.0 if ev.act is None else float(ev.act[A_UF])  # the fins' flow speed (actuators only)
     code = int(_guard(prob.x0, ev.dx, ev.aux, prob.guards, prob.phase0, u_flow))
     if code == 0:
         return None
     gd = prob.guards
+    if code == ARRIVED:
+        return code, (f"the vehicle starts within waypoints.end_within = {gd.end_radius:g} m of the last waypoint, "
+                      "with s(t0) past the second to last one")  # fmt: skip
     return code, GUARD_REASONS[code].format(de_star=gd.de_star, ae_star=gd.ae_star, margin=gd.margin,
                                             turn_speed=gd.turn_speed)

@@ -325,7 +325,7 @@ def compiled(method: str | None) -> bool:
 class Integration(NamedTuple):
     traj: np.ndarray
     est: np.ndarray
-    code: int  # 0 ok, > 0 guard code, INTERRUPTED
+    code: int  # 0 ok, > 0 guard code, INTERRUPTED, ARRIVED (waypoints.end_within: ok)
     n: int  # steps taken (dopri5: accepted steps)
     wall: float  # s, excluding compilation
     switch_time: float  # s; -1: no TURN -> FOLLOW switch

@@ -570,6 +570,18 @@ def test_a_fraction_of_status_lets_a_guarded_run_pass_its_scenario(tmp_path):
     assert res.output.splitlines()[:2] == ["ok: pass, 2 run(s), 0 failed", "  fraction: status == ok = 1"]
 
 
+def test_an_upper_bound_fraction_fails_the_rows_it_counts_not_the_others(tmp_path):
+    """fraction(E) <= F bounds the share of runs where E holds: those rows are 'fail',
+    the others 'pass' (before: every run where E did not hold, the good ones, was 'fail')."""
+    body = "name: upper\nscenarios:\n" + scenario("upper", runs=4, expectations="['fraction(status == failed) <= 0.25']")
+    out = tmp_path / "out"
+    outcome = B.run_suite(write_suite(tmp_path, body), out, workers=2, plots=False, runner=guard_runner)
+    assert outcome.lines()[:-1] == ["upper: pass, 4 run(s), 1 failed", "  fraction: status == failed = 0.25"]
+    got = {int(r["run"]): (r["result"], r["failed"]) for r in rows(out)}
+    assert got == {0: ("pass", ""), 1: ("fail", "fraction(status == failed) <= 0.25: this run has status == failed "
+                                              "(got failed)"), 2: ("pass", ""), 3: ("pass", "")}  # fmt: skip
+
+
 def test_a_run_that_raises_on_dask_is_recorded(tmp_path):
     distributed = pytest.importorskip("distributed")
     suite = write_suite(tmp_path, "scenarios:\n" + scenario("raises", runs=3))

@@ -304,3 +304,37 @@ def test_end_within_must_be_positive(tmp_path):
     with pytest.raises(ConfigError) as exc:
         mission_from_mapping(m, tmp_path / "bad.yaml")
     assert exc.value.messages == [f"{tmp_path / 'bad.yaml'}: waypoints.end_within: must be > 0 (got 0.0)"]
+
+
+def test_a_start_within_end_within_is_refused_by_validate(tmp_path):
+    """validate (and check) refuse a waypoints mission that would end at t = 0 with one
+    line naming waypoints.end_within (before: a KeyError traceback)."""
+    from click.testing import CliRunner
+
+    from auvpf.cli import main
+
+    m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [[0.0, 0.0, 0.0], [10.0, 0.0, 0.0]], 4.0,
+                                    VEHICLE, GAINS, duration=10.0)  # fmt: skip
+    m["waypoints"]["end_within"] = 15.0
+    path = tmp_path / "m.yaml"
+    path.write_text(__import__("yaml").safe_dump(m))
+    for command in ("validate", "check"):
+        res = CliRunner().invoke(main, [command, str(path)])
+        assert res.exit_code == 2, res.output
+        lines = [ln for ln in res.output.splitlines() if "end_within" in ln]
+        assert lines == [f"{path}: waypoints.end_within: the run would end at t = 0: the vehicle starts within "
+                         "waypoints.end_within = 15 m of the last waypoint, with s(t0) past the second to last one "
+                         f"(expected a start farther from it, or a smaller end_within) (line {_line(path)})"], res.output
+    r = _end_within_run(tmp_path, [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0], [40.0, 40.0, 2.0]], 1.0, 150.0)
+    assert r.arrived  # and the adaptive integrators end on arrival as well:
+    m = M.waypoints_mission_mapping([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0],
+                                    [40.0, 40.0, 2.0]], 4.0, VEHICLE, GAINS, duration=150.0)  # fmt: skip
+    m["waypoints"]["end_within"] = 1.0
+    m["simulation"] = {"method": "bs3", "rtol": 1e-6, "atol": 1e-6, "output_step": 0.1, "duration": 150.0}
+    a = S.run(mission_from_mapping(m, tmp_path / "bs3.yaml"))
+    assert a.status == "ok" and a.arrived and abs(a.t_end - r.t_end) < 0.5
+    assert np.linalg.norm(a.trajectory[-1, 1:4] - np.array([40.0, 40.0, 2.0])) <= 1.0
+
+
+def _line(path):
+    return next(i for i, ln in enumerate(path.read_text().splitlines(), 1) if ln.strip().startswith("end_within"))

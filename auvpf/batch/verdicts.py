@@ -56,15 +56,24 @@ def _show(value: Any) -> str:
 
 def _judge_row(row: dict[str, str], sc: LoadedScenario) -> None:
     """Fill ``result`` and ``failed`` of one row from the per-run expectations and the
-    inner expectations of the fractions (a row that fails one of these is ``fail``, though
-    the scenario passes while the fraction holds)."""
+    fractions: a row is ``fail`` when it counts against a fraction's bound (the scenario
+    passes while the fraction holds): for ``fraction(E) >= F`` (or ``>``) a run where E
+    does not hold, for ``fraction(E) <= F`` (or ``<``) a run where E holds, for ``==``
+    none."""
     failed = []
     for exp in sc.expectations:
         one = exp.inner if exp.inner is not None else exp
         if one.quantile is None:
             got = _value(row, one.metric, sc.metrics.get(one.metric, "number"))
-            if not one.holds(got) and f"{one.text}: got {_show(got)}" not in failed:
-                failed.append(f"{one.text}: got {_show(got)}")
+            holds = one.holds(got)
+            if exp.inner is None or exp.op in (">=", ">"):
+                against, text = not holds, f"{one.text}: got {_show(got)}"
+            elif exp.op in ("<=", "<"):
+                against, text = holds, f"{exp.text}: this run has {one.text} (got {_show(got)})"
+            else:
+                against, text = False, ""
+            if against and text not in failed:
+                failed.append(text)
     row["failed"] = "; ".join(failed)
     row["result"] = "error" if row["error"] else ("fail" if failed else "pass")
 
