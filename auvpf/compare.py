@@ -263,6 +263,9 @@ def run_compare_task(task: Any) -> dict:
             series = {n: traj[::stride, cols.index(n)].copy() for n in _SERIES}
             for j, n in enumerate(simulate.PATH_ERROR_COLUMNS):
                 series[n] = result.path_errors[::stride, j].copy()
+            if task.mission.current is not None:  # the current at the vehicle, for the plan view's arrow
+                for n in ("current_x", "current_y"):
+                    series[n] = traj[::stride, cols.index(n)].copy()
             for n in _TAUS:  # the commanded inputs, where the actuators make them differ
                 if f"{n}_cmd" in cols:
                     series[f"{n}_cmd"] = traj[::stride, cols.index(f"{n}_cmd")].copy()

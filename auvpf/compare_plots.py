@@ -90,6 +90,7 @@ def _trajectories(c: Any, mission: Any, series: dict) -> bytes:
     a.set_xlabel("y, east [m]")
     a.set_ylabel("x, north [m]")
     a.set_title("a) from above", loc="left", fontsize="medium")
+    R._current_arrow(a, first)  # the same sea for every controller: the first one's current
     R._equal_3d(b, east, north, down)
     b.set_xlabel("y, east [m]")
     b.set_ylabel("x, north [m]")
