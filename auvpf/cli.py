@@ -450,14 +450,15 @@ controller_option = click.option(
     "--controller", type=click.Choice(["do_pan", "alos_pid"]), default=None,
     help="The controller: do_pan (the chapter's adaptive backstepping) or alos_pid (adaptive line-of-sight "
          "guidance with PID autopilots) [default: the mission's controller key; built missions: do_pan]; "
-         "a mission whose gains are of the other kind runs with the shipped gains of this one.",
+         "a mission whose gains are of the other kind runs with its gains_for entry of this one, or without "
+         "one with the shipped gains of this one.",
 )  # fmt: skip
 
 
 def _with_controller(m: Mission, controller: str | None, quiet: bool) -> Mission:
     """The mission ``m`` run by ``controller`` (--controller; None: as it is). Gains of the
-    other kind are replaced by the shipped gains of this controller, said on stderr
-    (:func:`auvpf.missions.with_controller`)."""
+    other kind are replaced by the mission's ``gains_for`` entry of this controller, or
+    without one by its shipped gains, said on stderr (:func:`auvpf.missions.with_controller`)."""
     from auvpf.missions import with_controller
 
     if controller is None:

@@ -73,7 +73,6 @@ __all__ = [
     "default_controllers",
     "parse_controllers",
     "parse_dispersion",
-    "with_controller",
     "run_compare_task",
 ]
 
@@ -209,16 +208,6 @@ def parse_dispersion(items: Sequence[str], mission: Mission) -> Any:
     return dispersion
 
 
-def with_controller(mission: Mission, name: str) -> tuple[Mission, str | None]:
-    """``mission`` run by the controller ``name``: its key ``controller`` set, and gains of
-    the other kind replaced by the shipped gains of ``name``; and the note that says so
-    (None when the mission's own gains are used) (:func:`auvpf.missions.with_controller`).
-    A combination the mission cannot take is a ConfigError."""
-    from auvpf.missions import with_controller as switch
-
-    return switch(mission, name)
-
-
 # --------------------------------------------------------------------------- the runs
 NOMINAL = -1
 """The run index of a nominal run (the mission as given); Monte Carlo runs are 0 .. N-1."""
@@ -290,7 +279,7 @@ class Comparison:
     table: list[dict]
     wall_time_s: float
     series: dict = field(default_factory=dict)
-    notes: list = field(default_factory=list)  # controllers run with the shipped gains of their kind
+    notes: list = field(default_factory=list)  # controllers without gains in the mission (gains or gains_for): run with shipped gains
     dispersion: Any = None  # the auvpf.batch.Dispersion of the runs (None without runs)
 
     @property
@@ -365,6 +354,7 @@ def _tasks(mission: Mission, controllers: Sequence[str], runs: int, seed: int,
     from pydantic import ValidationError
 
     from auvpf.batch import Task, draw_mission, series_step
+    from auvpf.missions import with_controller
 
     tasks, notes = [], []
     for c in controllers:

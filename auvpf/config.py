@@ -1951,8 +1951,7 @@ def mission_from_mapping(data: dict, file: Path, where: Where | None = None) -> 
             got, msgs = _load_part(value, base, model, what, key, lines.get(key), shown, where)
             errors.extend(msgs)
             wanted = data.get("controller", "do_pan")
-            if key == "gains" and got is not None and wanted in CONTROLLER_KINDS and got.controller != wanted \
-                    and not (isinstance(data.get("gains_for"), dict) and wanted in data["gains_for"]):
+            if key == "gains" and got is not None and wanted in CONTROLLER_KINDS and got.controller != wanted:
                 errors.extend(_messages([((key,), lines.get(key), _kind_text(value, got.controller, wanted))],
                                         shown, where=where))  # fmt: skip
                 got = None
@@ -1973,15 +1972,15 @@ def mission_from_mapping(data: dict, file: Path, where: Where | None = None) -> 
 
 def _gains_for(data: dict, resolved: dict, base: Path, lines: dict, shown: str, where: Where | None) -> list[str]:
     """Load the files that ``gains_for`` names into ``resolved`` (messages of those that
-    fail), and when the mission's ``controller`` has its gains there while ``gains`` are
-    another controller's (a suite's override ``controller: alos_pid``), swap the two."""
+    fail). A mission file whose ``gains`` are not of its ``controller`` is refused even when
+    ``gains_for`` names that controller; switching controllers (``--controller``, ``auvpf
+    compare``, a suite's override) is :func:`auvpf.missions.with_controller`'s."""
     spec = data.get("gains_for")
     if not isinstance(spec, dict):
         return []
     errors: list[str] = []
     table = dict(spec)
     inner = spec.lines if isinstance(spec, _LinedDict) else {}
-    wanted = data.get("controller", "do_pan")
     for name, value in spec.items():
         if isinstance(value, str):
             got, msgs = _load_part(value, base, Gains, "gains", ("gains_for", name), inner.get(name), shown, where)
@@ -1992,13 +1991,6 @@ def _gains_for(data: dict, resolved: dict, base: Path, lines: dict, shown: str, 
             errors.extend(msgs)
             table[name] = _Placeholder if got is None else got
     resolved["gains_for"] = table
-    gains = resolved.get("gains")
-    kind = gains.controller if isinstance(gains, BaseModel) else (
-        gains.get("controller", "do_pan") if isinstance(gains, dict) else None)  # fmt: skip
-    if wanted in table and kind is not None and kind != wanted and kind not in table:
-        table[kind] = gains
-        resolved["gains"] = table.pop(wanted)
-        resolved["gains_for"] = table
     return errors
 
 

@@ -166,6 +166,11 @@ def test_the_fins_flow_is_the_plants_relative_surge_speed():
     nuc, _ = body_current(ev.current, ev.e[RJ : RJ + 9], x[9], x[10], x[11], ev.dx[2])
     assert abs(nuc[0]) > 0.2, "the current has a surge part at this attitude"
     assert ev.act[A_UF] == x[6] - nuc[0]
+    # independently: u_c is V_c along the body x axis, the first column of J1 (13.2),
+    # (c_theta c_psi, c_theta s_psi, -s_theta) in NED, whatever the roll
+    theta, psi, (vx, vy, vz) = x[4], x[5], (0.3, -0.6, 0.2)
+    u_c = math.cos(theta) * math.cos(psi) * vx + math.cos(theta) * math.sin(psi) * vy - math.sin(theta) * vz
+    assert ev.act[A_UF] == pytest.approx(x[6] - u_c, abs=1e-14)
     limit = 5.0 * (ev.act[A_UF] / 2.0) ** 2
     assert abs(ev.tau[3]) > limit and ev.tau_applied[3] == math.copysign(limit, ev.tau[3])
 

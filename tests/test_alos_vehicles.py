@@ -14,6 +14,7 @@ import yaml
 from helpers import ROOT
 
 from auvpf import simulate as S
+from auvpf.batch.runner import BatchOutcome
 from auvpf.batch.suite import load_suite
 from auvpf.config import load_gains, load_mission
 from auvpf.missions import with_controller
@@ -104,13 +105,41 @@ def test_a_suites_controller_override_takes_gains_for():
     assert seen["helix-alos_pid"] == seen["off-nominal-alos_pid"] == load_gains(GAINS / "alos_pid.yaml")
 
 
+def test_a_suites_controller_override_without_gains_for_takes_the_shipped_gains(tmp_path):
+    """missions/waypoints.yaml names no alos_pid gains: the override switches it as
+    --controller does (the shipped alos_pid.yaml), and the batch's output says so."""
+    suite = tmp_path / "suite.yaml"
+    suite.write_text(f"name: s\nscenarios:\n  - name: wp-alos\n    mission: {ROOT / 'missions' / 'waypoints.yaml'}\n"
+                     "    overrides: {controller: alos_pid}\n")  # fmt: skip
+    loaded = load_suite(suite)
+    m = loaded.scenarios[0].mission
+    assert (m.controller, m.gains) == ("alos_pid", load_gains(GAINS / "alos_pid.yaml"))
+    assert m.gains_for == {"do_pan": load_gains(GAINS / "stand-in.yaml")}  # kept for a switch back
+    note = ("wp-alos: controller alos_pid: the mission's gains are for do_pan; running with the shipped "
+            "configs/gains/alos_pid.yaml (auvpf init writes it)")  # fmt: skip
+    assert loaded.notes == (note,)
+    outcome = BatchOutcome("s", tmp_path, tmp_path / "junit.xml", [], 0, 0, 0.0, loaded.notes)
+    assert outcome.lines()[0] == f"s: {note}"
+
+
+def test_a_mission_file_whose_gains_are_not_of_its_controller_is_refused_despite_gains_for(tmp_path):
+    """gains_for naming the mission's own controller does not stand in for its gains."""
+    path = _dock(tmp_path, controller="alos_pid")
+    r = _cli("validate", path, cwd=tmp_path)
+    line = open(path).read().splitlines().index(f"gains: {GAINS / 'lauv.yaml'}") + 1
+    assert (r.returncode, r.stdout) == (2, "")
+    assert r.stderr == (f"{path}: gains: {GAINS / 'lauv.yaml'} holds gains for controller do_pan, but the mission's "
+                        "controller is alos_pid (expected a gains file with 'controller: alos_pid', as "
+                        f"configs/gains/alos_pid.yaml) (line {line})\n")  # fmt: skip
+
+
 def _steady(mission_name: str, t_from: float | None = None, t_to: float | None = None):
     """The alos_pid run of a shipped mission: (result, rows of [t_from, t_to], default the steady window)."""
     m, _ = with_controller(load_mission(ROOT / "missions" / f"{mission_name}.yaml"), "alos_pid")
     res = S.run(m)
     c = {n: i for i, n in enumerate(res.columns)}
     t = res.trajectory[:, c["t"]]
-    lo = (1.0 - S.STEADY_FRACTION) * t[-1] if t_from is None else t_from
+    lo = S.steady_from(m) if t_from is None else t_from
     hi = t[-1] if t_to is None else t_to
     return res, res.trajectory[(t >= lo) & (t <= hi)], c
 
@@ -123,6 +152,8 @@ def _steady(mission_name: str, t_from: float | None = None, t_to: float | None =
 def test_each_vehicles_alos_gains_capture_its_path(mission, t_from, t_to, within):
     res, rows, c = _steady(mission, t_from, t_to)
     assert res.status == "ok"
+    # the survey (waypoints.end_within: 1 m) ends by arrival at its last waypoint, the helices at their duration
+    assert res.arrived == (mission == "remus100-survey")
     assert rows[:, c["dist_path"]].max() <= within
 
 

@@ -32,13 +32,15 @@ class BatchOutcome:
     runs: int
     ran: int
     wall_time_s: float
+    notes: tuple[str, ...] = ()  # LoadedSuite.notes: the controller overrides run with shipped gains
 
     @property
     def passed(self) -> bool:
         return all(v.passed for v in self.verdicts)
 
     def lines(self) -> list[str]:
-        out = [line for v in self.verdicts for line in v.lines()]
+        out = [f"{self.suite}: {n}" for n in self.notes]
+        out += [line for v in self.verdicts for line in v.lines()]
         n_ok = sum(v.passed for v in self.verdicts)
         out.append(
             f"{self.suite}: {n_ok}/{len(self.verdicts)} scenario(s) passed, {self.runs} run(s) "
@@ -161,4 +163,4 @@ def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *,
     finally:
         if client is not None:
             client.close()
-    return BatchOutcome(suite.name, outdir, junit, verdicts, len(tasks), store.ran, wall)
+    return BatchOutcome(suite.name, outdir, junit, verdicts, len(tasks), store.ran, wall, suite.notes)

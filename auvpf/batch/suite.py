@@ -164,6 +164,7 @@ class LoadedSuite:
     path: Path
     name: str
     scenarios: tuple[LoadedScenario, ...]
+    notes: tuple[str, ...] = ()  # "SCENARIO: note" of each controller override run with shipped gains
 
 
 def _flatten(tree: dict, prefix: str = "") -> dict[str, Any]:
@@ -257,18 +258,39 @@ def _attribute(messages: list[str], mission_file: Path, overrides: dict, suite_f
     return out
 
 
-def _load_scenario(spec: Scenario, index: int, suite_file: Path, suite_data: Any) -> tuple[Mission | None, list[str]]:
+def _load_scenario(spec: Scenario, index: int, suite_file: Path,
+                   suite_data: Any) -> tuple[Mission | None, list[str], str | None]:  # fmt: skip
+    """The scenario's mission (None if invalid), its problems, and the note of an override
+    ``controller: NAME`` that runs it with the shipped gains of NAME (else None). Such an
+    override without ``gains`` switches the mission as ``auvpf run --controller`` does
+    (:func:`auvpf.missions.with_controller`): its ``gains_for`` entry of NAME, or without
+    one the shipped gains of NAME."""
+    from auvpf.missions import with_controller
+
     mission_file = Path(os.path.normpath(_config.resolve_path(suite_file.parent, spec.mission)))
+    over = spec.overrides
+    switch = over.get("controller") if "gains" not in over else None
+    if switch not in _config.CONTROLLER_KINDS:
+        switch = None  # a wrong name is reported under the override by the mission's check
     try:
         raw = _config.read_yaml(mission_file, "mission")
-        merged = _merge(raw, spec.overrides, mission_file.parent)
+        merged = _merge(raw, {k: v for k, v in over.items() if k != "controller"} if switch else over,
+                        mission_file.parent)  # fmt: skip
         ctrl, table = merged.get("controller", "do_pan"), merged.get("gains_for")
-        if "gains" in spec.overrides and isinstance(table, dict) and ctrl in table:
+        if "gains" in over and isinstance(table, dict) and ctrl in table:
             # overridden gains are the mission's gains of its controller: its gains_for entry goes
             merged["gains_for"] = {k: v for k, v in table.items() if k != ctrl} or None
-        return _config.mission_from_mapping(merged, mission_file), []
+        mission = _config.mission_from_mapping(merged, mission_file)
     except ConfigError as exc:
-        return None, _attribute(exc.messages, mission_file, spec.overrides, suite_file, suite_data, index, spec.name)
+        return None, _attribute(exc.messages, mission_file, over, suite_file, suite_data, index, spec.name), None
+    if switch is None:
+        return mission, [], None
+    try:
+        mission, note = with_controller(mission, switch)
+    except ConfigError as exc:
+        return None, [_msg(suite_file, suite_data, ("scenarios", index, "overrides", "controller"), m)
+                      for m in exc.messages], None  # fmt: skip
+    return mission, [], note
 
 
 def load_suite(path: str | Path) -> LoadedSuite:
@@ -284,14 +306,17 @@ def load_suite(path: str | Path) -> LoadedSuite:
     seen: dict[str, int] = {}
     loaded = []
     probes: dict[str, dict[str, str]] = {}
+    notes: list[str] = []
     for i, spec in enumerate(suite.scenarios):
         if spec.name in seen:
             errors.append(_msg(path, data, ("scenarios", i, "name"),
                                f"duplicate scenario name {spec.name!r} (expected a name unused by "
                                f"scenario {seen[spec.name]})"))  # fmt: skip
         seen.setdefault(spec.name, i)
-        mission, msgs = _load_scenario(spec, i, path, data)
+        mission, msgs, note = _load_scenario(spec, i, path, data)
         errors.extend(m for m in msgs if m not in errors)
+        if note is not None:
+            notes.append(f"{spec.name}: {note}")
         if mission is None:
             continue
         problem = spec.dispersion.current_problem(mission) if spec.dispersion is not None else None
@@ -322,7 +347,7 @@ def load_suite(path: str | Path) -> LoadedSuite:
         loaded.append(LoadedScenario(spec, mission, tuple(exps), metrics))
     if errors:
         raise ConfigError(errors)
-    return LoadedSuite(path, suite.name or _safe_stem(path), tuple(loaded))
+    return LoadedSuite(path, suite.name or _safe_stem(path), tuple(loaded), tuple(notes))
 
 
 def _safe_stem(path: Path) -> str:
