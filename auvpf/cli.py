@@ -771,7 +771,9 @@ corners_option = click.option("--corners", type=click.Choice(["through", "cut"])
                                    "[default: through].")  # fmt: skip
 end_within_option = click.option("--end-within", type=click.FloatRange(min=0.0, min_open=True), default=None,
                                   help="End the run, status ok, when the vehicle comes within this distance of the "
-                                       "last waypoint, m [default: run for --duration and park there].")  # fmt: skip
+                                       "last waypoint, m [default: run for --duration and park there]. The steady "
+                                       "window stays the last 40 % of --duration: give a --duration a little above "
+                                       "the arrival time.")  # fmt: skip
 current_option = _vec("--current", "N E D", "A constant ocean current (north, east, down), m/s, NED, that the "
                                             "controller is not told about [default: none, still water].")  # fmt: skip
 PARK_DURATION = 300.0  # s, the default duration of a parking mission built from options
