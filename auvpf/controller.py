@@ -576,15 +576,16 @@ def attitude_input(x, e, v2_tilde, F, G, gains, bound, mu, aux, dth, aw=(1.0, 1.
     vw1, vw2, vw3 = vt1 * aw[0], vt2 * aw[1], vt3 * aw[2]
     for i in range(N3):
         k = N1 + N2 + i
+        w = 1.0  # the shared entries carry their weights in varpi
         if i < N_SHARED:
             varpi = F[0, i] * vw1 + F[1, i] * vw2 + F[2, i] * vw3
-            dth[k] = gamma_th3 * proj(varpi, th3[i], bound[k], mu[k])
         else:
             jb = (i - N_SHARED) // N_ROW  # the one row whose block holds column i
             varpi = F[jb, i] * vt[jb]
-            dth[k] = gamma_th3 * proj(varpi, th3[i], bound[k], mu[k])
-            if aw[jb] < 1.0:
-                dth[k] *= aw[jb]
+            w = aw[jb]
+        dth[k] = gamma_th3 * proj(varpi, th3[i], bound[k], mu[k])
+        if w < 1.0:
+            dth[k] *= w
     for i in range(N4):
         k = N1 + N2 + N3 + i
         jb = i // N_G_ROW  # the one row that uses column i of G
