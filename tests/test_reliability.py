@@ -257,7 +257,6 @@ def test_batch_force_start_removes_the_old_verdict_and_marks_the_folder_incomple
 
 
 # ============================================================================ 3. unbounded work
-@xfail("runs: 100000 is accepted")
 def test_batch_runs_above_the_cap_are_refused_by_validate(tmp_path):
     path = suite(tmp_path, runs=RUNS_PER_SCENARIO + 1)
     code, _, err = cli("validate", path)
@@ -267,7 +266,6 @@ def test_batch_runs_above_the_cap_are_refused_by_validate(tmp_path):
     assert line.endswith(f"(line {line_of(path.read_text(), 'runs:')})"), line
 
 
-@xfail("4 scenarios x 100 000 runs: validate says OK, batch aborts in the allocator")
 @pytest.mark.parametrize("command", ["validate", "batch"])
 def test_batch_runs_of_a_suite_above_the_cap_are_refused_before_any_work(tmp_path, command):
     path = suite(tmp_path, runs=RUNS_PER_SCENARIO, scenarios=3)
@@ -275,7 +273,7 @@ def test_batch_runs_of_a_suite_above_the_cap_are_refused_before_any_work(tmp_pat
               preexec_fn=capped(1.5))  # fmt: skip
     assert res.returncode == 2, res.stderr[-2000:]
     line = one_line(res.stderr)
-    assert line.startswith(f"{path.name}: scenarios: ") and str(3 * RUNS_PER_SCENARIO) in line, line
+    assert line.startswith(f"{path}: scenarios: ") and str(3 * RUNS_PER_SCENARIO) in line, line
     assert str(RUNS_PER_SUITE) in line, line
     assert not (tmp_path / "out").exists()
 

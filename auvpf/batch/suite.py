@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
-from pydantic import AfterValidator, Field, ValidationError
+from pydantic import AfterValidator, Field, ValidationError, field_validator
 
 from auvpf import config
 from auvpf.batch.expectations import (
@@ -24,6 +24,7 @@ from auvpf.batch.expectations import (
     parse_expectation,
 )
 from auvpf.config import ConfigError, Mission, StrictModel
+from auvpf.config.base import _Check
 
 __all__ = [
     "PROBE_MISSION_STEPS",
@@ -40,6 +41,14 @@ __all__ = [
 
 PROBE_MISSION_STEPS = 1
 """A probe run (to learn a mission's summary keys) lasts this many output steps."""
+
+RUNS_PER_SCENARIO_MAX = 10_000
+"""Most runs of one scenario (``scenarios[].runs``): beyond, results.csv and the plots of a
+scenario grow past what a reader can use, and a batch of 2 cores takes days."""
+
+RUNS_PER_SUITE_MAX = 20_000
+"""Most runs of a suite, over its scenarios: the rows that a batch keeps in memory while it
+runs (about 1 KB each) and the runs that ``validate`` and ``--resume`` check."""
 
 SCENARIO_NAME_MAX = 128
 """Longest scenario name, characters: its plot files (``NAME-d_e_max.png``, and their
@@ -134,9 +143,13 @@ class Scenario(StrictModel):
         "mission's own keys and units, e.g. {simulation: {duration: 60.0}} (s).",
     )
     runs: int = Field(
-        1, ge=1, le=100_000, description="Number of runs; with a dispersion each one is a Monte Carlo draw."
+        1, ge=1, le=RUNS_PER_SCENARIO_MAX,
+        description=f"Number of runs, at most {RUNS_PER_SCENARIO_MAX} (and {RUNS_PER_SUITE_MAX} over the suite); "
+        "with a dispersion each one is a Monte Carlo draw.",
+    )  # fmt: skip
+    seed: int = Field(
+        0, ge=0, description="Seed of every draw: run i uses numpy SeedSequence(seed, spawn_key=(i, k))."
     )
-    seed: int = Field(0, ge=0, description="Seed of every draw: run i uses numpy SeedSequence(seed, spawn_key=(i, k)).")
     dispersion: Dispersion | None = Field(
         None, description="Monte Carlo dispersion; absent: every run is the nominal mission."
     )
@@ -155,7 +168,18 @@ class Suite(StrictModel):
     name: str | None = Field(
         None, pattern=_NAME, description="Suite name, the JUnit testsuite name; default: the file's stem."
     )
-    scenarios: list[Scenario] = Field(min_length=1, description="The scenarios, run in this order.")
+    scenarios: list[Scenario] = Field(
+        min_length=1, description=f"The scenarios, run in this order; at most {RUNS_PER_SUITE_MAX} runs in all."
+    )
+
+    @field_validator("scenarios")
+    @classmethod
+    def _runs_in_all(cls, v: list[Scenario]) -> list[Scenario]:
+        n = sum(sc.runs for sc in v)
+        if n > RUNS_PER_SUITE_MAX:
+            raise _Check(f"the suite has {n} runs in all (expected at most {RUNS_PER_SUITE_MAX}: split it "
+                                 "into several suites, each with its own output folder)")  # fmt: skip
+        return v
 
 
 def suite_schema() -> dict:
