@@ -516,13 +516,9 @@ def test_cli_help_and_version_into_a_full_stdout_are_one_line(tmp_path, args):
     assert (res.returncode, res.stderr) == (1, FULL_STDOUT)
 
 
-NOT_FINITE = xfail("--connect-timeout nan or inf is a traceback")
-
-
-@pytest.mark.parametrize("value", [pytest.param("nan", marks=NOT_FINITE), pytest.param("inf", marks=NOT_FINITE),
-                                   "-inf"])  # fmt: skip
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
 def test_cli_connect_timeout_must_be_finite(tmp_path, value):
-    """(``-inf`` holds today: click's range refuses it.)"""
+    """(``-inf`` held before the fix: click's range refuses it.)"""
     code, _, err = cli("batch", suite(tmp_path), "--scheduler", "tcp://127.0.0.1:1", "--connect-timeout", value)
     assert code == 2
     no_traceback(err)
@@ -530,7 +526,6 @@ def test_cli_connect_timeout_must_be_finite(tmp_path, value):
     assert not (tmp_path / "runs").exists() and not os.listdir(".")
 
 
-@xfail("--worker-timeout inf gives up at once")
 def test_cli_worker_timeout_must_be_finite(tmp_path):
     code, _, err = cli("batch", suite(tmp_path), "--scheduler", "tcp://127.0.0.1:1", "--worker-timeout", "inf")
     assert code == 2

@@ -79,6 +79,7 @@ def run_suite(
     input (the suite, its missions, a resume that does not match, an unusable scheduler)
     and :class:`BatchError` when the outputs cannot be written."""
     start = time.perf_counter()
+    _check_timeouts(connect_timeout, worker_timeout)
     suite = load_suite(suite_path)
     outdir = Path(outdir) if outdir is not None else Path("runs") / "batch" / suite.name
     junit = Path(junit) if junit is not None else outdir / JUNIT_FILE
@@ -86,6 +87,23 @@ def run_suite(
         return _run_claimed(suite, outdir, junit, start, workers=workers, scheduler=scheduler,
                             connect_timeout=connect_timeout, worker_timeout=worker_timeout, resume=resume,
                             force=force, plots=plots, progress=progress, runner=runner)  # fmt: skip
+
+
+TIMEOUT_MAX_S = 86_400.0
+"""s: the largest --connect-timeout and --worker-timeout."""
+
+
+def _check_timeouts(connect_timeout: float | None, worker_timeout: float | None) -> None:
+    """ConfigError, before anything is read or written, for a ``--connect-timeout`` or
+    ``--worker-timeout`` that is not a number of seconds in (0, :data:`TIMEOUT_MAX_S`]
+    (nan and inf pass click's range check; a socket or asyncio timeout beyond a day
+    overflows)."""
+    problems = [f"--{name}: must be a finite number of seconds > 0 and at most {TIMEOUT_MAX_S:g} (a day) "
+                f"(got {value:g})"
+                for name, value in (("connect-timeout", connect_timeout), ("worker-timeout", worker_timeout))
+                if value is not None and not 0.0 < value <= TIMEOUT_MAX_S]  # fmt: skip
+    if problems:
+        raise ConfigError(problems)
 
 
 @contextmanager
