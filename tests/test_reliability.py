@@ -612,7 +612,6 @@ def test_folder_an_output_path_under_a_file_names_the_file(tmp_path):
     assert f"{tmp_path / 'afile'}" in line and "not a folder" in line, line
 
 
-@xfail("--junit into an unusable folder fails after all the runs")
 def test_batch_an_unusable_junit_path_is_refused_before_any_run(tmp_path):
     (tmp_path / "afile").write_text("")
     code, _, err = cli("batch", suite(tmp_path), "-o", tmp_path / "out", "--junit", tmp_path / "afile" / "j.xml",

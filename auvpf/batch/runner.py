@@ -3,6 +3,7 @@ to an executor, stores each as it finishes, then judges, plots and writes the JU
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
@@ -18,6 +19,7 @@ from auvpf.batch.suite import LoadedSuite, load_suite
 from auvpf.batch.tasks import BatchError, Task, make_tasks, run_task
 from auvpf.batch.verdicts import ScenarioVerdict, _verdict
 from auvpf.config import ConfigError
+from auvpf.folders import temporary
 
 __all__ = ["BatchOutcome", "run_suite"]
 
@@ -82,6 +84,8 @@ def run_suite(
     _check_timeouts(connect_timeout, worker_timeout)
     suite = load_suite(suite_path)
     outdir = Path(outdir) if outdir is not None else Path("runs") / "batch" / suite.name
+    if junit is not None:
+        _check_junit(Path(junit), outdir)
     junit = Path(junit) if junit is not None else outdir / JUNIT_FILE
     with _claim(outdir):
         return _run_claimed(suite, outdir, junit, start, workers=workers, scheduler=scheduler,
@@ -104,6 +108,29 @@ def _check_timeouts(connect_timeout: float | None, worker_timeout: float | None)
                 if value is not None and not 0.0 < value <= TIMEOUT_MAX_S]  # fmt: skip
     if problems:
         raise ConfigError(problems)
+
+
+def _check_junit(junit: Path, outdir: Path) -> None:
+    """ConfigError, before any run, for a ``--junit`` path that could not be written at the
+    end: a folder, a path under a file, or one whose nearest existing folder does not take
+    a new file (permissions, a read-only or virtual file system such as /proc). Its
+    missing folders are made at the end, as before; nothing is left here."""
+    where = f"auvpf: --junit {junit}"
+    if os.path.abspath(junit) == os.path.abspath(outdir):
+        raise ConfigError([f"{where}: is the output folder (expected a file; nothing run)"])
+    if junit.is_dir():
+        raise ConfigError([f"{where}: is a folder (expected a file; nothing run)"])
+    folder = junit.parent
+    while not os.path.lexists(folder) and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise ConfigError([f"{where}: {folder} is not a folder (expected a file in a folder; nothing run)"])
+    probe = temporary(folder / junit.name)
+    try:
+        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+        os.unlink(probe)
+    except OSError as exc:
+        raise ConfigError([f"{where}: cannot write into {folder}: {exc.strerror or exc} (nothing run)"]) from None
 
 
 @contextmanager
