@@ -434,6 +434,7 @@ def test_resume_after_a_cut_file_completes_only_the_missing_runs(small_reference
     lines = full.splitlines(keepends=True)
     (out / B.RESULTS_FILE).write_text(lines[0] + lines[3] + lines[1] + lines[2][:25], encoding="utf-8")
     (out / B.MANIFEST_FILE).write_bytes((out2 / B.MANIFEST_FILE).read_bytes())
+    (out / B.SERIES_FILE).write_bytes((out2 / B.SERIES_FILE).read_bytes())  # a kept row needs its series line
     ran = []
     outcome = B.run_suite(suite, out, resume=True, workers=1, plots=False,
                           progress=lambda done, total: ran.append((done, total)))  # fmt: skip

@@ -621,7 +621,6 @@ def test_batch_an_unusable_junit_path_is_refused_before_any_run(tmp_path):
     assert not (tmp_path / "out" / "results.csv").exists(), "refused before any run"
 
 
-@xfail("series.jsonl is not repaired on resume")
 def test_batch_resume_repairs_series_jsonl(tmp_path):
     path, out = suite(tmp_path, runs=3), tmp_path / "out"
     assert cli("batch", path, "-o", out, "--workers", "1", "--no-plots", "-q")[0] == 0

@@ -162,11 +162,14 @@ class _Store:
                         "start again, or choose another -o"
                     ]  # fmt: skip
                 )
+            series = _read_series(self.series_path)
             for r in _read_rows(self.results, self.header):
                 key = (r["scenario"], int(r["run"]))
-                if key in self.order and r["status"] != "interrupted":  # an interrupted run is run again
+                # run again: an interrupted run, and one whose series line is missing or torn (a kill
+                # between the two appends, or a damaged series.jsonl): every kept row has its line
+                if key in self.order and r["status"] != "interrupted" and key in series:
                     self.rows.setdefault(key, r)
-            self.series = {k: v for k, v in _read_series(self.series_path).items() if k in self.rows}
+            self.series = {k: v for k, v in series.items() if k in self.rows}
         manifest = {"suite_runs": len(self.tasks), "fingerprint": fingerprint}
         write_atomic(self.manifest, (json.dumps(manifest) + "\n").encode("utf-8"))
         self.rewrite()
