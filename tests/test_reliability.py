@@ -233,7 +233,6 @@ def passed_batch(tmp_path_factory) -> Path:
     return folder / "out"
 
 
-@xfail("an interrupted batch --force leaves the old suite's passing junit.xml and plots")
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
 def test_batch_force_start_removes_the_old_verdict_and_marks_the_folder_incomplete(tmp_path, passed_batch, sig):
     out = tmp_path / "out"

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from auvpf.batch.dask import _connect, _execute_dask
-from auvpf.batch.junit import JUNIT_FILE, write_junit
+from auvpf.batch.junit import JUNIT_FILE, junit_incomplete, write_junit
 from auvpf.batch.local import _execute_local, default_workers
 from auvpf.batch.plots import PLOTS_DIR, write_plots
 from auvpf.batch.store import MANIFEST_FILE, RESULTS_FILE, _header, _Store
@@ -19,7 +19,7 @@ from auvpf.batch.suite import LoadedSuite, load_suite
 from auvpf.batch.tasks import BatchError, Task, make_tasks, run_task
 from auvpf.batch.verdicts import ScenarioVerdict, _verdict
 from auvpf.config import ConfigError
-from auvpf.folders import temporary
+from auvpf.folders import signals_held, temporary, write_atomic
 
 __all__ = ["BatchOutcome", "run_suite"]
 
@@ -110,6 +110,25 @@ def _check_timeouts(connect_timeout: float | None, worker_timeout: float | None)
         raise ConfigError(problems)
 
 
+def _start(store: _Store, suite_name: str, junit: Path, resume: bool) -> None:
+    """Make the output folder a unit before the first run: the JUnit file says the batch
+    is incomplete and batch.json has ``complete`` false, written together with the
+    rewritten results.csv and series.jsonl (:meth:`_Store.open`), so that an old verdict
+    never stands beside new rows (a JUnit file outside the folder is replaced first); then
+    the old plots go. A kill from here on leaves a folder that says it is incomplete;
+    the plots and the verdicts come back at the end."""
+    marker = junit_incomplete(suite_name, 0, len(store.tasks), False)
+    inside = junit.parent.resolve() == store.outdir.resolve()
+    if not inside:
+        junit.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(junit, marker)
+    store.open(resume, staged={junit.name: marker} if inside else None)
+    folder = store.outdir / PLOTS_DIR
+    if folder.is_dir():
+        for old in folder.glob("*.png"):
+            old.unlink()
+
+
 def _check_junit(junit: Path, outdir: Path) -> None:
     """ConfigError, before any run, for a ``--junit`` path that could not be written at the
     end: a folder, a path under a file, or one whose nearest existing folder does not take
@@ -172,9 +191,9 @@ def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *,
         client = _connect(scheduler, connect_timeout, worker_timeout)
     else:
         client = None
+    store = _Store(outdir, tasks, _header(suite), {sc.name: sc for sc in suite.scenarios})
     try:
-        store = _Store(outdir, tasks, _header(suite), {sc.name: sc for sc in suite.scenarios})
-        store.open(resume)
+        _start(store, suite.name, junit, resume)
         try:
             if progress is not None:
                 progress(len(store.rows), len(tasks))
@@ -197,15 +216,20 @@ def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *,
         verdicts = [_verdict(sc, store.rows_of(sc), store.times_of(sc)) for sc in suite.scenarios]
         store.rewrite()
         if plots:
-            folder = outdir / PLOTS_DIR
-            if folder.is_dir():
-                for old in folder.glob("*.png"):
-                    old.unlink()
             for sc in suite.scenarios:
-                write_plots(folder, sc, store.rows_of(sc), store.series_of(sc))
+                write_plots(outdir / PLOTS_DIR, sc, store.rows_of(sc), store.series_of(sc))
         junit.parent.mkdir(parents=True, exist_ok=True)
         wall = time.perf_counter() - start
         write_junit(junit, suite.name, verdicts, wall)
+        store.finish(True)  # last: batch.json says complete only once every output is there
+    except KeyboardInterrupt:
+        with signals_held():  # the folder says it is incomplete, in batch.json and in the JUnit file
+            try:
+                write_atomic(junit, junit_incomplete(suite.name, len(store.rows), len(tasks), True))
+                store.finish(False, interrupted=True)
+            except OSError:
+                pass  # the marker written at the start stays
+        raise
     except OSError as exc:
         raise BatchError(f"{outdir}: cannot write the outputs: {exc.strerror or exc}") from None
     finally:

@@ -17,7 +17,7 @@ from auvpf.batch.suite import LoadedScenario, LoadedSuite, _at
 from auvpf.batch.tasks import Task
 from auvpf.batch.verdicts import _fmt, _judge_row
 from auvpf.config import ConfigError, resolved_mission_dict
-from auvpf.folders import write_atomic
+from auvpf.folders import Staging, write_atomic
 
 __all__ = ["RESULTS_FILE", "SERIES_FILE", "MANIFEST_FILE", "FRONT_COLUMNS"]
 
@@ -145,8 +145,12 @@ class _Store:
     def task(self, key: tuple[str, int]) -> Task:
         return self.tasks[self.order[key]]
 
-    def open(self, resume: bool) -> None:
-        """Start afresh, or keep the finished rows of an earlier batch of the same suite."""
+    def open(self, resume: bool, staged: dict[str, bytes] | None = None) -> None:
+        """Start afresh, or keep the finished rows of an earlier batch of the same suite.
+        batch.json (``complete`` false until :meth:`finish`), the rewritten results.csv
+        and series.jsonl and the files ``staged`` (name in the output folder -> bytes: the
+        JUnit file that says the batch is incomplete) replace the old ones together
+        (:func:`auvpf.folders.commit`)."""
         fingerprint = _fingerprint(self.tasks, self.header)
         self.outdir.mkdir(parents=True, exist_ok=True)
         if resume and (self.results.exists() or self.manifest.exists()):
@@ -170,9 +174,15 @@ class _Store:
                 if key in self.order and r["status"] != "interrupted" and key in series:
                     self.rows.setdefault(key, r)
             self.series = {k: v for k, v in series.items() if k in self.rows}
-        manifest = {"suite_runs": len(self.tasks), "fingerprint": fingerprint}
-        write_atomic(self.manifest, (json.dumps(manifest) + "\n").encode("utf-8"))
-        self.rewrite()
+        self.fingerprint = fingerprint
+        stage = Staging(self.outdir)
+        try:
+            for name, data in {**(staged or {}), MANIFEST_FILE: self._manifest(False, False),
+                               RESULTS_FILE: self._results_bytes(), SERIES_FILE: self._series_bytes()}.items():  # fmt: skip
+                stage.write(name, data)
+            stage.commit(last=MANIFEST_FILE)
+        finally:
+            stage.discard()
         rfh = open(self.results, "a", encoding="utf-8", newline="")
         self._files = [rfh, open(self.series_path, "a", encoding="utf-8")]
         self._writer = csv.writer(rfh, lineterminator="\n")
@@ -198,11 +208,27 @@ class _Store:
     def _sorted(self, keys: Iterable[tuple[str, int]]) -> list[tuple[str, int]]:
         return sorted(keys, key=self.order.__getitem__)
 
+    def _results_bytes(self) -> bytes:
+        return _csv_text(self.header, [self.rows[k] for k in self._sorted(self.rows)]).encode("utf-8")
+
+    def _series_bytes(self) -> bytes:
+        return "".join(json.dumps(self.series[k]) + "\n" for k in self._sorted(self.series)).encode("utf-8")
+
+    def _manifest(self, complete: bool, interrupted: bool) -> bytes:
+        manifest = {"suite_runs": len(self.tasks), "fingerprint": self.fingerprint, "complete": complete,
+                    "finished_runs": len(self.rows)}  # fmt: skip
+        if interrupted:
+            manifest["interrupted"] = True
+        return (json.dumps(manifest) + "\n").encode("utf-8")
+
     def rewrite(self) -> None:
-        rows = [self.rows[k] for k in self._sorted(self.rows)]
-        write_atomic(self.results, _csv_text(self.header, rows).encode("utf-8"))
-        lines = "".join(json.dumps(self.series[k]) + "\n" for k in self._sorted(self.series))
-        write_atomic(self.series_path, lines.encode("utf-8"))
+        write_atomic(self.results, self._results_bytes())
+        write_atomic(self.series_path, self._series_bytes())
+
+    def finish(self, complete: bool, interrupted: bool = False) -> None:
+        """batch.json: ``complete`` true once every output of the batch is written (the
+        last write of a batch), or false with ``interrupted``."""
+        write_atomic(self.manifest, self._manifest(complete, interrupted))
 
     def rows_of(self, sc: LoadedScenario) -> list[dict[str, str]]:
         return [self.rows[(sc.name, i)] for i in range(sc.spec.runs) if (sc.name, i) in self.rows]
