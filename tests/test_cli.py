@@ -558,8 +558,14 @@ def test_an_interrupt_during_the_renames_waits_until_the_run_is_whole(tmp_path, 
         real_replace(src, dst)
 
     monkeypatch.setattr(os, "replace", replace_and_interrupt)
-    with pytest.raises(KeyboardInterrupt):
-        write_outputs(result, tmp_path / "out", plots=False)
+    # SIGINT raises KeyboardInterrupt here even when pytest inherited it ignored (a job started with
+    # '&' by a script or a CI step), where the renames would rightly keep ignoring it (issue 25)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            write_outputs(result, tmp_path / "out", plots=False)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert sent, "the renames ran"
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == sorted(DATA_FILES)
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["status"] == "ok"

@@ -59,7 +59,14 @@ def program(args: list[str], cwd: Path, patch: str = "", **kw) -> subprocess.Pop
     """)
     return subprocess.Popen([sys.executable, "-c", code] if patch else [sys.executable, "-m", "auvpf", *args],
                             cwd=cwd, stdout=kw.pop("stdout", subprocess.PIPE), stderr=subprocess.PIPE, text=True,
-                            **kw)  # fmt: skip
+                            preexec_fn=_default_sigint, **kw)  # fmt: skip
+
+
+def _default_sigint() -> None:
+    """SIGINT at its default in the child: auvpf keeps a SIGINT that its parent ignores
+    ignored (a background job's), and pytest started with '&' by a script or a CI step
+    inherits it ignored; a test that sends SIGINT must not depend on that (issue 25)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def short_mission(folder: Path, name: str = "m.yaml", duration: float = 2.0) -> Path:
@@ -343,26 +350,35 @@ def _one_line(proc: subprocess.Popen, timeout: float = 60) -> str:
     return lines[0]
 
 
-def _until_sigterm_is_caught(proc: subprocess.Popen, timeout: float = 30.0) -> None:
-    """Wait until ``proc`` catches SIGTERM (bit 15 of SigCgt in /proc/PID/status): the first
-    thing auvpf.__main__.main does, before it imports the command line. Python catches SIGINT
-    from its own start, where a signal still ends in a traceback, so a fixed sleep is not enough
-    on a loaded machine."""
-    mask = 1 << (signal.SIGTERM - 1)
+# holds the import of auvpf.cli until the signal (indented by 8 spaces, as program() places a patch)
+_PAUSE_IN_THE_IMPORT = """
+        import importlib.abc, os, sys, time
+        class _Pause(importlib.abc.MetaPathFinder):
+            def find_spec(self, name, path=None, target=None):
+                if name == "auvpf.cli":
+                    sys.meta_path.remove(self)
+                    open("importing", "w").close()  # the parent sends the signal when it sees this file
+                    time.sleep(60.0)  # the signal ends the program here; without it, the test fails
+                return None
+        sys.meta_path.insert(0, _Pause())
+"""
+
+
+def _until(path: Path, proc: subprocess.Popen, timeout: float = 60.0) -> None:
     end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        with open(f"/proc/{proc.pid}/status") as fh:
-            caught = next(int(line.split()[1], 16) for line in fh if line.startswith("SigCgt:"))
-        if caught & mask:
-            return
-        time.sleep(0.001)
-    raise AssertionError(f"the program did not catch SIGTERM within {timeout} s")
+    while not path.exists():
+        assert proc.poll() is None, f"the program ended before {path.name}: {proc.communicate()[1]}"
+        assert time.monotonic() < end, f"no {path.name} within {timeout} s"
+        time.sleep(0.01)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_during_the_import_is_exit_130(tmp_path, sig):
-    proc = program(["run", str(short_mission(tmp_path)), "-o", "out"], tmp_path)
-    _until_sigterm_is_caught(proc)  # auvpf.__main__ is up; its libraries are still being imported (0.3 s or more)
+    """The child says when it is in the import of the command line (a file), and waits
+    there for the signal: on a loaded machine a signal sent after a fixed delay, or after
+    polling /proc, may come after the import, or after the program has ended."""
+    proc = program(["run", str(short_mission(tmp_path)), "-o", "out"], tmp_path, _PAUSE_IN_THE_IMPORT)
+    _until(tmp_path / "importing", proc)  # auvpf.__main__'s handlers are set; auvpf.cli is being imported
     proc.send_signal(sig)
     assert _one_line(proc) == "auvpf: interrupted\n"
     assert proc.returncode == 130

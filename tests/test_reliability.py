@@ -673,7 +673,6 @@ FLAKY = ["tests/test_cli.py::test_an_interrupt_during_the_renames_waits_until_th
 
 
 @pytest.mark.slow
-@xfail("the signal tests fail when SIGINT is ignored, as in a background job of a script or a CI runner")
 def test_flaky_signal_tests_pass_with_sigint_ignored(tmp_path):
     """The flake of item 10, made deterministic: a job started with ``&`` by a
     non-interactive shell (CI steps, the battery's runner) inherits SIGINT ignored; auvpf
