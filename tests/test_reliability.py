@@ -287,7 +287,6 @@ def test_batch_compare_runs_above_the_cap_are_refused_at_once(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
-@xfail("--workers N starts N processes on 2 cores, and says nothing")
 def test_batch_workers_are_capped_at_the_cpus_with_a_note(tmp_path):
     proc = start(["batch", suite(tmp_path, runs=6, duration=2.0), "-o", tmp_path / "out", "--workers", "1000",
                   "--no-plots"], tmp_path)  # fmt: skip

@@ -52,10 +52,23 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def capped_workers(requested: int | None) -> tuple[int, str | None]:
+    """The local worker processes for ``--workers requested`` (None: the default): at most
+    the CPUs this process may use (:func:`default_workers`), more only load the machine
+    and hold memory; and the note that says so when the request was capped."""
+    cpus = default_workers()
+    if requested is None or requested <= cpus:
+        return requested or cpus, None
+    return cpus, f"auvpf: --workers {requested}: capped at {cpus}, the CPUs available to this process"
+
+
 def _execute_local(tasks: list[Task], workers: int, on_done: OnDone, runner: Callable = run_task) -> None:
-    """Run ``tasks`` in ``workers`` spawned processes; call ``on_done`` (in this thread) as
-    each finishes. At most ``workers`` tasks are in flight. When a worker dies the pool
-    breaks and every task in flight is retried once, alone, in a new pool."""
+    """Run ``tasks`` in ``workers`` spawned processes (at most the CPUs available:
+    :func:`capped_workers`); call ``on_done`` (in this thread) as each finishes. At most
+    ``workers`` tasks are in flight. When a worker dies the pool breaks and every task in
+    flight is retried once, alone, in a new pool. When this ends by an exception (Ctrl-C,
+    SIGTERM) the worker processes are terminated, not left to their watchdog."""
+    workers = max(1, min(workers, default_workers()))
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
@@ -112,6 +125,29 @@ def _execute_local(tasks: list[Task], workers: int, on_done: OnDone, runner: Cal
                         "processes cannot start or run auvpf (finished rows are kept; fix the cause and "
                         "use --resume)"
                     )
+    except BaseException:
+        if pool is not None:
+            _terminate(pool)
+            pool = None
+        raise
     finally:
         if pool is not None:
             pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _terminate(pool) -> None:
+    """End the worker processes of ``pool`` at once (SIGTERM; they ignore SIGINT) and wait a
+    moment for them, so that none outlives the batch or prints a traceback on a pipe the
+    batch has closed."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        try:
+            proc.terminate()
+        except (OSError, ValueError, AttributeError):
+            pass
+    for proc in procs:
+        try:
+            proc.join(1.0)
+        except (OSError, ValueError, AttributeError, AssertionError):
+            pass

@@ -4,6 +4,7 @@ to an executor, stores each as it finishes, then judges, plots and writes the JU
 from __future__ import annotations
 
 import os
+import sys
 import time
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
@@ -12,7 +13,7 @@ from pathlib import Path
 
 from auvpf.batch.dask import _connect, _execute_dask
 from auvpf.batch.junit import JUNIT_FILE, junit_incomplete, write_junit
-from auvpf.batch.local import _execute_local, default_workers
+from auvpf.batch.local import _execute_local, capped_workers
 from auvpf.batch.plots import PLOTS_DIR, write_plots
 from auvpf.batch.store import MANIFEST_FILE, RESULTS_FILE, _header, _Store
 from auvpf.batch.suite import LoadedSuite, load_suite
@@ -66,6 +67,7 @@ def run_suite(
     plots: bool = True,
     progress: Callable[[int, int], None] | None = None,
     runner: Callable[[Task], dict] = run_task,
+    note: Callable[[str], None] | None = None,
 ) -> BatchOutcome:
     """Run every scenario of the suite file and write the outputs listed in the docstring
     of :mod:`auvpf.batch` into ``outdir`` (default ``runs/batch/<suite name>/``), the
@@ -77,7 +79,9 @@ def run_suite(
     ``scheduler``, which must answer within ``connect_timeout`` s and have a worker within
     ``worker_timeout`` s (:func:`auvpf.batch.dask._connect`). ``progress(done, total)`` is called as runs finish.
     ``runner`` simulates one :class:`Task` (a picklable module-level function; the tests
-    replace it to inject faults). Raises :class:`auvpf.config.ConfigError` for invalid
+    replace it to inject faults). ``note(line)`` says what the batch changed of what it
+    was asked before the runs start (``--workers`` capped at the CPUs); default: a line
+    on stderr. Raises :class:`auvpf.config.ConfigError` for invalid
     input (the suite, its missions, a resume that does not match, an unusable scheduler)
     and :class:`BatchError` when the outputs cannot be written."""
     start = time.perf_counter()
@@ -90,11 +94,16 @@ def run_suite(
     with _claim(outdir):
         return _run_claimed(suite, outdir, junit, start, workers=workers, scheduler=scheduler,
                             connect_timeout=connect_timeout, worker_timeout=worker_timeout, resume=resume,
-                            force=force, plots=plots, progress=progress, runner=runner)  # fmt: skip
+                            force=force, plots=plots, progress=progress, runner=runner, note=note)  # fmt: skip
 
 
 TIMEOUT_MAX_S = 86_400.0
 """s: the largest --connect-timeout and --worker-timeout."""
+
+
+def _to_stderr(line: str) -> None:
+    sys.stderr.write(line + "\n")
+    sys.stderr.flush()
 
 
 def _check_timeouts(connect_timeout: float | None, worker_timeout: float | None) -> None:
@@ -175,7 +184,7 @@ def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *,
                  scheduler: str | None, connect_timeout: float | None, worker_timeout: float | None,
                  resume: bool, force: bool, plots: bool,
                  progress: Callable[[int, int], None] | None,
-                 runner: Callable[[Task], dict]) -> BatchOutcome:  # fmt: skip
+                 runner: Callable[[Task], dict], note: Callable[[str], None] | None) -> BatchOutcome:  # fmt: skip
     """The body of :func:`run_suite`, with the output folder claimed."""
     if workers is not None and workers < 1:
         raise ConfigError([f"--workers: must be >= 1 (got {workers})"])
@@ -187,6 +196,9 @@ def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *,
             ]  # fmt: skip
         )
     tasks, invalid = make_tasks(suite)
+    local_workers, capped = capped_workers(workers)
+    if capped is not None and scheduler is None:
+        (note or _to_stderr)(capped)
     if scheduler is not None:  # before any file is written
         client = _connect(scheduler, connect_timeout, worker_timeout)
     else:
@@ -210,7 +222,7 @@ def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *,
             if todo and client is not None:
                 _execute_dask(todo, client, on_done, runner)
             elif todo:
-                _execute_local(todo, min(workers or default_workers(), len(todo)), on_done, runner)
+                _execute_local(todo, min(local_workers, len(todo)), on_done, runner)
         finally:
             store.close()
         verdicts = [_verdict(sc, store.rows_of(sc), store.times_of(sc)) for sc in suite.scenarios]
