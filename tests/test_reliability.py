@@ -450,7 +450,6 @@ def test_csv_with_quoted_fields_is_read_as_csv(tmp_path):
 
 # ============================================================================ 7. infrastructure failures
 @pytest.mark.slow
-@xfail("runs lost with the Dask scheduler are recorded as errors, never retried; a raw log line")
 def test_batch_runs_lost_with_the_scheduler_are_lost_and_resumed(tmp_path):
     pytest.importorskip("distributed")
     dask = str(Path(PY).with_name("dask"))

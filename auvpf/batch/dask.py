@@ -13,6 +13,7 @@ from typing import Any
 
 from auvpf.batch.tasks import OnDone, Task, _error_outcome, run_task
 from auvpf.config import ConfigError
+from auvpf.batch.verdicts import LOST
 
 __all__ = ["CONNECT_TIMEOUT_S", "WORKER_TIMEOUT_S"]
 
@@ -119,6 +120,7 @@ def _connect(address: str, timeout: float | None = None, worker_timeout: float |
         raise ConfigError(
             [f"--scheduler {address}: cannot connect to a Dask scheduler there ({type(exc).__name__}: {exc})"]
         ) from None
+    _quiet(client)
     try:
         client.wait_for_workers(1, timeout=worker_timeout)
     except Exception:  # noqa: BLE001 - a timeout, or the scheduler went away
@@ -144,7 +146,45 @@ def _execute_dask(tasks: list[Task], client: Any, on_done: OnDone, runner: Calla
             outcome = fut.result()
         except distributed.KilledWorker as exc:
             outcome = _error_outcome("worker died", f"its Dask worker died ({exc})")
+        except _lost_errors() as exc:  # the scheduler went away: not the run's failure
+            outcome = _error_outcome(LOST, f"lost with the Dask scheduler ({type(exc).__name__}; its connection "
+                                           "closed); --resume runs it again")  # fmt: skip
         except Exception as exc:  # noqa: BLE001 - recorded, the batch goes on
             outcome = _error_outcome("raised", f"{type(exc).__name__}: {exc}")
         on_done(task, outcome)
         fut.release()
+
+
+def _lost_errors() -> tuple[type[BaseException], ...]:
+    import asyncio
+    import concurrent.futures
+
+    from distributed.comm.core import CommClosedError
+
+    return (concurrent.futures.CancelledError, asyncio.CancelledError, CommClosedError)
+
+
+def _quiet(client: Any) -> None:
+    """Keep distributed's own log lines (a lost scheduler: "distributed.client - ERROR -"
+    and its traceback) off stderr while ``client`` lives: the batch says what happened in
+    one line. :func:`_close` puts the levels back."""
+    import logging
+
+    names = {"distributed", "tornado"} | {n for n in logging.root.manager.loggerDict
+                                          if n.startswith(("distributed.", "tornado."))}  # fmt: skip
+    saved = {}
+    for name in names:  # dask's config gives some of them levels of their own (distributed.client)
+        logger = logging.getLogger(name)
+        saved[name] = logger.level
+        logger.setLevel(logging.CRITICAL + 1)
+    client._auvpf_log_levels = saved
+
+
+def _close(client: Any, timeout: float = 2.0) -> None:
+    """Close ``client`` within ``timeout`` s, quietly (its scheduler may be gone), and
+    put back the log levels of :func:`_quiet`."""
+    import logging
+
+    _close_quietly(client, timeout)
+    for name, level in getattr(client, "_auvpf_log_levels", {}).items():
+        logging.getLogger(name).setLevel(level)

@@ -11,7 +11,7 @@ from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from auvpf.batch.dask import _connect, _execute_dask
+from auvpf.batch.dask import _close, _connect, _execute_dask
 from auvpf.batch.junit import JUNIT_FILE, junit_incomplete, write_junit
 from auvpf.batch.local import _execute_local, capped_workers
 from auvpf.batch.plots import PLOTS_DIR, write_plots
@@ -246,5 +246,5 @@ def _run_claimed(suite: LoadedSuite, outdir: Path, junit: Path, start: float, *,
         raise BatchError(f"{outdir}: cannot write the outputs: {exc.strerror or exc}") from None
     finally:
         if client is not None:
-            client.close()
+            _close(client)
     return BatchOutcome(suite.name, outdir, junit, verdicts, len(tasks), store.ran, wall, suite.notes)

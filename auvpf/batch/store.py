@@ -15,7 +15,7 @@ from typing import Any
 from auvpf.batch.draws import _parameters
 from auvpf.batch.suite import LoadedScenario, LoadedSuite, _at
 from auvpf.batch.tasks import Task
-from auvpf.batch.verdicts import _fmt, _judge_row
+from auvpf.batch.verdicts import LOST, _fmt, _judge_row
 from auvpf.config import ConfigError, resolved_mission_dict
 from auvpf.folders import Staging, write_atomic
 
@@ -169,9 +169,10 @@ class _Store:
             series = _read_series(self.series_path)
             for r in _read_rows(self.results, self.header):
                 key = (r["scenario"], int(r["run"]))
-                # run again: an interrupted run, and one whose series line is missing or torn (a kill
+                # run again: an interrupted or lost run, and one whose series line is missing or torn (a kill
                 # between the two appends, or a damaged series.jsonl): every kept row has its line
-                if key in self.order and r["status"] != "interrupted" and key in series:
+                kept = r["status"] != "interrupted" and r["result"] != LOST and key in series
+                if key in self.order and kept:
                     self.rows.setdefault(key, r)
             self.series = {k: v for k, v in series.items() if k in self.rows}
         self.fingerprint = fingerprint

@@ -78,7 +78,13 @@ def _judge_row(row: dict[str, str], sc: LoadedScenario) -> None:
             if against and text not in failed:
                 failed.append(text)
     row["failed"] = "; ".join(failed)
-    row["result"] = "error" if row["error"] else ("fail" if failed else "pass")
+    result = "error" if row["error"] else ("fail" if failed else "pass")
+    row["result"] = LOST if row["error"] == LOST else result
+
+
+LOST = "lost"
+"""The ``error`` and ``result`` of a run lost to the infrastructure (the Dask scheduler went
+away, :mod:`auvpf.batch.dask`): not a failure of its scenario; ``--resume`` runs it again."""
 
 
 @dataclass
@@ -116,7 +122,11 @@ def _verdict(sc: LoadedScenario, rows: list[dict[str, str]], times: dict[int, fl
     for r in rows:
         _judge_row(r, sc)
     v.failed_runs = sum(1 for r in rows if r["result"] != "pass") + len(missing)
-    errored = [r for r in rows if r["error"]]
+    lost = [r for r in rows if r["error"] == LOST]
+    if lost:
+        v.errors.append(f"{len(lost)} run(s) lost to the infrastructure, not failed (first: run {lost[0]['run']}: "
+                        f"{lost[0]['reason']}); complete them with auvpf batch --resume")  # fmt: skip
+    errored = [r for r in rows if r["error"] and r["error"] != LOST]
     if errored:
         first = errored[0]
         more = f"; {len(errored)} of {sc.spec.runs} runs" if len(errored) > 1 else ""
