@@ -336,7 +336,6 @@ def test_numerics_a_long_run_is_warned_with_its_estimated_wall_time(tmp_path):
 
 
 @pytest.mark.slow
-@xfail("the Monte Carlo draws are made eagerly: memory grows with the number of runs")
 def test_batch_memory_does_not_grow_with_the_number_of_runs(tmp_path):
     def peak_mb(runs: int) -> float:
         folder = tmp_path / str(runs)

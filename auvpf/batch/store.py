@@ -12,6 +12,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from pydantic import ValidationError
+
 from auvpf.batch.draws import _parameters
 from auvpf.batch.suite import LoadedScenario, LoadedSuite, _at
 from auvpf.batch.tasks import Task
@@ -48,7 +50,11 @@ def _row(task: Task, outcome: dict, header: list[str]) -> dict[str, str]:
     else:
         values.update((c, _at(summary, c)) for c in header[len(FRONT_COLUMNS) :] if c not in values)
         values["status"], values["reason"] = summary.get("status"), summary.get("reason")
-    values.update(_parameters(task.mission))
+    try:
+        mission = task.explicit()
+    except ValidationError:  # an invalid draw (its row says so): the scenario's values
+        mission = task.mission
+    values.update(_parameters(mission))
     return {c: _fmt(values.get(c)) for c in header}
 
 
@@ -116,12 +122,22 @@ def _series_line(task: Task, outcome: dict) -> str:
 
 
 def _fingerprint(tasks: list[Task], header: list[str]) -> str:
-    """sha256 of the columns and of every run's explicit mission: what --resume checks."""
-    payload = {
-        "header": header,
-        "runs": [[t.scenario, t.run, t.seed, t.series_step, resolved_mission_dict(t.mission)] for t in tasks],
-    }
-    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode("utf-8")).hexdigest()
+    """sha256 of the columns and of every run's explicit mission: what --resume checks.
+    The JSON text of ``{"header": header, "runs": [[scenario, run, seed, series_step,
+    mission], ...]}`` (keys sorted) is hashed as it is made, one run at a time, so that
+    the memory does not grow with the number of runs (the same digest as hashing it
+    whole)."""
+    h = hashlib.sha256()
+    h.update(('{"header": ' + json.dumps(header, sort_keys=True) + ', "runs": [').encode("utf-8"))
+    for n, t in enumerate(tasks):
+        try:
+            mission = resolved_mission_dict(t.explicit())
+        except ValidationError:
+            mission = resolved_mission_dict(t.mission)
+        entry = json.dumps([t.scenario, t.run, t.seed, t.series_step, mission], sort_keys=True)
+        h.update(((", " if n else "") + entry).encode("utf-8"))
+    h.update(b"]}")
+    return h.hexdigest()
 
 
 class _Store:

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pydantic import ValidationError
 
 from auvpf.batch.draws import draw_mission
-from auvpf.batch.suite import LoadedSuite
+from auvpf.batch.suite import Dispersion, LoadedSuite
 from auvpf.config import Mission
 
 __all__ = ["BatchError", "series_step", "Task", "run_task", "make_tasks", "OnDone"]
@@ -30,17 +30,27 @@ def series_step(mission: Mission) -> float:
 
 @dataclass(frozen=True)
 class Task:
-    """One run: a fully explicit mission and where its row goes."""
+    """One run and where its row goes: its fully explicit mission, or (``lazy``) the
+    scenario's mission, shared by its runs, and the ``dispersion`` that :meth:`explicit`
+    draws the run's from when it is needed, so that the memory of a batch does not grow
+    with its number of runs."""
 
     scenario: str
     run: int
     seed: int
     mission: Mission
     series_step: float
+    dispersion: Dispersion | None = None
+    lazy: bool = False
 
     @property
     def key(self) -> tuple[str, int]:
         return (self.scenario, self.run)
+
+    def explicit(self) -> Mission:
+        """The run's fully explicit mission (:func:`auvpf.batch.draw_mission`); a
+        pydantic ValidationError when the draw is not a valid mission."""
+        return draw_mission(self.mission, self.dispersion, self.seed, self.run) if self.lazy else self.mission
 
 
 def run_task(task: Task) -> dict:
@@ -49,13 +59,17 @@ def run_task(task: Task) -> dict:
     that it is recorded and not retried."""
     start = time.perf_counter()
     try:
+        mission = task.explicit()
+    except ValidationError as exc:
+        return _error_outcome("raised", f"invalid drawn mission: {exc}", time.perf_counter() - start)
+    try:
         from auvpf.report import summary as report
         from auvpf.run import simulate
 
-        result = simulate.run(task.mission)
+        result = simulate.run(mission)
         summary = report.summarise(result)
         cols = list(result.columns)
-        stride = max(1, int(round(task.series_step / task.mission.simulation.output_step)))
+        stride = max(1, int(round(task.series_step / mission.simulation.output_step)))
         traj = result.trajectory[::stride]
         t = [float(x) for x in traj[:, cols.index("t")]]
         d_e = [float(x) for x in traj[:, cols.index("d_e")]]
@@ -70,19 +84,16 @@ def _error_outcome(kind: str, reason: str, wall: float = 0.0) -> dict:
 
 
 def make_tasks(suite: LoadedSuite) -> tuple[list[Task], dict[tuple[str, int], dict]]:
-    """Every run of the suite, in order; and outcomes of runs whose draw was not a valid
-    mission (recorded as errors without running)."""
-    tasks, invalid = [], {}
+    """Every run of the suite, in order, drawn lazily (:meth:`Task.explicit`: a few
+    hundred bytes a run, the scenario's mission shared); and the outcomes of runs to
+    record without running (none: a draw that is not a valid mission is recorded as an
+    error by :func:`run_task`, which draws it)."""
+    tasks = []
     for sc in suite.scenarios:
         step = series_step(sc.mission)
-        for i in range(sc.spec.runs):
-            try:
-                m = draw_mission(sc.mission, sc.spec.dispersion, sc.spec.seed, i)
-            except ValidationError as exc:
-                invalid[(sc.name, i)] = _error_outcome("raised", f"invalid drawn mission: {exc}")
-                m = sc.mission
-            tasks.append(Task(sc.name, i, sc.spec.seed, m, step))
-    return tasks, invalid
+        tasks += [Task(sc.name, i, sc.spec.seed, sc.mission, step, sc.spec.dispersion, lazy=True)
+                  for i in range(sc.spec.runs)]  # fmt: skip
+    return tasks, {}
 
 
 OnDone = Callable[[Task, dict], None]
