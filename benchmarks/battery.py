@@ -78,8 +78,8 @@ def run_bench() -> list[tuple[str, bool]]:
     extra = ["--auvpf", str(script)] if script.exists() else []
     res = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_hostile.py"), *extra], cwd=ROOT,
                          check=False, capture_output=True, text=True)  # fmt: skip
-    rows = [m for m in (re.match(r"^(.*?)\s+([\d.]+)\s+(\d+)\s+(-?\d+)\s{2}(.*)$", ln) for ln in res.stdout.splitlines())
-            if m]  # fmt: skip
+    line = re.compile(r"^(.*?)\s+([\d.]+)\s+(\d+)\s+(-?\d+)\s{2}(.*)$")
+    rows = [m for m in (line.match(ln) for ln in res.stdout.splitlines()) if m]
     if not rows or res.returncode != 0:
         print(res.stdout[-2000:], res.stderr[-2000:], sep="\n")
     if not rows:

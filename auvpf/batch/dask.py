@@ -12,8 +12,8 @@ from collections.abc import Callable
 from typing import Any
 
 from auvpf.batch.tasks import OnDone, Task, _error_outcome, run_task
-from auvpf.config import ConfigError
 from auvpf.batch.verdicts import LOST
+from auvpf.config import ConfigError
 
 __all__ = ["CONNECT_TIMEOUT_S", "WORKER_TIMEOUT_S"]
 

@@ -194,8 +194,13 @@ class _Store:
         self.fingerprint = fingerprint
         stage = Staging(self.outdir)
         try:
-            for name, data in {**(staged or {}), MANIFEST_FILE: self._manifest(False, False),
-                               RESULTS_FILE: self._results_bytes(), SERIES_FILE: self._series_bytes()}.items():  # fmt: skip
+            files = {
+                **(staged or {}),
+                MANIFEST_FILE: self._manifest(False, False),
+                RESULTS_FILE: self._results_bytes(),
+                SERIES_FILE: self._series_bytes(),
+            }
+            for name, data in files.items():
                 stage.write(name, data)
             stage.commit(last=MANIFEST_FILE)
         finally:

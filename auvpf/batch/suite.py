@@ -147,9 +147,7 @@ class Scenario(StrictModel):
         description=f"Number of runs, at most {RUNS_PER_SCENARIO_MAX} (and {RUNS_PER_SUITE_MAX} over the suite); "
         "with a dispersion each one is a Monte Carlo draw.",
     )  # fmt: skip
-    seed: int = Field(
-        0, ge=0, description="Seed of every draw: run i uses numpy SeedSequence(seed, spawn_key=(i, k))."
-    )
+    seed: int = Field(0, ge=0, description="Seed of every draw: run i uses numpy SeedSequence(seed, spawn_key=(i, k)).")
     dispersion: Dispersion | None = Field(
         None, description="Monte Carlo dispersion; absent: every run is the nominal mission."
     )
