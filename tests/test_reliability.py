@@ -499,14 +499,9 @@ def test_batch_runs_lost_with_the_scheduler_are_lost_and_resumed(tmp_path):
 
 
 # ============================================================================ 8. tracebacks
-FULL_HELP = xfail("--help or --version into a full standard output is a traceback")
-
-
-@pytest.mark.parametrize("args", [pytest.param(["--help"], marks=FULL_HELP),
-                                  pytest.param(["--version"], marks=FULL_HELP), ["run", "--help"]],
-                         ids=" ".join)  # fmt: skip
+@pytest.mark.parametrize("args", [["--help"], ["--version"], ["run", "--help"]], ids=" ".join)
 def test_cli_help_and_version_into_a_full_stdout_are_one_line(tmp_path, args):
-    """(``run --help`` holds today: a command's help is written inside the command group.)"""
+    """(``run --help`` held before the fix: a command's help is written inside the command group.)"""
     with open("/dev/full", "w") as full:
         res = run(args, tmp_path, 60, stdout=full)
     assert (res.returncode, res.stderr) == (1, FULL_STDOUT)

@@ -55,10 +55,12 @@ class _Commands(click.Group):
     exit code 1. A broken pipe is left to click (exit code 1, nothing shown)."""
 
     def make_context(self, *args, **kwargs) -> click.Context:
-        try:
+        try:  # --help and --version write while the options are parsed
             return super().make_context(*args, **kwargs)
         except KeyboardInterrupt:
             raise Interrupted("interrupted") from None
+        except OSError as exc:
+            raise _os_error(exc) from None
 
     def invoke(self, ctx: click.Context):
         try:
@@ -66,13 +68,20 @@ class _Commands(click.Group):
         except KeyboardInterrupt:
             raise Interrupted("interrupted") from None
         except OSError as exc:
-            if exc.errno == errno.EPIPE:
-                raise
-            if exc.filename is None and exc.errno in _STREAM_ERRORS:
-                _silence_stdout()
-                raise RunFailed(f"cannot write to standard output: {exc.strerror}") from None
-            where = f"{exc.filename}: " if exc.filename is not None else ""
-            raise RunFailed(f"{where}{exc.strerror or exc}") from None
+            raise _os_error(exc) from None
+
+
+def _os_error(exc: OSError) -> Exception:
+    """What an OSError that no command handled becomes: a broken pipe stays itself (click
+    ends quietly with exit code 1); a full or failing standard output (no file name) and
+    any other one line, :class:`RunFailed` (exit code 1)."""
+    if exc.errno == errno.EPIPE:
+        return exc
+    if exc.filename is None and exc.errno in _STREAM_ERRORS:
+        _silence_stdout()
+        return RunFailed(f"cannot write to standard output: {exc.strerror}")
+    where = f"{exc.filename}: " if exc.filename is not None else ""
+    return RunFailed(f"{where}{exc.strerror or exc}")
 
 
 def _silence_stdout() -> None:
