@@ -186,7 +186,6 @@ def junit_passes(path: Path) -> bool:
 
 
 # ============================================================================ 1. data loss
-@xfail("--save-mission overwrites the points file it was built from")
 def test_folder_save_mission_never_overwrites_the_points_file_it_reads(tmp_path):
     points = route(tmp_path)
     before = points.read_bytes()
@@ -199,7 +198,6 @@ def test_folder_save_mission_never_overwrites_the_points_file_it_reads(tmp_path)
     assert not (tmp_path / "out").exists()
 
 
-@xfail("--save-mission overwrites an existing file without --force")
 def test_folder_save_mission_refuses_an_existing_file_without_force(tmp_path):
     saved = tmp_path / "m.yaml"
     saved.write_text("# mine\n", encoding="utf-8")

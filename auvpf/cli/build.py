@@ -93,12 +93,15 @@ def _start_problems(file: Path | None, mission: Mission, prob=None, where=None) 
 
 
 # --------------------------------------------------------------------------- missions built from options
-def _save_mission(mapping: dict, path: Path) -> None:
+def _save_mission(mapping: dict, path: Path, inputs: dict[str, Path] | None = None, force: bool = False) -> None:
     """Write the built mission to ``path`` (through a temporary file and a rename).
-    An existing path that is not a regular file (a device such as /dev/full, a FIFO) is
-    refused, exit code 2, and so is a path whose folder does not exist (it is not
-    created); a file that cannot be written (a name too long, /proc, a full disk) is
-    :class:`RunFailed`, exit code 1. Says on stderr where the mission was saved."""
+    Refused, exit code 2 and nothing written: a path that is one of the ``inputs`` the
+    mission is built from (``{'points': FILE, 'vehicle': ..., 'gains': ...}``), even with
+    ``force``; an existing file without ``force``; an existing path that is not a
+    regular file (a device such as /dev/full, a FIFO); a path whose folder does not
+    exist (it is not created). A file that cannot be written (a name too long, /proc, a
+    full disk) is :class:`RunFailed`, exit code 1. Says on stderr where the mission was
+    saved."""
     import stat
 
     import yaml
@@ -111,10 +114,21 @@ def _save_mission(mapping: dict, path: Path) -> None:
         st = None
     except OSError as exc:
         raise RunFailed(f"--save-mission {path}: cannot write it: {exc.strerror or exc}") from None
+    for what, given in (inputs or {}).items():
+        try:
+            same = st is not None and os.path.samestat(st, os.stat(given))
+        except OSError:
+            same = False
+        if same:
+            raise InputError([f"auvpf: --save-mission {path}: is the {what} file the mission is built from "
+                              "(expected another file; nothing written)"])  # fmt: skip
     if st is not None and not stat.S_ISREG(st.st_mode):
         raise InputError(
             [f"auvpf: --save-mission {path}: is not a regular file (expected a new file or a regular file)"]
         )
+    if st is not None and not force:
+        raise InputError([f"auvpf: --save-mission {path}: already exists (use --force to replace it, or another "
+                          "file; nothing written)"])  # fmt: skip
     parent = Path(path).parent
     if st is None and not parent.is_dir():  # (is_dir: False for a missing folder and for a file)
         what = "is not a folder" if parent.exists() else "does not exist"
@@ -146,7 +160,8 @@ save_option = click.option(
     "save",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
-    help="Write the mission built from the options to FILE (rerun it with auvpf run).",
+    help="Write the mission built from the options to FILE (rerun it with auvpf run); an existing FILE is "
+    "replaced only with --force, and never one of the files the mission is built from.",
 )
 
 
@@ -387,8 +402,9 @@ def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
     if problems:
         raise InputError(problems)
     if o.get("save") is not None:  # its files by absolute path: it may be saved and rerun elsewhere
+        inputs = {"points": o["points"], "vehicle": vehicle, "gains": gains}
         _save_mission({**mapping, "vehicle": str(Path(vehicle).absolute()), "gains": str(Path(gains).absolute())},
-                      o["save"])  # fmt: skip
+                      o["save"], {k: v for k, v in inputs.items() if v is not None}, bool(o.get("force")))  # fmt: skip
     return m, where
 
 
@@ -453,7 +469,7 @@ _RUN_OPTIONS = (vehicle_option, gains_option, save_option, output_option, plots_
 
 
 def _options(**kw) -> dict:
-    return {k: kw.get(k) for k in (*_BUILD_KEYS, "save", "controller", "quiet")}
+    return {k: kw.get(k) for k in (*_BUILD_KEYS, "save", "controller", "quiet", "force")}
 
 
 @main.command()
@@ -487,6 +503,7 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, current,
         save=save,
         controller=controller,
         quiet=quiet,
+        force=force,
     )
     m = _mission_or_build("park", mission, o, "parking")[0]
     simulate_and_report(_with_controller(m, controller, quiet), outdir, plots, quiet, force)
@@ -514,7 +531,7 @@ def waypoints(mission: Path | None, points, radius, corners, end_within, start, 
     other options."""
     o = _options(points=points, radius=radius, corners=corners, end_within=end_within, start=start,
                  attitude=attitude, current=current, duration=duration, name=name, vehicle=vehicle, gains=gains,
-                 save=save, controller=controller, quiet=quiet)  # fmt: skip
+                 save=save, controller=controller, quiet=quiet, force=force)  # fmt: skip
     m = _mission_or_build("waypoints", mission, o, "waypoints")[0]
     simulate_and_report(_with_controller(m, controller, quiet), outdir, plots, quiet, force)
 
@@ -543,8 +560,9 @@ def waypoints(mission: Path | None, points, radius, corners, end_within, start, 
 @vehicle_option
 @gains_option
 @save_option
+@click.option("--force", is_flag=True, help="Replace an existing --save-mission file.")
 def check(mission: Path | None, target, heading, pitch, points, radius, corners, start, attitude, duration, name,
-          vehicle, gains, save) -> None:  # fmt: skip
+          vehicle, gains, save, force) -> None:  # fmt: skip
     """Print the start conditions of a mission at t0 (13.40, 13.45, 13.77, 13.93, 13.95 and
     the start rule of section 13.5) and the premise of the projection (13.52), each with
     its value, limit, unit and margin and what a run needs of it (its role), the chosen
@@ -555,7 +573,7 @@ def check(mission: Path | None, target, heading, pitch, points, radius, corners,
     guard would stop at t = 0."""
     o = _options(target=target, heading=heading, pitch=pitch, points=points, radius=radius, corners=corners,
                  start=start, attitude=attitude, duration=duration, name=name, vehicle=vehicle, gains=gains,
-                 save=save)  # fmt: skip
+                 save=save, force=force)  # fmt: skip
     m, where = _mission_or_build("check", mission, o, None)
     from auvpf.run import feasibility, problem
 
