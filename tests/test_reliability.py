@@ -577,7 +577,6 @@ def test_folder_what_waypoints_accepts_its_saved_mission_reruns(tmp_path):
         assert cli("validate", saved)[:2] == (0, f"{saved}: OK (mission)\n")
 
 
-@xfail("an output path with a newline splits the summary line")
 def test_folder_an_output_path_with_a_newline_keeps_one_summary_line(tmp_path):
     code, out, err = cli("run", mission(tmp_path), "-o", tmp_path / "a\nb", "--no-plots")
     assert code == 0, err

@@ -22,6 +22,7 @@ from auvpf.cli.common import (
 )
 from auvpf.config import (
     ConfigError,
+    printable,
 )
 
 __all__ = ["batch"]
@@ -120,6 +121,6 @@ def batch(
             raise Interrupted(f"{suite}: batch interrupted; finished runs are kept (complete with --resume)") from None
     if not quiet:
         for line in outcome.lines():
-            click.echo(line)
+            click.echo(printable(line))  # a path with a line break stays on its line
     if not outcome.passed:
         ctx.exit(1)  # fmt: skip

@@ -231,7 +231,8 @@ def summary_line(summary: dict, outdir: Path) -> str:
     """One line for stdout from the summary dict of :func:`auvpf.report.summary.summarise`: the
     status and the converged verdict, the steady d_e and true distance to the path, the
     outcome of a parking or waypoints mission, the peak surge force (applied; with
-    actuators also the commanded peak and the time at a limit)."""
+    actuators also the commanded peak and the time at a limit); ``outdir`` with its
+    control characters escaped (:func:`auvpf.config.printable`), so the line stays one."""
     st = summary["steady"]
     d_max, d_mean = _pair(st["d_e_max"], st["d_e_mean"], "m")
     p_max, p_mean = _pair(st["dist_path_max"], st["dist_path_mean"], "m")
@@ -243,7 +244,8 @@ def summary_line(summary: dict, outdir: Path) -> str:
         f"steady (t >= {st['from_t']:g} s): distance to the path max {p_max}, mean {p_mean}; "
         f"d_e max {d_max}, mean {d_mean}; |gamma1| max {_fmt(st['gamma1_abs_max'], 'rad')}, "
         f"|gamma2| max {_fmt(st['gamma2_abs_max'], 'rad')}{_kind_part(summary)}; "
-        f"max |tau_u| {_plain(summary['max_abs_tau']['tau_u'], 'N')}{_actuator_part(summary)} -> {outdir}"
+        f"max |tau_u| {_plain(summary['max_abs_tau']['tau_u'], 'N')}{_actuator_part(summary)} "
+        f"-> {printable(str(outdir))}"
     )
 
 

@@ -24,6 +24,7 @@ from auvpf.cli.common import (
 )
 from auvpf.config import (
     ConfigError,
+    printable,
 )
 
 __all__ = ["compare"]
@@ -119,6 +120,6 @@ def compare(
             raise Interrupted(f"{m.name}: comparison interrupted: nothing written") from None
     if not quiet:
         for line in result.lines():
-            click.echo(line)
+            click.echo(printable(line))  # a path with a line break stays on its line
     if result.failed:
         ctx.exit(1)

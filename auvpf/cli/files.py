@@ -16,6 +16,7 @@ from auvpf.config import (
     ConfigError,
     load_file,
     mission_schema,
+    printable,
 )
 
 __all__ = ["validate", "schema", "init"]
@@ -51,7 +52,7 @@ def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
             for line in exc.messages:
                 click.echo(line, err=True)
         else:
-            click.echo(f"{os.path.normpath(file)}: OK ({kind})")
+            click.echo(printable(f"{os.path.normpath(file)}: OK ({kind})"))
     if not ok:
         ctx.exit(2)
 
@@ -90,5 +91,5 @@ def init(folder: Path, force: bool) -> None:
                           "folder); nothing written"])  # fmt: skip
     counts = {f: sum(1 for r in written if r.startswith(f + "/")) for f in shipped.FOLDERS}
     parts = ", ".join(f"{f}/ ({n} files)" for f, n in counts.items())
-    click.echo(f"{os.path.normpath(folder)}: wrote {parts}; run one with: auvpf run "
-               f"{os.path.normpath(folder / 'missions' / 'helix.yaml')}")  # fmt: skip
+    click.echo(printable(f"{os.path.normpath(folder)}: wrote {parts}; run one with: auvpf run "
+                         f"{os.path.normpath(folder / 'missions' / 'helix.yaml')}"))  # fmt: skip
