@@ -583,7 +583,6 @@ def test_folder_an_output_path_with_a_newline_keeps_one_summary_line(tmp_path):
     assert len(out.splitlines()) == 1 and out.rstrip("\n").endswith("a\\nb"), out
 
 
-@xfail("-o '' writes into the current folder")
 def test_folder_an_empty_output_path_is_refused(tmp_path):
     code, _, err = cli("run", mission(tmp_path), "-o", "", "--no-plots")
     assert code == 2

@@ -10,6 +10,7 @@ from auvpf.cli.app import main
 from auvpf.cli.common import (
     InputError,
     Interrupted,
+    PathType,
     RunFailed,
     _interactive,
     _other_kind,
@@ -29,18 +30,18 @@ __all__ = ["batch"]
 
 
 @main.command()
-@click.argument("suite", type=click.Path(path_type=Path))
+@click.argument("suite", type=PathType())
 @click.option(
     "-o",
     "--output",
     "outdir",
-    type=click.Path(file_okay=False, path_type=Path),
+    type=PathType(file_okay=False),
     default=None,
     help="Output folder [default: runs/batch/<suite name>/ under the current directory].",
 )
 @click.option(
     "--junit",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=PathType(dir_okay=False),
     default=None,
     help="JUnit XML report [default: DIR/junit.xml].",
 )

@@ -13,6 +13,7 @@ import click
 from auvpf.cli.app import main
 from auvpf.cli.common import (
     InputError,
+    PathType,
     RunFailed,
     _load,
     _stack,
@@ -145,12 +146,12 @@ def _vec(name: str, metavar: str, help_: str):
     return click.option(name, type=(float, float, float), default=None, metavar=metavar, help=help_)
 
 
-vehicle_option = click.option("--vehicle", type=click.Path(dir_okay=False, path_type=Path), default=None,
+vehicle_option = click.option("--vehicle", type=PathType(dir_okay=False), default=None,
                               help="Vehicle file [default: the stand-in vehicle shipped with auvpf, "
                                    "configs/vehicles/stand-in.yaml of auvpf init].")  # fmt: skip
 
 
-gains_option = click.option("--gains", type=click.Path(dir_okay=False, path_type=Path), default=None,
+gains_option = click.option("--gains", type=PathType(dir_okay=False), default=None,
                             help="Gains file [default: the stand-in gains shipped with auvpf, "
                                  "configs/gains/stand-in.yaml of auvpf init].")  # fmt: skip
 
@@ -158,7 +159,7 @@ gains_option = click.option("--gains", type=click.Path(dir_okay=False, path_type
 save_option = click.option(
     "--save-mission",
     "save",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=PathType(dir_okay=False),
     default=None,
     help="Write the mission built from the options to FILE (rerun it with auvpf run); an existing FILE is "
     "replaced only with --force, and never one of the files the mission is built from.",
@@ -181,7 +182,7 @@ pitch_option = click.option(
 )
 
 
-points_option = click.option("--points", type=click.Path(dir_okay=False, path_type=Path), default=None,
+points_option = click.option("--points", type=PathType(dir_okay=False), default=None,
                              help="Waypoints: a CSV file with the header x,y,z, or a YAML list of [x, y, z], m, NED "
                                   "(or give the file as the positional argument).")  # fmt: skip
 
@@ -473,7 +474,7 @@ def _options(**kw) -> dict:
 
 
 @main.command()
-@click.argument("mission", required=False, type=click.Path(path_type=Path))
+@click.argument("mission", required=False, type=PathType())
 @_stack(
     target_option,
     heading_option,
@@ -510,7 +511,7 @@ def park(mission: Path | None, target, heading, pitch, start, attitude, current,
 
 
 @main.command()
-@click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
+@click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=PathType())
 @_stack(
     points_option,
     radius_option,
@@ -537,7 +538,7 @@ def waypoints(mission: Path | None, points, radius, corners, end_within, start, 
 
 
 @main.command()
-@click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=click.Path(path_type=Path))
+@click.argument("mission", metavar="[MISSION | POINTS]", required=False, type=PathType())
 @target_option
 @heading_option
 @pitch_option

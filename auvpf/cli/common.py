@@ -26,6 +26,7 @@ from auvpf.controllers import CONTROLLERS
 
 __all__ = [
     "InputError",
+    "PathType",
     "RunFailed",
     "Interrupted",
     "mission_argument",
@@ -116,14 +117,30 @@ def _other_kind(path: Path, expected: str) -> list[str] | None:
 
 
 # --------------------------------------------------------------------------- shared options
-mission_argument = click.argument("mission", type=click.Path(path_type=Path))
+class PathType(click.Path):
+    """click's Path, converting to :class:`pathlib.Path`, that refuses an empty path in one
+    line, exit code 2 (``-o ''`` was the current folder): ``-o: an empty path (expected a
+    folder)``."""
+
+    def __init__(self, **kwargs):
+        super().__init__(path_type=Path, **kwargs)
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, str) and value == "":
+            what = "a folder" if not self.file_okay else "a file"
+            name = param.opts[0] if isinstance(param, click.Option) else (param.metavar or param.name.upper())
+            raise InputError([f"{name}: an empty path (expected {what})"])
+        return super().convert(value, param, ctx)
+
+
+mission_argument = click.argument("mission", type=PathType())
 
 
 output_option = click.option(
     "-o",
     "--output",
     "outdir",
-    type=click.Path(file_okay=False, path_type=Path),
+    type=PathType(file_okay=False),
     default=None,
     help="Output folder [default: runs/<mission name>/ under the current directory].",
 )

@@ -10,6 +10,7 @@ from auvpf.cli.app import main
 from auvpf.cli.common import (
     InputError,
     Interrupted,
+    PathType,
     RunFailed,
     _interactive,
     _load,
@@ -43,7 +44,7 @@ __all__ = ["compare"]
     "-o",
     "--output",
     "outdir",
-    type=click.Path(file_okay=False, path_type=Path),
+    type=PathType(file_okay=False),
     default=None,
     help="Output folder [default: runs/compare/<mission name>/ under the current directory].",
 )

@@ -11,7 +11,7 @@ import click
 
 from auvpf.cli.app import main
 from auvpf.cli.build import _start_problems
-from auvpf.cli.common import InputError, RunFailed, compile_notice, file_kind_of
+from auvpf.cli.common import InputError, PathType, RunFailed, compile_notice, file_kind_of
 from auvpf.config import (
     ConfigError,
     load_file,
@@ -23,7 +23,7 @@ __all__ = ["validate", "schema", "init"]
 
 
 @main.command()
-@click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
+@click.argument("files", nargs=-1, required=True, type=PathType())
 @click.pass_context
 def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
     """Check mission, vehicle, gains and suite FILES without running them: print
@@ -72,7 +72,7 @@ def schema(what: str) -> None:
 
 # --------------------------------------------------------------------------- init
 @main.command()
-@click.argument("folder", type=click.Path(file_okay=False, path_type=Path))
+@click.argument("folder", type=PathType(file_okay=False))
 @click.option("--force", is_flag=True, help="Overwrite the files of the same names already in FOLDER.")
 def init(folder: Path, force: bool) -> None:
     """Write the example missions (missions/), the vehicle and gains files they use
