@@ -42,6 +42,7 @@ __all__ = [
     "Staging",
     "atomic",
     "claim",
+    "in_the_way",
     "commit",
     "signals_held",
     "temporary",
@@ -189,6 +190,25 @@ def claim(folder: Path, subfolders: Sequence[str] = ()) -> Iterator[Path]:
         finally:
             os.close(fd)
         _remove_if_empty(made)
+
+
+def in_the_way(folder: Path) -> tuple[Path, str] | None:
+    """What keeps ``folder`` from being a folder: the nearest of it and its parents that
+    exists and is not a folder, with what it is ('a file', 'a special file'); None if
+    there is none (or it cannot be looked at: making the folder then says why)."""
+    import stat
+
+    for p in (Path(folder), *Path(folder).parents):
+        try:
+            st = os.stat(p)
+        except (FileNotFoundError, NotADirectoryError):
+            continue  # missing, or under a file: look further up
+        except OSError:
+            return None
+        if stat.S_ISDIR(st.st_mode):
+            return None
+        return p, "a file" if stat.S_ISREG(st.st_mode) else "a special file"
+    return None
 
 
 def _make_folders(folder: Path) -> list[Path]:

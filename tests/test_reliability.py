@@ -590,7 +590,6 @@ def test_folder_an_empty_output_path_is_refused(tmp_path):
     assert os.listdir(".") == [], "nothing written into the current folder"
 
 
-@xfail("-o afile/sub says only 'File exists'")
 def test_folder_an_output_path_under_a_file_names_the_file(tmp_path):
     (tmp_path / "afile").write_text("")
     code, _, err = cli("run", mission(tmp_path), "-o", tmp_path / "afile" / "sub", "--no-plots")

@@ -130,7 +130,7 @@ def test_init_refuses_to_overwrite_unless_forced(tmp_path):
     assert edited.read_bytes() == (ROOT / "missions" / "helix.yaml").read_bytes()
     (tmp_path / "file").write_text("")
     res = runner().invoke(main, ["init", str(tmp_path / "file")])
-    assert res.exit_code == 2 and f"Directory '{tmp_path / 'file'}' is a file" in res.output
+    assert res.exit_code == 2 and f"{tmp_path / 'file'}: is a file, not a folder" in res.output
 
 
 def test_missing_defaults_are_reported_at_once_naming_their_options(tmp_path, monkeypatch):

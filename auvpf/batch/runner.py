@@ -170,8 +170,12 @@ def _claim(outdir: Path) -> Iterator[None]:
 
     with ExitStack() as stack:
         try:
-            if outdir.exists() and not outdir.is_dir():
+            blocked = folders.in_the_way(outdir)
+            if blocked is not None and blocked[0] == outdir:
                 raise ConfigError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
+            if blocked is not None:
+                raise ConfigError([f"auvpf: output folder {outdir}: {blocked[0]} is {blocked[1]}, not a folder "
+                                   "(expected a folder or a new path)"])  # fmt: skip
             stack.enter_context(folders.claim(outdir, subfolders=(PLOTS_DIR,)))
         except folders.FolderBusy as exc:
             raise ConfigError([f"auvpf: {exc}"]) from None

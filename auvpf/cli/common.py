@@ -120,14 +120,16 @@ def _other_kind(path: Path, expected: str) -> list[str] | None:
 class PathType(click.Path):
     """click's Path, converting to :class:`pathlib.Path`, that refuses an empty path in one
     line, exit code 2 (``-o ''`` was the current folder): ``-o: an empty path (expected a
-    folder)``."""
+    folder)``. A folder (``file_okay=False``) that is a file is left to the command,
+    which says so in one line (:func:`check_output_folder`), not click's usage text."""
 
-    def __init__(self, **kwargs):
+    def __init__(self, file_okay: bool = True, **kwargs):
         super().__init__(path_type=Path, **kwargs)
+        self.folder = not file_okay
 
     def convert(self, value, param, ctx):
         if isinstance(value, str) and value == "":
-            what = "a folder" if not self.file_okay else "a file"
+            what = "a folder" if self.folder else "a file"
             name = param.opts[0] if isinstance(param, click.Option) else (param.metavar or param.name.upper())
             raise InputError([f"{name}: an empty path (expected {what})"])
         return super().convert(value, param, ctx)
@@ -292,16 +294,24 @@ def check_output_folder(outdir: Path, force: bool) -> None:
     """Refuse (:class:`InputError`, exit code 2) an output folder that already holds a
     run, unless ``force``, or a path that is not a folder; :class:`RunFailed` (exit code
     1) for a path that cannot be looked at (a name too long, a folder not readable)."""
+    from auvpf.folders import in_the_way
     from auvpf.report.files import existing_outputs
 
     try:
-        if outdir.exists() and not outdir.is_dir():
-            raise InputError([f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"])
+        blocked = in_the_way(outdir)
+        if blocked is not None:
+            raise InputError([_in_the_way(outdir, *blocked)])
         held = not force and existing_outputs(outdir)
     except OSError as exc:
         raise RunFailed(f"output folder {outdir}: cannot use it: {exc.strerror or exc}") from None
     if held:
         raise InputError([f"auvpf: output folder {outdir} already holds a run (use --force to replace it, or -o DIR)"])
+
+
+def _in_the_way(outdir: Path, path: Path, what: str) -> str:
+    if path == outdir:
+        return f"auvpf: output folder {outdir} is not a folder (expected a folder or a new path)"
+    return f"auvpf: output folder {outdir}: {path} is {what}, not a folder (expected a folder or a new path)"
 
 
 @contextmanager

@@ -80,8 +80,14 @@ def init(folder: Path, force: bool) -> None:
     'auvpf run FOLDER/missions/helix.yaml' works from any folder. Files already there are
     refused (exit code 2) unless --force."""
     from auvpf import shipped
+    from auvpf.folders import in_the_way
 
-    try:  # a FOLDER that is a file is refused by click (file_okay=False)
+    blocked = in_the_way(folder)
+    if blocked is not None:
+        where = "" if blocked[0] == folder else f"{blocked[0]} "
+        raise InputError([f"auvpf: {folder}: {where}is {blocked[1]}, not a folder (expected a folder for the "
+                          "examples; nothing written)"])  # fmt: skip
+    try:
         written, refused = shipped.write_examples(folder, force=force)
     except OSError as exc:
         raise RunFailed(f"{folder}: cannot write the examples: {exc.strerror or exc}") from None
