@@ -32,7 +32,7 @@ def runner() -> CliRunner:
 
 def built(tmp_path, *args) -> dict:
     """The mission that ``auvpf check ARGS`` builds, as saved by --save-mission."""
-    save = tmp_path / "built.yaml"
+    save = tmp_path / f"built-{len(list(tmp_path.glob('built-*.yaml')))}.yaml"  # --save-mission never overwrites
     res = runner().invoke(main, ["check", *args, "--save-mission", str(save)])
     assert res.exit_code == 0, res.output
     assert res.stdout.splitlines()[-1].startswith("verdict: ")

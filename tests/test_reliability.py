@@ -398,7 +398,6 @@ def test_numerics_end_within_beyond_the_last_leg_is_refused(tmp_path):
 YAML_1_1 = ["0132", "1:30", "9_0", "0x5A", "0o132", "0b1011010", "1_000.5", "1:30.0"]
 
 
-@xfail("YAML 1.1 numbers (octal, sexagesimal, underscores, hex) are read silently")
 @pytest.mark.parametrize("literal", YAML_1_1)
 def test_yaml_numbers_of_yaml_1_1_are_refused_with_the_line(tmp_path, literal):
     path = mission(tmp_path, **{"radius: 90.0": f"radius: {literal}"})
@@ -410,7 +409,6 @@ def test_yaml_numbers_of_yaml_1_1_are_refused_with_the_line(tmp_path, literal):
     assert literal in line and "YAML 1.2" in line, line
 
 
-@xfail("a suite's numbers are YAML 1.1 too")
 def test_yaml_numbers_of_a_suite_are_yaml_1_2(tmp_path):
     path = suite(tmp_path)
     path.write_text(path.read_text().replace("runs: 2", "runs: 0x2"), encoding="utf-8")

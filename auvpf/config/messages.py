@@ -19,7 +19,7 @@ from auvpf.config.actuators import INPUTS
 from auvpf.config.base import _MINIMUM_ONLY, _show
 from auvpf.config.gains import CONTROLLER_KINDS
 from auvpf.config.simulation import AdaptiveSimulation, Simulation
-from auvpf.config.yamlfile import _display, _line_of
+from auvpf.config.yamlfile import Yaml11Number, _display, _line_of
 
 __all__ = ["known_keys", "close_key", "Where", "located", "format_errors", "FILE_PARTS"]
 
@@ -175,6 +175,22 @@ _PLAIN = {
 """pydantic's errors whose message is a fixed text, then what the value was."""
 
 
+_NUMBER_TYPES = {"float_type", "int_type", "float_parsing", "int_parsing", "int_from_float", "bool_type"}
+"""pydantic's errors of a number field given text."""
+
+
+def _yaml_1_1(got: Yaml11Number) -> str:
+    """A number written as only YAML 1.1 reads it (octal ``0132``, ``1:30``, ``9_0``)."""
+    if got.meaning == "text":
+        return f"must be a number in YAML 1.2 (got {_show(got)}, which YAML 1.1 reads as text: write it without its leading zeros)"  # noqa: E501
+    read = f"{got.meaning} {_show(got.value)}" if got.meaning != "digits with underscores" else _show(got.value)
+    plain = _show(got.value)
+    if got.meaning == "octal":
+        plain = f"{str(got).lstrip('+-0') or '0'} or {plain}"
+        plain = ("-" if str(got).startswith("-") else "") + plain
+    return f"must be a number in YAML 1.2 (got {_show(got)}, which YAML 1.1 reads as {read}: write {plain})"
+
+
 def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> str:
     """The "what is wrong (what was expected)" part of a message for one pydantic error
     (``model``: the validated model, for the "did you mean" hint of an unknown key)."""
@@ -184,6 +200,8 @@ def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> st
     shown = _show(got)
     field = loc[-1] if loc else None
     why = f" ({_WHY[field]})" if field in _WHY else ""
+    if isinstance(got, Yaml11Number) and typ in _NUMBER_TYPES:
+        return _yaml_1_1(got)
     if typ == "extra_forbidden":
         if len(loc) == 2 and loc[0] == "simulation":
             # a key of the other integration method

@@ -27,6 +27,7 @@ __all__ = [
     "read_yaml",
     "line_of",
     "duplicate_keys",
+    "Yaml11Number",
 ]
 
 MAX_FILE_BYTES = 4 * 2**20
@@ -158,13 +159,79 @@ def _construct_sequence(loader: _LineLoader, node: yaml.SequenceNode) -> _LinedL
 
 _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 _LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
-# YAML 1.1 (PyYAML) reads 1e-9 and 1.0e6 as strings; YAML 1.2 and everyone writing a step
-# size mean a number. Numbers are strict, so read them as floats.
-_LineLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
-    list("-+.0123456789"),
-)
+
+
+# --------------------------------------------------------------------------- YAML 1.2 numbers
+class Yaml11Number(str):
+    """A plain value that YAML 1.1 (PyYAML's SafeLoader) reads as a number and YAML 1.2's
+    core schema as text or as another number: octal ``0132`` (132 in 1.2), sexagesimal
+    ``1:30``, ``9_0``, ``0x5A``, ``0o132``, ``0b1011010``. It stays its text (a text field
+    keeps it); a number field refuses it, saying what YAML 1.1 would have read
+    (``meaning``, ``value``), so no file means one number and gets another."""
+
+    meaning: str
+    value: int | float | str
+
+
+_INT_1_2 = re.compile(r"^[-+]?(?:0|[1-9][0-9]*)$")
+"""YAML 1.2 core schema integers, without the leading zeros that YAML 1.1 reads as octal."""
+
+
+_FLOAT_1_2 = re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+                        r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$")  # fmt: skip
+"""YAML 1.2 core schema floats (1e-9 and 1.0e6 too, which YAML 1.1 reads as text)."""
+
+
+_NUMBER_1_1 = re.compile(r"""^(?:[-+]?0b[0-1_]+|[-+]?0o?[0-7_]+|[-+]?0x[0-9a-fA-F_]+
+    |[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)?|[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    |[-+]?[1-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?)$""", re.X)  # fmt: skip
+"""What YAML 1.1 reads as a number and YAML 1.2 does not (given after the 1.2 forms)."""
+
+
+def _meaning_1_1(text: str) -> tuple[str, int | float | str]:
+    """What YAML 1.1 (PyYAML's SafeConstructor) reads ``text`` as: a word and the value."""
+    body = text.lstrip("+-").replace("_", "")
+    sign = -1 if text.startswith("-") else 1
+    if ":" in body:
+        value: float = 0
+        for part in body.split(":"):
+            value = value * 60 + float(part)
+        value = value if "." in body else int(value)
+        return "sexagesimal", sign * value
+    for prefix, base, word in (("0b", 2, "binary"), ("0x", 16, "hexadecimal"), ("0o", 8, "octal")):
+        if body.startswith(prefix):
+            return word, sign * int(body[2:], base)
+    if body.startswith("0") and body.isdigit() and len(body) > 1:
+        if set(body) <= set("01234567"):
+            return "octal", sign * int(body, 8)
+        return "text", body  # 08: not octal, so text in YAML 1.1; 8 in YAML 1.2
+    value = float(body) if any(c in body for c in ".eE") else int(body)
+    return "digits with underscores", sign * value
+
+
+def _construct_1_1(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> Yaml11Number:
+    text = Yaml11Number(loader.construct_scalar(node))
+    try:
+        text.meaning, text.value = _meaning_1_1(str(text))
+    except ValueError:  # '0o' or '0x_': not even a YAML 1.1 number
+        text.meaning, text.value = "a number", float("nan")
+    return text
+
+
+_TAG_1_1 = "tag:auvpf,2026:yaml-1.1-number"
+_NUMBER_TAGS = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float")
+# Numbers are YAML 1.2 core schema (the README's promise): SafeLoader's YAML 1.1 int and
+# float resolvers are replaced, for this loader only, by the 1.2 forms, then the forms
+# that only YAML 1.1 reads as numbers, which are kept as text that knows its 1.1 meaning.
+_LineLoader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag not in _NUMBER_TAGS]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_LineLoader.add_implicit_resolver(_TAG_1_1, re.compile(r"^[-+]?0[0-9_]+$"), list("-+0"))  # 0132: octal in 1.1
+_LineLoader.add_implicit_resolver(_NUMBER_TAGS[0], _INT_1_2, list("-+0123456789"))
+_LineLoader.add_implicit_resolver(_NUMBER_TAGS[1], _FLOAT_1_2, list("-+.0123456789"))
+_LineLoader.add_implicit_resolver(_TAG_1_1, _NUMBER_1_1, list("-+.0123456789"))
+_LineLoader.add_constructor(_TAG_1_1, _construct_1_1)
 
 
 def _display(path: Path) -> str:
