@@ -327,10 +327,11 @@ def test_a_start_within_end_within_is_refused_by_validate(tmp_path):
         res = CliRunner().invoke(main, [command, str(path)])
         assert res.exit_code == 2, res.output
         lines = [ln for ln in res.output.splitlines() if "end_within" in ln]
+        # an end_within of at least the last leg is refused by itself (issue 25): the
+        # start conditions' message, "the run would end at t = 0", needs it beyond the leg
         assert lines == [
-            f"{path}: waypoints.end_within: the run would end at t = 0: the vehicle starts within "
-            "waypoints.end_within = 15 m of the last waypoint, with s(t0) past the second to last one "
-            f"(expected a start farther from it, or a smaller end_within) (line {_line(path)})"
+            f"{path}: waypoints.end_within: must be less than the length of the last leg, 10 m (got 15: the run "
+            f"would end, arrived, without flying the leg) (line {_line(path)})"
         ], res.output
     r = _end_within_run(tmp_path, [[0.0, 0.0, 0.0], [40.0, 0.0, 0.0], [40.0, 40.0, 2.0]], 1.0, 150.0)
     assert r.arrived  # and the adaptive integrators end on arrival as well:

@@ -385,7 +385,6 @@ def test_numerics_ctrl_c_stops_within_a_second_and_keeps_the_samples(tmp_path):
 
 
 # ============================================================================ 5. wrong success
-@xfail("--end-within beyond the route ends ok, arrived, in order, without flying it")
 def test_numerics_end_within_beyond_the_last_leg_is_refused(tmp_path):
     out = tmp_path / "out"
     code, _, err = cli("waypoints", route(tmp_path), "--end-within", "1e6", "--no-plots", "-o", out)

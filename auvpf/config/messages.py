@@ -374,6 +374,7 @@ _FIELDS_OF_TEXT = (
     (
         "waypoints.points",
         "waypoints.radius",
+        "waypoints.end_within",
         "initial.s",
         "speed.law",
         "current.step",

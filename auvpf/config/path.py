@@ -186,4 +186,10 @@ class Waypoints(_Strict):
             chain_from_waypoints(self.points, self.radius, self.corners)
         except ValueError as exc:  # naming the waypoint
             raise ValueError(_chain_message(exc)) from None
+        last = math.dist(self.points[-1], self.points[-2])
+        if self.end_within is not None and self.end_within >= last:
+            # _guard ends the run ARRIVED once past the second-to-last waypoint within
+            # end_within of the last: beyond the last leg that is right after it
+            raise ValueError(f"waypoints.end_within: must be less than the length of the last leg, {last:g} m (got "
+                             f"{self.end_within:g}: the run would end, arrived, without flying the leg)")  # fmt: skip
         return self
