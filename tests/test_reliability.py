@@ -275,7 +275,6 @@ def test_batch_runs_of_a_suite_above_the_cap_are_refused_before_any_work(tmp_pat
     assert not (tmp_path / "out").exists()
 
 
-@xfail("compare --runs 1000000 grows to 4.8 GB before any run starts")
 def test_batch_compare_runs_above_the_cap_are_refused_at_once(tmp_path):
     res = run(["compare", mission(tmp_path), "--runs", "1000000", "-o", tmp_path / "out", "--no-plots"], tmp_path,
               45, preexec_fn=capped(1.5))  # fmt: skip

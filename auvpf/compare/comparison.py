@@ -72,6 +72,7 @@ __all__ = [
     "parse_controllers",
     "parse_dispersion",
     "NOMINAL",
+    "COMPARE_RUNS_MAX",
     "run_compare_task",
     "Comparison",
     "compare",
@@ -229,6 +230,11 @@ NOMINAL = -1
 """The run index of a nominal run (the mission as given); Monte Carlo runs are 0 .. N-1."""
 
 
+COMPARE_RUNS_MAX = 10_000
+"""Most Monte Carlo runs per controller (``compare --runs``), as a suite scenario's
+(:data:`auvpf.batch.suite.RUNS_PER_SCENARIO_MAX`): beyond, a comparison of 2 cores takes days."""
+
+
 _SERIES = ("t", "x", "y", "z", "dist_path", *_TAUS)
 
 
@@ -259,11 +265,18 @@ def run_compare_task(task: Any) -> dict:
     as ``error="raised"`` with its text."""
     start = time.perf_counter()
     try:
+        from pydantic import ValidationError
+
         from auvpf.report.figures.common import _flow_speed
         from auvpf.report.summary import summarise
         from auvpf.run import simulate
 
-        result = simulate.run(task.mission)
+        try:
+            mission = task.explicit()  # a Monte Carlo run's draw is made here, in the worker
+        except ValidationError as exc:  # a draw the mission cannot take: that run fails
+            return {"summary": None, "series": None, "wall_time_s": time.perf_counter() - start,
+                    "error": "raised", "reason": f"invalid drawn mission: {exc}"}  # fmt: skip
+        result = simulate.run(mission)
         summary = _derived(summarise(result))
         series = None
         if task.run == NOMINAL:
@@ -273,7 +286,7 @@ def run_compare_task(task: Any) -> dict:
             series = {n: traj[::stride, cols.index(n)].copy() for n in _SERIES}
             for j, n in enumerate(simulate.PATH_ERROR_COLUMNS):
                 series[n] = result.path_errors[::stride, j].copy()
-            if task.mission.current is not None:  # the current at the vehicle, for the plan view's arrow
+            if mission.current is not None:  # the current at the vehicle, for the plan view's arrow
                 for n in ("current_x", "current_y"):
                     series[n] = traj[::stride, cols.index(n)].copy()
             for n in _TAUS:  # the commanded inputs, where the actuators make them differ
@@ -380,10 +393,9 @@ def _g(x: float | None) -> str:
 def _tasks(mission: Mission, controllers: Sequence[str], runs: int, seed: int,
            dispersion: Any) -> tuple[list, list[str]]:  # fmt: skip
     """The nominal run of each controller, then its Monte Carlo runs (the same draws with
-    ``dispersion``); and the notes of the controllers run with shipped gains."""
-    from pydantic import ValidationError
-
-    from auvpf.batch import Task, draw_mission, series_step
+    ``dispersion``, drawn lazily, in the worker: the memory does not grow with ``runs``);
+    and the notes of the controllers run with shipped gains."""
+    from auvpf.batch import Task, series_step
     from auvpf.config import with_controller
 
     tasks, notes = [], []
@@ -392,12 +404,8 @@ def _tasks(mission: Mission, controllers: Sequence[str], runs: int, seed: int,
         if note:
             notes.append(note)
         tasks.append(Task(c, NOMINAL, seed, m, series_step(m)))
-        for i in range(runs):
-            try:
-                drawn = draw_mission(m, dispersion, seed, i)
-            except ValidationError as exc:  # a draw the mission cannot take: that run fails
-                drawn = exc
-            tasks.append(Task(c, i, seed, drawn, series_step(m)))
+        step = series_step(m)
+        tasks += [Task(c, i, seed, m, step, dispersion, lazy=True) for i in range(runs)]
     return tasks, notes
 
 
@@ -466,6 +474,9 @@ def compare(mission: Mission, controllers: Sequence[str], outdir: Path, *, runs:
 
     if runs < 0:
         raise ConfigError([f"--runs: must be >= 0 (got {runs})"])
+    if runs > COMPARE_RUNS_MAX:
+        raise ConfigError([f"--runs: must be at most {COMPARE_RUNS_MAX} (got {runs}; expected fewer Monte Carlo runs "
+                           "per controller)"])  # fmt: skip
     dispersion = (dispersion if dispersion is not None else Dispersion()) if runs else None
     tasks, notes = _tasks(mission, controllers, runs, seed, dispersion)
     outdir = Path(outdir)
@@ -481,11 +492,7 @@ def compare(mission: Mission, controllers: Sequence[str], outdir: Path, *, runs:
             raise ConfigError([f"auvpf: output folder {outdir} already holds a comparison "
                                "(use --force to replace it, or -o DIR)"])  # fmt: skip
         outcomes: dict[tuple[str, int], dict] = {}
-        bad = {t.key: t for t in tasks if not isinstance(t.mission, Mission)}
-        for key, t in bad.items():
-            outcomes[key] = {"summary": None, "series": None, "wall_time_s": 0.0, "error": "raised",
-                             "reason": f"invalid drawn mission: {t.mission}"}  # fmt: skip
-        todo = [t for t in tasks if t.key not in bad]
+        todo = tasks
 
         def on_done(task: Any, outcome: dict) -> None:
             outcomes[task.key] = outcome
