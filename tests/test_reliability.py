@@ -423,7 +423,6 @@ def test_yaml_numbers_of_yaml_1_2_are_read(tmp_path, literal):
     assert cli("validate", path)[:2] == (0, f"{path}: OK (mission)\n")
 
 
-@xfail("a points CSV reads 6_0 as 60")
 @pytest.mark.parametrize("field", ["6_0", "1_0.5", "\u0666\u0660", "\uff16\uff10"],
                          ids=["6_0", "1_0.5", "arabic-indic", "fullwidth"])  # fmt: skip
 def test_csv_fields_are_plain_decimal_or_scientific(tmp_path, field):
@@ -433,7 +432,6 @@ def test_csv_fields_are_plain_decimal_or_scientific(tmp_path, field):
     assert one_line(err).startswith(f"{points}: line 3: ") and field in err, err
 
 
-@xfail("a points CSV with quoted fields gets a YAML syntax error")
 def test_csv_with_quoted_fields_is_read_as_csv(tmp_path):
     points = route(tmp_path, ['"0","0","0"', '"250","0","0"', '"500","0","0"'], header='"x","y","z"')
     code, out, err = cli("check", points)
@@ -543,7 +541,6 @@ def test_folder_a_corrupted_numba_cache_is_recompiled_with_a_note(tmp_path, whic
 
 
 # ============================================================================ 9. smaller
-@xfail("legs at 1e308 are called vertical")
 def test_csv_coordinates_beyond_any_route_are_named_not_called_vertical(tmp_path):
     points = route(tmp_path, ["0,0,0", "1e308,0,0"])
     code, _, err = cli("check", points)

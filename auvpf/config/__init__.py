@@ -66,7 +66,7 @@ from auvpf.config.loading import (
 )
 from auvpf.config.messages import FILE_PARTS, format_errors, located
 from auvpf.config.mission import Initial, Mission
-from auvpf.config.path import DEFAULT_CORNER_RADIUS, Helix, Line, Parking, Waypoints
+from auvpf.config.path import DEFAULT_CORNER_RADIUS, MAX_COORDINATE, Helix, Line, Parking, Waypoints
 from auvpf.config.simulation import (
     BASE_BYTES,
     MAX_STEPS,
@@ -104,6 +104,7 @@ __all__ = [
     "FILE_PARTS",
     "ConfigError",
     "DEFAULT_CORNER_RADIUS",
+    "MAX_COORDINATE",
     "printable",
     "Vehicle",
     "Gains",

@@ -7,6 +7,7 @@ import math
 from typing import Annotated, Literal
 
 from pydantic import (
+    AfterValidator,
     Field,
     field_validator,
     model_validator,
@@ -20,6 +21,7 @@ __all__ = [
     "Path_",
     "Parking",
     "DEFAULT_CORNER_RADIUS",
+    "MAX_COORDINATE",
     "S_MAX",
     "SHARP_TURN_MAX",
     "CORNER_RADIUS_PER_DELTA",
@@ -140,10 +142,23 @@ def _chain_message(exc: ValueError, where: str = "") -> str:
     return f"waypoints.{getattr(exc, 'field', 'points')}: {exc}{where}"
 
 
+MAX_COORDINATE = 1.0e7
+"""m: the largest |x|, |y|, |z| of a waypoint, 10 000 km (beyond any route; at 1e308 the
+legs' lengths overflow to inf and every leg looked vertical)."""
+
+
+def _near(p: list[float]) -> list[float]:
+    far = [c for c in p if abs(c) > MAX_COORDINATE]
+    if far:
+        raise ValueError(f"coordinate {far[0]:g} m is beyond any route (expected |x|, |y|, |z| at most "
+                         f"{MAX_COORDINATE:g} m)")  # fmt: skip
+    return p
+
+
 class Waypoints(_Strict):
     """Point-to-point navigation of section 13.6.2 through ``points`` in order."""
 
-    points: Annotated[list[Vec3], Field(min_length=2)] = Field(
+    points: Annotated[list[Annotated[Vec3, AfterValidator(_near)]], Field(min_length=2)] = Field(
         description="Waypoints (x, y, z), earth frame NED, m; at least two."
     )
     radius: NonNeg = Field(

@@ -25,13 +25,14 @@ waypoints (section 13.6.2)
 from __future__ import annotations
 
 import math
+import re
 from itertools import pairwise
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
-from auvpf.config import DEFAULT_CORNER_RADIUS
+from auvpf.config import DEFAULT_CORNER_RADIUS, MAX_COORDINATE, printable
 from auvpf.controllers import speed
 from auvpf.paths.geometry import CHAIN, LINE, chain_points, pack_path, path_eval
 from auvpf.paths.waypoints import chain_from_waypoints, pack_chain, waypoint_turns
@@ -251,8 +252,45 @@ def _first_line(text: str) -> str:
     return next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
 
 
+def _csv_fields(line: str) -> list[str]:
+    """The fields of one CSV line (quotes as CSV has them: ``"0","250"``), stripped."""
+    import csv
+
+    try:
+        return [f.strip() for f in next(csv.reader([line]), [])]
+    except csv.Error:
+        return [f.strip() for f in line.split(",")]
+
+
 def _is_csv(text: str) -> bool:
-    return _first_line(text).replace(" ", "").lower() == "x,y,z"
+    return [f.replace(" ", "").lower() for f in _csv_fields(_first_line(text))] == ["x", "y", "z"]
+
+
+_PLAIN_NUMBER = re.compile(r"(?a)^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?$")
+"""A CSV field that is a number: plain decimal or scientific notation, ASCII digits only
+(Python's float() also takes 6_0, inf, nan and other scripts' digits)."""
+
+
+def _csv_problem(fields: list[str]) -> str | None:
+    """What is wrong with the fields of a CSV row of waypoints, or None."""
+    odd = [f for f in fields if f and not _PLAIN_NUMBER.match(f) and _float_or_none(f) is not None]
+    if len(fields) == 3 and odd and all(_float_or_none(f) is not None for f in fields):
+        return (f"{printable(repr(odd[0]))} is not a plain decimal number (expected three numbers x,y,z in "
+                "decimal or scientific notation, such as 60, 6.0 or 6e1)")  # fmt: skip
+    if len(fields) != 3 or not all(_PLAIN_NUMBER.match(f) for f in fields):
+        return None  # the general message
+    far = [float(f) for f in fields if abs(float(f)) > MAX_COORDINATE]
+    if far:
+        return f"coordinate {far[0]:g} m is beyond any route (expected |x|, |y|, |z| at most {MAX_COORDINATE:g} m)"
+    return None
+
+
+def _float_or_none(text: str) -> float | None:
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
 
 
 def points_file_kind(text: str) -> str | None:
@@ -288,7 +326,7 @@ def load_points(path: Path, text: str | None = None) -> Points:
     :func:`auvpf.config.read_text_file` and :func:`auvpf.config.parse_yaml` (``text``:
     the file's text, already read). Raises ValueError listing every problem, one line
     each, as ``FILE: line N: what is wrong (what was expected)``."""
-    from auvpf.config import ConfigError, parse_yaml, printable, read_text_file
+    from auvpf.config import ConfigError, parse_yaml, read_text_file
     from auvpf.config.yamlfile import _display
 
     shown = _display(Path(path))  # as every message shows a file
@@ -308,15 +346,15 @@ def load_points(path: Path, text: str | None = None) -> Points:
             ln = ln.strip()
             if not ln:
                 continue
-            parts = [p.strip() for p in ln.split(",")]
-            try:
-                vals = [float(p) for p in parts]
-            except ValueError:
-                vals = []
-            if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
+            parts = _csv_fields(ln)
+            problem = _csv_problem(parts)
+            if problem is not None:
+                problems.append(f"{shown}: line {i}: {problem}")
+                continue
+            if len(parts) != 3 or not all(_PLAIN_NUMBER.match(p) and _float_or_none(p) is not None for p in parts):
                 problems.append(f"{shown}: line {i}: expected three finite numbers x,y,z (got {printable(repr(ln))})")
                 continue
-            points.append(vals)
+            points.append([float(p) for p in parts])
             lines.append(i)
     elif isinstance(data, list):
         for i, value in enumerate(data):
@@ -324,6 +362,11 @@ def load_points(path: Path, text: str | None = None) -> Points:
             if not (isinstance(value, list) and len(value) == 3 and all(_is_number(v) for v in value)):
                 got = printable(repr(list(value) if isinstance(value, list) else value))
                 problems.append(f"{shown}: line {line}: expected [x, y, z], three finite numbers (got {got})")
+                continue
+            far = [float(v) for v in value if abs(v) > MAX_COORDINATE]
+            if far:
+                problems.append(f"{shown}: line {line}: coordinate {far[0]:g} m is beyond any route (expected |x|, "
+                                f"|y|, |z| at most {MAX_COORDINATE:g} m)")  # fmt: skip
                 continue
             points.append([float(v) for v in value])
             lines.append(line)
