@@ -611,7 +611,6 @@ def test_batch_resume_repairs_series_jsonl(tmp_path):
     assert len(data_rows(out / "results.csv")) == 3
 
 
-@xfail("rtol: 1e-300 and min_step: 1 validate, then fail at t = 0")
 @pytest.mark.parametrize("old, new, key", [("rtol: 1.0e-6", "rtol: 1.0e-300", "rtol"),
                                            ("atol: 1.0e-6", "atol: 1.0e-6\n  min_step: 1", "min_step")])  # fmt: skip
 def test_numerics_tolerances_that_fail_at_t0_are_refused_by_validate(tmp_path, old, new, key):
@@ -623,7 +622,6 @@ def test_numerics_tolerances_that_fail_at_t0_are_refused_by_validate(tmp_path, o
     assert line.startswith(f"{path}: simulation.{key}: ") and line.endswith(f"(line {n})"), line
 
 
-@xfail("depth_profile: [[0, 1.0]] says 'exactly 2 entries'")
 def test_numerics_a_one_row_depth_profile_says_at_least_two(tmp_path):
     text = (ROOT / "missions" / "lauv-helix-current.yaml").read_text().replace("../configs/", f"{CONFIGS}/")
     text = text.replace("  velocity: [0.0, 0.25, 0.0]", "  velocity: [0.0, 0.25, 0.0]\n  depth_profile: [[0, 1.0]]")

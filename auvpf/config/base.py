@@ -67,8 +67,9 @@ PosVec3 = Annotated[list[Pos], Field(min_length=3, max_length=3)]
 # Every list with a length constraint has an exact length (min_length == max_length),
 # except those of _MINIMUM_ONLY: the messages say "must have exactly N entries", or
 # "at least N entries" for those.
-_MINIMUM_ONLY = {"points", "scenarios"}
-"""Names of the list fields with a least length only (waypoints.points; a suite's scenarios)."""
+_MINIMUM_ONLY = {"points", "scenarios", "depth_profile"}
+"""Names of the list fields with a least length only (waypoints.points; a suite's
+scenarios; current.depth_profile)."""
 
 
 # --------------------------------------------------------------------------- vehicle

@@ -25,6 +25,7 @@ __all__ = [
     "OUTPUT_COLUMNS",
     "Simulation",
     "AdaptiveSimulation",
+    "RTOL_MIN",
     "SimulationSpec",
 ]
 
@@ -134,6 +135,12 @@ class Simulation(_Strict):
         return self.n_steps
 
 
+RTOL_MIN = 1e-13
+"""The smallest rtol of the adaptive methods, about 500 times the float64 epsilon: below,
+the rounding of one step's update alone exceeds the tolerance and the run fails at t = 0
+(``rtol: 1e-300`` validated, then failed)."""
+
+
 class AdaptiveSimulation(_Strict):
     """Adaptive integration (method dopri5 or bs3): an embedded Runge-Kutta pair with
     error control, steps landing on every output time (docs/controller.md, "Integration
@@ -147,7 +154,13 @@ class AdaptiveSimulation(_Strict):
     )
     output_step: Num = _f("Interval between saved samples, s; every one is a step end.")
     duration: Num = _f("Simulated time, s; the run's memory (counted from the saved rows) at most 4 GiB.")
-    rtol: Num = Field(1e-6, gt=0, lt=1, description="Relative error tolerance per step (dimensionless).")
+    rtol: Num = Field(
+        1e-6,
+        ge=RTOL_MIN,
+        lt=1,
+        description=f"Relative error tolerance per step (dimensionless), at least {RTOL_MIN:g}: below it the "
+        "rounding of a step alone exceeds it.",
+    )
     atol: Num = Field(1e-6, gt=0, description="Absolute error tolerance per step, in each state's own unit.")
     first_step: Num = Field(1e-4, gt=0, description="First trial step, s; the controller adapts it.")
     min_step: Num = Field(1e-8, gt=0, description="Smallest step, s: the run fails if the error control asks for less.")
@@ -157,6 +170,17 @@ class AdaptiveSimulation(_Strict):
         strict=True,
         description="Most accepted steps; the run fails if it needs more (a runaway step size).",
     )
+
+    @field_validator("min_step")
+    @classmethod
+    def _below(cls, v: float, info: ValidationInfo) -> float:
+        # steps land on every output time: a step that lands is at most output_step, so
+        # with min_step at or above it the first rejected step fails the run at t = 0
+        out = info.data.get("output_step")
+        if out is not None and v >= out:
+            raise _Check(f"must be less than output_step = {_fmt_num(out)} s (got {_fmt_num(v)} s: every step "
+                         "lands on an output time, and the run would fail at t = 0)")  # fmt: skip
+        return v
 
     @field_validator("duration")
     @classmethod
