@@ -516,8 +516,7 @@ def test_cli_worker_timeout_must_be_finite(tmp_path):
     assert "--worker-timeout" in err and "inf" in err, err
 
 
-@pytest.mark.slow  # after the fix it recompiles the core (25-60 s); today it fails at once
-@xfail("a corrupted numba cache file is a traceback on every run")
+@pytest.mark.slow  # it recompiles the fixed-step integrator (25-60 s, minutes under load)
 @pytest.mark.parametrize("which", ["index", "data"])
 def test_folder_a_corrupted_numba_cache_is_recompiled_with_a_note(tmp_path, which):
     from numba.core.caching import UserProvidedCacheLocator
@@ -526,12 +525,15 @@ def test_folder_a_corrupted_numba_cache_is_recompiled_with_a_note(tmp_path, whic
 
     source = Path(auvpf.__file__).parent
     cache = tmp_path / "numba-cache"
-    copy = cache / UserProvidedCacheLocator.get_suitable_cache_subpath(str(source / "core.py"))
-    copy.mkdir(parents=True)
-    for f in (source / "__pycache__").glob("*.nb[ic]"):
-        shutil.copy2(f, copy / f.name)
-    victim = min(copy.glob("core.integrate-*" + (".nbi" if which == "index" else ".nbc")))
-    victim.write_bytes(victim.read_bytes()[: victim.stat().st_size // 2])
+    for pycache in source.rglob("__pycache__"):  # a copy of the whole cache, under NUMBA_CACHE_DIR
+        copy = cache / UserProvidedCacheLocator.get_suitable_cache_subpath(str(pycache.parent / "x.py"))
+        copy.mkdir(parents=True, exist_ok=True)
+        for f in pycache.glob("*.nb[ic]"):
+            shutil.copy2(f, copy / f.name)
+    victims = sorted(cache.rglob("fixed.integrate-*" + (".nbi" if which == "index" else ".nbc")))
+    assert victims, "the fixed-step integrator is in numba's cache (mission() runs RK4)"
+    for victim in victims:
+        victim.write_bytes(victim.read_bytes()[: victim.stat().st_size // 2])
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
     res = run(["run", mission(tmp_path), "-o", tmp_path / "out", "--no-plots", "-q"], tmp_path, 600, env=env)
     assert res.returncode == 0, res.stderr[-3000:]
