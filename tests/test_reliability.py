@@ -551,7 +551,6 @@ def test_csv_coordinates_beyond_any_route_are_named_not_called_vertical(tmp_path
     assert line.startswith(f"{points}: line 3: ") and "vertical" not in line, line
 
 
-@xfail("a route with many waypoints gives a summary line of megabytes")
 def test_folder_the_summary_line_of_a_long_route_stays_short(tmp_path):
     points = route(tmp_path, [f"{10.0 * i},{10.0 * (i % 2)},0" for i in range(3000)])
     code, out, err = cli("waypoints", points, "--duration", "1", "--no-plots", "-o", tmp_path / "out")
@@ -560,7 +559,6 @@ def test_folder_the_summary_line_of_a_long_route_stays_short(tmp_path):
 
 
 @pytest.mark.slow
-@xfail("a 100 000-row route runs, but its saved mission cannot be rerun")
 def test_folder_what_waypoints_accepts_its_saved_mission_reruns(tmp_path):
     points = route(tmp_path, [f"{10.0 * i},{10.0 * (i % 2)},0" for i in range(26_000)])  # > 100 000 YAML values
     saved = tmp_path / "saved.yaml"

@@ -238,12 +238,19 @@ def _kind_part(summary: dict) -> str:
             near = {w["index"]: w["closest_approach"] for w in wp["waypoints"]}
             within = wp["reached_within_m"]
             each = ", ".join(f"{i} ({_fmt(near[i], 'm')} > {_plain(within[i], 'm')})" if near[i] is not None
-                             else f"{i} (never near)" for i in missed)  # fmt: skip
+                             else f"{i} (never near)" for i in missed[:LISTED_WAYPOINTS])  # fmt: skip
+            more = len(missed) - LISTED_WAYPOINTS
+            each += f" and {more} more (summary.json lists them)" if more > 0 else ""
             gone = f"; not reached: waypoint{'s' if len(missed) > 1 else ''} {each}"
         end = (f"; arrived within {_plain(wp['end_within_m'], 'm')} of the last waypoint at t = "
                f"{_plain(summary['t_end'], 's')}") if wp.get("arrived") else ""  # fmt: skip
         return f"; waypoints {order}" + (f", {worst}" if worst else "") + gone + end
     return ""
+
+
+LISTED_WAYPOINTS = 3
+"""Most waypoints not reached that the summary line names (the rest are counted): a route
+of 3000 points gave a line of 56 KB."""
 
 
 def summary_line(summary: dict, outdir: Path) -> str:

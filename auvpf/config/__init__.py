@@ -66,7 +66,7 @@ from auvpf.config.loading import (
 )
 from auvpf.config.messages import FILE_PARTS, format_errors, located
 from auvpf.config.mission import Initial, Mission
-from auvpf.config.path import DEFAULT_CORNER_RADIUS, MAX_COORDINATE, Helix, Line, Parking, Waypoints
+from auvpf.config.path import DEFAULT_CORNER_RADIUS, MAX_COORDINATE, MAX_WAYPOINTS, Helix, Line, Parking, Waypoints
 from auvpf.config.simulation import (
     BASE_BYTES,
     MAX_STEPS,
@@ -105,6 +105,7 @@ __all__ = [
     "ConfigError",
     "DEFAULT_CORNER_RADIUS",
     "MAX_COORDINATE",
+    "MAX_WAYPOINTS",
     "printable",
     "Vehicle",
     "Gains",

@@ -232,7 +232,8 @@ def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> st
         if actual is None and isinstance(got, list):
             actual = len(got)
         entries = "entry" if n == 1 else "entries"
-        how = "at least" if typ == "too_short" and loc and loc[-1] in _MINIMUM_ONLY else "exactly"
+        bounded = loc and loc[-1] in _MINIMUM_ONLY
+        how = ("at least" if typ == "too_short" else "at most") if bounded else "exactly"
         return f"must have {how} {n} {entries} (got {actual if actual is not None else 'more'})"
     if typ in ("model_type", "model_attributes_type", "dataclass_type"):
         if len(loc) == 1 and loc[0] in _PARTS:

@@ -22,6 +22,7 @@ __all__ = [
     "Parking",
     "DEFAULT_CORNER_RADIUS",
     "MAX_COORDINATE",
+    "MAX_WAYPOINTS",
     "S_MAX",
     "SHARP_TURN_MAX",
     "CORNER_RADIUS_PER_DELTA",
@@ -155,11 +156,16 @@ def _near(p: list[float]) -> list[float]:
     return p
 
 
+MAX_WAYPOINTS = 10_000
+"""Most waypoints of a route (points files and waypoints.points): what is accepted can be
+saved (--save-mission) and read again within the YAML reading limits (4 values a point)."""
+
+
 class Waypoints(_Strict):
     """Point-to-point navigation of section 13.6.2 through ``points`` in order."""
 
-    points: Annotated[list[Annotated[Vec3, AfterValidator(_near)]], Field(min_length=2)] = Field(
-        description="Waypoints (x, y, z), earth frame NED, m; at least two."
+    points: Annotated[list[Annotated[Vec3, AfterValidator(_near)]], Field(min_length=2, max_length=MAX_WAYPOINTS)] = (
+        Field(description=f"Waypoints (x, y, z), earth frame NED, m; at least two, at most {MAX_WAYPOINTS}.")
     )
     radius: NonNeg = Field(
         DEFAULT_CORNER_RADIUS,

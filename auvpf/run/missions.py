@@ -32,7 +32,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from auvpf.config import DEFAULT_CORNER_RADIUS, MAX_COORDINATE, printable
+from auvpf.config import DEFAULT_CORNER_RADIUS, MAX_COORDINATE, MAX_WAYPOINTS, printable
 from auvpf.controllers import speed
 from auvpf.paths.geometry import CHAIN, LINE, chain_points, pack_path, path_eval
 from auvpf.paths.waypoints import chain_from_waypoints, pack_chain, waypoint_turns
@@ -375,6 +375,9 @@ def load_points(path: Path, text: str | None = None) -> Points:
                         f"[x, y, z] (got {printable(repr(_first_line(text)[:40]))})")  # fmt: skip
     if not problems and len(points) < 2:
         problems.append(f"{shown}: at least two waypoints are needed (got {len(points)})")
+    if not problems and len(points) > MAX_WAYPOINTS:
+        problems.append(f"{shown}: line {lines[MAX_WAYPOINTS]}: more than {MAX_WAYPOINTS} waypoints (got "
+                        f"{len(points)}; expected a route of at most {MAX_WAYPOINTS} points)")  # fmt: skip
     if problems:
         raise ValueError("\n".join(problems))
     return Points(points, lines)
