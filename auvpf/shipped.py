@@ -17,7 +17,7 @@ import os
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["FOLDERS", "DEFAULT_VEHICLE", "data_root", "shipped_files", "data_file", "write_examples"]
+__all__ = ["FOLDERS", "DEFAULT_VEHICLE", "data_root", "shipped_files", "data_file", "write_examples", "ExamplesBlocked"]
 
 FOLDERS = ("configs", "missions", "suites")
 """The shipped folders, as in the repository (and in auvpf/data/ of the wheel)."""
@@ -61,21 +61,73 @@ def data_file(rel: str) -> Path | None:
     return path if path.is_file() else None
 
 
+class ExamplesBlocked(Exception):
+    """A path where the examples need a folder (or a file) holds something else:
+    ``path`` and what it is; nothing was written."""
+
+    def __init__(self, path: Path, what: str):
+        super().__init__(f"{path}: {what}")
+        self.path = path
+        self.what = what
+
+
+def _blocked(folder: Path, files: list[str]) -> tuple[Path, str] | None:
+    """The first path under ``folder`` that keeps a shipped file from being written: a
+    parent folder that is a file, or a target that is a folder."""
+    import stat
+
+    for rel in files:
+        target = folder / rel
+        for p in reversed([*target.relative_to(folder).parents][:-1]):  # missions, then missions/sub
+            try:
+                mode = os.lstat(folder / p).st_mode
+            except FileNotFoundError:
+                break
+            if not stat.S_ISDIR(mode):
+                return folder / p, "is a file, not a folder (expected a folder for the examples; nothing written)"
+        if os.path.isdir(target) and not os.path.islink(target):
+            return target, "is a folder, not a file (expected a file of the examples or no file; nothing written)"
+    return None
+
+
 def write_examples(folder: Path, force: bool = False) -> tuple[list[str], list[str]]:
     """Write every shipped file into ``folder`` (created if needed) under the same
     relative path: (written, refused). Without ``force`` nothing is written when any of
-    them exists already; ``refused`` then lists those (relative paths). Each file is
-    written to a temporary name and renamed into place."""
+    them exists already; ``refused`` then lists those (relative paths). A path in the
+    way (a file named ``missions``, a folder named like a file) raises
+    :class:`ExamplesBlocked`, nothing written. Every file is first written to a
+    temporary name, then all are renamed into place; on a failure the temporaries and
+    the folders made are removed again."""
     folder = Path(folder)
     files = shipped_files()
+    blocked = _blocked(folder, files)
+    if blocked is not None:
+        raise ExamplesBlocked(*blocked)
     existing = [rel for rel in files if os.path.lexists(folder / rel)]
     if existing and not force:
         return [], existing
     root = data_root()
-    for rel in files:
-        target = folder / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-        tmp.write_bytes((root / rel).read_bytes())
-        os.replace(tmp, target)
+    made: list[Path] = []
+    temporaries: list[tuple[Path, Path]] = []
+    try:
+        for rel in files:
+            target = folder / rel
+            for p in reversed([target.parent, *target.parent.parents]):
+                if not p.exists():
+                    p.mkdir()
+                    made.append(p)
+            tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
+            temporaries.append((tmp, target))
+            tmp.write_bytes((root / rel).read_bytes())
+        for tmp, target in temporaries:
+            os.replace(tmp, target)
+    except BaseException:
+        for tmp, _ in temporaries:
+            tmp.unlink(missing_ok=True)
+        for p in reversed(made):
+            try:
+                p.rmdir()
+            except OSError:
+                pass
+        raise
     return files, []

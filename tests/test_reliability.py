@@ -632,7 +632,6 @@ def test_numerics_a_one_row_depth_profile_says_at_least_two(tmp_path):
     assert line.startswith(f"{path}: current.depth_profile: ") and "at least 2" in line, line
 
 
-@xfail("init --force over a file named missions leaves a half-written tree")
 def test_folder_init_force_over_a_file_named_missions_writes_nothing(tmp_path):
     folder = tmp_path / "i"
     folder.mkdir()

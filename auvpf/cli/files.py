@@ -89,6 +89,8 @@ def init(folder: Path, force: bool) -> None:
                           "examples; nothing written)"])  # fmt: skip
     try:
         written, refused = shipped.write_examples(folder, force=force)
+    except shipped.ExamplesBlocked as exc:
+        raise InputError([f"auvpf: {exc.path}: {exc.what}"]) from None
     except OSError as exc:
         raise RunFailed(f"{folder}: cannot write the examples: {exc.strerror or exc}") from None
     if refused:
