@@ -131,3 +131,13 @@ def test_a_vehicle_copied_without_its_gains_files_still_serves_missions_with_gai
     assert msg.startswith("controller alos_pid: its vehicle's gains_for.alos_pid: file not found") or (
         "controller alos_pid: its vehicle's gains_for.alos_pid: " in msg
     ), msg
+
+
+def test_a_vehicle_that_is_a_list_is_a_message_not_an_attribute_error(tmp_path):
+    """Found by test_fuzz_missions (document {'vehicle': [None]}): the gains rule looked
+    up the vehicle's gains_for with .get on a list."""
+    from auvpf.config import mission_from_mapping
+
+    with pytest.raises(ConfigError) as exc:
+        mission_from_mapping({"vehicle": [None]}, tmp_path / "m.yaml")
+    assert any(m.startswith(f"{tmp_path / 'm.yaml'}: vehicle: ") for m in exc.value.messages), exc.value.messages

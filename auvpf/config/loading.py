@@ -154,7 +154,9 @@ def gains_rule(controller: str, gains: Any, gains_for: dict | None, vehicle: Any
             else "the mission gives no gains")  # fmt: skip
     if controller in others:
         return others.pop(controller), others, None
-    vehicle_table = vehicle.gains_for if isinstance(vehicle, Vehicle) else (vehicle or {}).get("gains_for")
+    # a vehicle that is neither (vehicle: [null]) has its own error; no table of it here
+    vehicle_table = vehicle.gains_for if isinstance(vehicle, Vehicle) else (
+        vehicle.get("gains_for") if isinstance(vehicle, dict) else None)  # fmt: skip
     if isinstance(vehicle_table, dict) and vehicle_table.get(controller) is not None:
         entry = vehicle_table[controller]
         source = f"its vehicle's gains_for.{controller}"
