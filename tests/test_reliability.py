@@ -354,7 +354,6 @@ def test_batch_memory_does_not_grow_with_the_number_of_runs(tmp_path):
 
 
 # ============================================================================ 4. slow interrupts, lost samples
-@xfail("Ctrl-C waits for a whole chunk of output intervals, whose samples are then dropped")
 def test_numerics_ctrl_c_stops_within_a_second_and_keeps_the_samples(tmp_path):
     # bs3, 200 output intervals of 20 s; today a chunk is 100 of them, 2000 s of simulated time (about 13 s of CPU)
     text = helix_text(4_000.0).replace("output_step: 0.1", "output_step: 20.0")

@@ -11,8 +11,10 @@ outside, named records inside. The kernels and records are re-exported from
 from __future__ import annotations
 
 import math
+import signal
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -187,8 +189,9 @@ def simulate_problem(prob: Problem, tableau: Tableau | None = None,
                      progress: Callable[[int, int], None] | None = None, chunk: int = 2000) -> Integration:  # fmt: skip
     """Integrate a packed problem: fixed steps of ``tableau`` (default RK4), or, when
     ``prob.adaptive``, adaptive steps of the embedded pair of INTEGRATORS[prob.method]. Runs in chunks of
-    ``chunk`` steps (rk4) or of ``chunk // 20`` output intervals (bs3, dopri5); progress(done,
-    total) is called between chunks, in those units; Ctrl-C is honoured between chunks."""
+    at most ``chunk`` steps (rk4) or ``chunk // 20`` output intervals (bs3, dopri5), each of about
+    :data:`CHUNK_WALL_S` of wall time; progress(done, total) is called between chunks, in those units;
+    Ctrl-C is honoured between chunks (:func:`_in_chunks`)."""
     if prob.adaptive:
         return _simulate_adaptive(prob, progress, max(1, chunk // 20))
     tableau = INTEGRATORS[prob.method].tableau if tableau is None else tableau
@@ -206,28 +209,73 @@ def simulate_problem(prob: Problem, tableau: Tableau | None = None,
                        0, prob.dt, prob.dt, out.pk, out.wpk)  # fmt: skip
 
 
+CHUNK_WALL_S = 0.2
+"""s: the wall time a chunk of output intervals of adaptive steps aims at. A signal
+(Ctrl-C, SIGTERM) is honoured when a chunk returns, so within about this time (the
+chunk sizes adapt to the measured rate, from one interval up) or one output interval,
+whichever is longer. A chunk of RK4 steps is ``chunk`` steps, some 10 ms."""
+
+
 def _in_chunks(call: Callable[[int, int, int], tuple], total: int, chunk: int,
-               progress: Callable[[int, int], None] | None) -> tuple[int, int, int, float, float]:  # fmt: skip
+               progress: Callable[[int, int], None] | None,
+               sized: bool = False) -> tuple[int, int, int, float, float]:  # fmt: skip
     """Drive a compiled loop ``call(begin, end, row) -> (code, reached, row)`` over 0 ..
-    ``total`` units (steps or output intervals) in chunks, reporting progress and
-    honouring Ctrl-C between chunks. The first call, (0, 0, 0), compiles or loads the
-    cache and steps nothing. Returns (code, reached, row, wall s, compile s)."""
+    ``total`` units (steps or output intervals) in chunks of ``chunk`` units, or with
+    ``sized`` (output intervals of adaptive steps, whose length in steps is not known)
+    of at most ``chunk``, each sized for about :data:`CHUNK_WALL_S` of wall time from
+    the rate measured so far (the adaptive loop carries its whole state across a chunk's
+    end, so the results do not depend on the sizes), reporting
+    progress and honouring Ctrl-C and SIGTERM between chunks: the signal only sets a
+    flag while a chunk runs, so the rows of the chunk it came in are kept, and the run
+    ends INTERRUPTED at the last of them. The first call, (0, 0, 0), compiles or loads
+    the cache and steps nothing. Returns (code, reached, row, wall s, compile s)."""
     start = time.perf_counter()
     if total > 0:
         call(0, 0, 0)
     compile_time = time.perf_counter() - start
     row, done, code = 0, 0, 0
+    size = 1 if sized else chunk  # units of the next chunk
     start = time.perf_counter()
-    try:
-        while True:
-            code, done, row = call(done, min(done + chunk, total), row)
-            if progress is not None:
-                progress(done, total)
-            if code != 0 or done >= total:
-                break
-    except KeyboardInterrupt:
-        code = INTERRUPTED
+    with _signals_as_flag() as signalled:
+        try:
+            while True:
+                began = time.perf_counter()
+                code, reached, row = call(done, min(done + size, total), row)
+                took, units, done = time.perf_counter() - began, reached - done, reached
+                if progress is not None:
+                    progress(done, total)
+                if code != 0 or done >= total:
+                    break
+                if signalled:
+                    code = INTERRUPTED
+                    break
+                if sized:
+                    rate = units / took if took > 0.0 else math.inf
+                    size = int(max(1, min(chunk, 2 * size, rate * CHUNK_WALL_S)))
+        except KeyboardInterrupt:  # where the flag could not be installed (not the main thread)
+            code = INTERRUPTED
     return code, done, row, time.perf_counter() - start, compile_time
+
+
+@contextmanager
+def _signals_as_flag() -> Iterator[list[int]]:
+    """While the block runs, SIGINT and SIGTERM, where a Python handler of them would
+    interrupt (raise), only append to the list yielded; the handlers are restored after.
+    A signal that is ignored stays ignored. Outside the main thread nothing changes."""
+    caught: list[int] = []
+    previous = {}
+    try:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            handler = signal.getsignal(sig)
+            if callable(handler):
+                previous[sig] = signal.signal(sig, lambda signum, frame: caught.append(signum))
+    except ValueError:  # not the main thread: KeyboardInterrupt as before
+        pass
+    try:
+        yield caught
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _buffers(prob: Problem, n_rows: int, stages: int) -> tuple[Stepper, Output, Work]:
@@ -271,7 +319,7 @@ def _simulate_adaptive(prob: Problem, progress: Callable[[int, int], None] | Non
     def call(j_begin, j_end, row):
         return integrate_adaptive(st, j_begin, j_end, row, grid, model, prob.guards, pair, out, work)
 
-    code, _, row, wall, compile_time = _in_chunks(call, prob.n_steps, chunk, progress)
+    code, _, row, wall, compile_time = _in_chunks(call, prob.n_steps, chunk, progress, sized=True)
     fs = st.fs
     n = int(fs[F_NACC])
     return Integration(
