@@ -323,7 +323,6 @@ def test_batch_sigterm_leaves_no_worker_process(tmp_path):
     assert not alive(seen), "worker processes outlived the batch"
 
 
-@xfail("no estimate of the wall time of a long run")
 def test_numerics_a_long_run_is_warned_with_its_estimated_wall_time(tmp_path):
     path = mission(tmp_path, duration=100_000.0)  # 1e8 RK4 steps at 0.001 s: minutes of wall time
     code, out, err = cli("validate", path)

@@ -37,6 +37,7 @@ __all__ = [
     "run_options",
     "summary_line",
     "compile_notice",
+    "warn_wall_time",
     "check_output_folder",
     "claim_output_folder",
     "simulate_and_report",
@@ -86,7 +87,25 @@ def _load(path: Path, quiet: bool = False) -> Mission:
     if not quiet:
         for note in notes:
             click.echo(f"auvpf: {path}: {note}", err=True)
+        warn_wall_time(path, mission)
     return mission
+
+
+def warn_wall_time(path: Path, mission: Mission) -> None:
+    """One stderr line when the run of the mission file ``path`` is estimated to take
+    more than :data:`auvpf.config.simulation.WARN_WALL_S` (the exit code is unchanged):
+    ``FILE: simulation.duration: warning: an estimated wall time of about 7 min (...) (line N)``."""
+    from auvpf.config import line_of, located, read_yaml
+    from auvpf.config.simulation import wall_time_warning
+
+    text = wall_time_warning(mission.simulation)
+    if text is None:
+        return
+    try:
+        line = line_of(read_yaml(path, "mission"), ("simulation", "duration"))
+    except ConfigError:
+        line = None
+    click.echo(located(path, "simulation.duration", text, line), err=True)
 
 
 _USE = {

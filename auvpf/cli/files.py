@@ -11,7 +11,7 @@ import click
 
 from auvpf.cli.app import main
 from auvpf.cli.build import _start_problems
-from auvpf.cli.common import InputError, PathType, RunFailed, compile_notice, file_kind_of
+from auvpf.cli.common import InputError, PathType, RunFailed, compile_notice, file_kind_of, warn_wall_time
 from auvpf.config import (
     ConfigError,
     load_file,
@@ -47,6 +47,7 @@ def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
                     problems = _start_problems(file, model)
                     if problems:
                         raise ConfigError(problems)
+                    warn_wall_time(file, model)
         except ConfigError as exc:
             ok = False
             for line in exc.messages:

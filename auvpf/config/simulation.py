@@ -26,6 +26,9 @@ __all__ = [
     "Simulation",
     "AdaptiveSimulation",
     "RTOL_MIN",
+    "WARN_WALL_S",
+    "estimated_wall_s",
+    "wall_time_warning",
     "SimulationSpec",
 ]
 
@@ -133,6 +136,44 @@ class Simulation(_Strict):
     def progress_total(self) -> int:
         """Units of the progress callback of :func:`auvpf.run.simulate.simulate_problem`: steps."""
         return self.n_steps
+
+
+US_PER_EVALUATION = 1.0
+"""us: the wall time of one evaluation of the closed loop, measured on the helix on these
+2 cores (RK4, 4 evaluations a step: about 4 us a step)."""
+
+
+ADAPTIVE_STEPS_PER_S = 700.0
+"""Steps (accepted and rejected) per simulated second of the adaptive methods, for the
+estimate of the wall time: the helix, bs3, rtol = atol = 1e-6 took 17 029 accepted and
+3851 rejected steps in 30 s. Tighter tolerances take more."""
+
+
+WARN_WALL_S = 300.0
+"""s: a mission whose estimated wall time (:func:`estimated_wall_s`) is above this is
+warned about, with the estimate, by validate and by the commands that read a mission
+file (run, check MISSION)."""
+
+
+def estimated_wall_s(sim: Simulation | AdaptiveSimulation) -> tuple[float, str]:
+    """The estimated wall time of a run, s, and how it was counted (for the warning)."""
+    if isinstance(sim, Simulation):
+        per_step = 4 * US_PER_EVALUATION
+        return sim.n_steps * per_step * 1e-6, f"{sim.n_steps:.3g} RK4 steps at {per_step:g} us a step"
+    evaluations = 3 if sim.method == "bs3" else 6  # first same as last: one fewer than the stages
+    per_step = evaluations * US_PER_EVALUATION
+    steps = sim.duration * ADAPTIVE_STEPS_PER_S
+    return steps * per_step * 1e-6, (f"about {steps:.3g} {sim.method} steps at {ADAPTIVE_STEPS_PER_S:g} a "
+                                    f"simulated second and {per_step:g} us a step")  # fmt: skip
+
+
+def wall_time_warning(sim: Simulation | AdaptiveSimulation) -> str | None:
+    """``warning: ...`` of a run estimated above :data:`WARN_WALL_S`, or None."""
+    wall, how = estimated_wall_s(sim)
+    if wall <= WARN_WALL_S:
+        return None
+    shown = f"{wall / 60:.0f} min" if wall < 7200 else f"{wall / 3600:.1f} h"
+    return f"warning: an estimated wall time of about {shown} ({how}; expected a shorter duration or a larger step)"
 
 
 RTOL_MIN = 1e-13
