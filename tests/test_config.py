@@ -601,7 +601,7 @@ def test_union_members_are_merged_into_one_message():
     [
         ("  method: bs3", "  method: euler", "simulation.method",
          "unknown integration method 'euler' (expected 'rk4', 'dopri5' or 'bs3')"),
-        ("  rtol: 1.0e-6 ", "  rtol: 0 ", "simulation.rtol", "must be > 0 (got 0)"),
+        ("  rtol: 1.0e-6 ", "  rtol: 0 ", "simulation.rtol", "must be >= 1e-13 (got 0)"),
         ("  rtol: 1.0e-6 ", "  rtol: 1.5 ", "simulation.rtol", "must be < 1 (got 1.5)"),
         ("  atol: 1.0e-6", "  atol: -1.0e-6", "simulation.atol", "must be > 0 (got -1e-06)"),
         ("  method: bs3", "  method: dopri5\n  step: 0.001", "simulation.step",
