@@ -5,7 +5,7 @@ that the validated layer (:mod:`auvpf.config`), the output layer (:mod:`auvpf.re
 and the compiled one (:mod:`auvpf.controllers.do_pan.control`, :mod:`auvpf.core`) share them."""
 
 __all__ = [
-    "TRAJECTORY_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR", "THETA_NAMES",
+    "TRAJECTORY_COLUMNS", "TRAJECTORY_UNITS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR", "THETA_NAMES",
     "THETA3_SHARED", "THETA3_ROW", "THETA4_ROW", "theta_expr", "N_SHARED", "N_ROW", "N_G_ROW", "X_S", "X_TH",
     "NX",
 ]  # fmt: skip
@@ -30,6 +30,39 @@ current; :mod:`auvpf.environment.currents`). tau_u..tau_r
 are the inputs that act on the plant (after the actuators, :mod:`auvpf.actuators`),
 tau_u_cmd..tau_r_cmd the controller's commands (N, N m); without the ``actuators`` mission
 key they are equal."""
+
+
+_AXES = {"u": "surge", "v": "sway", "w": "heave", "p": "roll", "q": "pitch", "r": "yaw"}
+TRAJECTORY_UNITS: dict[str, tuple[str, str]] = {
+    "t": ("s", "time"),
+    **{k: ("m", f"position eta_1, {k}, earth frame NED") for k in "xyz"},
+    "phi": ("rad", "roll angle (eta_2)"),
+    "theta": ("rad", "pitch angle (eta_2), positive nose up"),
+    "psi": ("rad", "yaw angle (eta_2), from north towards east"),
+    **{k: ("m/s", f"{_AXES[k]} velocity (v_1), body frame") for k in "uvw"},
+    **{k: ("rad/s", f"{_AXES[k]} rate (v_2), body frame") for k in "pqr"},
+    "s": ("rad (helix) or m (line, waypoint chain)", "path parameter of the virtual vessel (13.43)"),
+    **{f"{k}_d": ("m", f"{k} of the virtual vessel's point p_d(s), earth frame NED") for k in "xyz"},
+    "d_e": ("m", "distance to the virtual vessel (13.11); settles near delta_e by design, not the tracking error"),
+    "gamma1": ("rad", "orientation error gamma1 (13.32)"),
+    "gamma2": ("rad", "orientation error gamma2 (13.32)"),
+    "u_d": ("m/s", "virtual surge velocity (13.42); 0 in the turn phase, where it is not defined"),
+    **{f"{k}_d": ("rad/s", f"virtual {_AXES[k]} rate of v_2d (13.55)") for k in "pqr"},
+    "tau_u": ("N", "surge force acting on the plant (after the actuators)"),
+    **{f"tau_{k}": ("N m", f"{_AXES[k]} moment acting on the plant (after the actuators)") for k in "pqr"},
+    **{f"tau_E{k}": ("N", f"applied {_AXES[k]} disturbance force (13.8)") for k in "uvw"},
+    **{f"tau_E{k}": ("N m", f"applied {_AXES[k]} disturbance moment (13.8)") for k in "pqr"},
+    "phase": ("text", "`turn` (the turn first of section 13.5) or `follow` (path following)"),
+    "segment": ("index", "the path segment that holds s (waypoint chains; 0 otherwise)"),
+    "dist_path": ("m", "distance from the vehicle to the nearest point of the whole path (the tracking error)"),
+    **{f"current_{k}": ("m/s", f"ocean current V_c at the vehicle, {d}; 0 without a current")
+       for k, d in zip("xyz", ("north", "east", "down"), strict=True)},
+    "tau_u_cmd": ("N", "surge force commanded by the controller (13.48); without actuators equal to tau_u"),
+    **{f"tau_{k}_cmd": ("N m", f"{_AXES[k]} moment commanded by the controller (13.59); without actuators equal to "
+                               f"tau_{k}") for k in "pqr"},
+}  # fmt: skip
+"""The unit and the meaning of every column of :data:`TRAJECTORY_COLUMNS` (docs/outputs.md
+is generated from it; tests/test_reference.py checks that every column has its entry)."""
 
 
 VEHICLE_KEYS = (

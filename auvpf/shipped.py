@@ -17,7 +17,10 @@ import os
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["FOLDERS", "DEFAULT_VEHICLE", "data_root", "shipped_files", "data_file", "write_examples"]
+__all__ = [
+    "FOLDERS", "DEFAULT_VEHICLE", "KIND_FOLDERS", "data_root", "shipped_files", "data_file", "named", "find_named",
+    "summary_of", "write_examples",
+]  # fmt: skip
 
 FOLDERS = ("configs", "missions", "suites")
 """The shipped folders, as in the repository (and in auvpf/data/ of the wheel)."""
@@ -26,6 +29,11 @@ DEFAULT_VEHICLE = "configs/vehicles/stand-in.yaml"
 """The vehicle that ``auvpf park`` and ``auvpf waypoints`` use without --vehicle. Each
 controller's default gains are its registry entry's ``default_gains``
 (:data:`auvpf.controllers.CONTROLLERS`)."""
+
+
+KIND_FOLDERS = {"mission": "missions", "vehicle": "configs/vehicles", "gains": "configs/gains", "suite": "suites"}
+"""The shipped folder of each kind of file: a shipped file is named by its stem
+(``remus100``, ``helix``) wherever a file of its kind is taken (:func:`find_named`)."""
 
 
 def data_root() -> Path:
@@ -59,6 +67,36 @@ def data_file(rel: str) -> Path | None:
     or None if the installation lacks it."""
     path = data_root() / rel
     return path if path.is_file() else None
+
+
+def named(kind: str) -> dict[str, str]:
+    """The shipped files of ``kind`` (a key of :data:`KIND_FOLDERS`) by name, the file's
+    stem: ``{"remus100": "configs/vehicles/remus100.yaml", ...}``, sorted by name."""
+    folder = KIND_FOLDERS[kind] + "/"
+    return {
+        Path(rel).stem: rel for rel in shipped_files() if rel.startswith(folder) and rel.count("/") == folder.count("/")
+    }
+
+
+def find_named(kind: str, name: str) -> Path | None:
+    """The shipped file of ``kind`` named ``name`` (its stem, as ``auvpf list`` shows it;
+    ``remus100``), or None when ``name`` is not one (a path, say: no '/' nor '.yaml')."""
+    rel = named(kind).get(name)
+    return data_root() / rel if rel is not None and "/" not in name and not name.endswith(".yaml") else None
+
+
+def summary_of(rel: str) -> str:
+    """The first sentence of the comment at the top of the shipped file ``rel``: what it is."""
+    import re
+
+    lines = []
+    for line in (data_root() / rel).read_text(encoding="utf-8").splitlines():
+        if not line.startswith("#") or line.strip() == "#":
+            break
+        lines.append(line.lstrip("#").strip())
+    text = " ".join(lines)
+    match = re.search(r"[.](\s|$)", text)
+    return text[: match.start() + 1] if match else text
 
 
 def write_examples(folder: Path, force: bool = False) -> tuple[list[str], list[str]]:

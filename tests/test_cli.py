@@ -675,6 +675,26 @@ def test_schema_mission_is_json_with_the_mission_sections():
     assert "Surge mass" in schema["$defs"]["Vehicle"]["properties"]["m11"]["description"]
 
 
+def test_schema_vehicle_and_gains_give_each_key_its_unit():
+    res = runner().invoke(main, ["schema", "vehicle"])
+    assert res.exit_code == 0
+    vehicle = json.loads(res.stdout)
+    assert vehicle["properties"]["m11"]["unit"] == "kg" and vehicle["properties"]["m11"]["exclusiveMinimum"] == 0
+    assert vehicle["required"][:1] == ["m11"]
+    res = runner().invoke(main, ["schema", "gains"])
+    assert res.exit_code == 0
+    gains = json.loads(res.stdout)
+    assert gains["oneOf"] == [{"$ref": "#/$defs/Gains"}, {"$ref": "#/$defs/AlosPidGains"}]
+    assert gains["$defs"]["Gains"]["properties"]["k1"]["unit"] == "1/s"
+    assert gains["$defs"]["AlosPidGains"]["properties"]["delta_h"] == {
+        "default": 20.0, "description": "Horizontal look-ahead distance Delta_h (MSS: 20).", "exclusiveMinimum": 0,
+        "title": "Delta H", "type": "number", "unit": "m",
+    }  # fmt: skip
+    res = runner().invoke(main, ["schema", "plant"])
+    assert res.exit_code == 2
+    assert "Invalid value for 'KIND': 'plant' is not one of 'mission', 'vehicle', 'gains', 'suite'." in res.output
+
+
 def test_version_and_python_m():
     from importlib.metadata import version
 

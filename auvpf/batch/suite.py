@@ -23,7 +23,7 @@ from auvpf.batch.expectations import (
     _metric_problem,
     parse_expectation,
 )
-from auvpf.config import ConfigError, Mission, StrictModel
+from auvpf.config import DIMENSIONLESS, ConfigError, Mission, StrictModel, field
 
 __all__ = [
     "PROBE_MISSION_STEPS",
@@ -52,41 +52,42 @@ _NAME = r"^[A-Za-z0-9_.-]+$"
 class Dispersion(StrictModel):
     """Monte Carlo dispersion of one scenario (drawn per run; see the module docstring)."""
 
-    parameter_spread: float = Field(
+    parameter_spread: float = field(
         0.15,
+        unit=DIMENSIONLESS,
         ge=0,
         lt=1,
-        description="Each true vehicle parameter is nominal times U(1 - spread, 1 + spread), "
-        "dimensionless (section 13.7: +-15 %). The controller keeps the nominal vehicle.",
+        description="Each true vehicle parameter is nominal times U(1 - spread, 1 + spread) "
+        "(section 13.7: +-15 %). The controller keeps the nominal vehicle.",
     )
-    disturbance_amplitude_spread: float = Field(
+    disturbance_amplitude_spread: float = field(
         0.0,
+        unit=DIMENSIONLESS,
         ge=0,
         lt=1,
-        description="Each disturbance bias and sinusoid amplitude (N or N m) is scaled by "
-        "U(1 - spread, 1 + spread), dimensionless.",
+        description="Each disturbance bias and sinusoid amplitude (N or N m) is scaled by U(1 - spread, 1 + spread).",
     )
     disturbance_phase: bool = Field(
         False, description="Draw the phase of every disturbance sinusoid uniformly in [0, 2 pi), rad."
     )
-    position_sigma: float = Field(
-        0.0, ge=0, allow_inf_nan=False,
+    position_sigma: float = field(
+        0.0, unit="m", ge=0, allow_inf_nan=False,
         description="Standard deviation of the normal offset added to each initial position "
-        "coordinate (x, y, z), earth frame NED, m.",
+        "coordinate (x, y, z), earth frame NED.",
     )  # fmt: skip
-    attitude_sigma: float = Field(
-        0.0, ge=0, le=0.5,
+    attitude_sigma: float = field(
+        0.0, unit="rad", ge=0, le=0.5,
         description="Standard deviation of the normal offset added to each initial angle "
-        "(phi, theta, psi), rad; theta is then clipped to |theta| <= pi/2 - 0.1 rad.",
+        "(phi, theta, psi); theta is then clipped to |theta| <= pi/2 - 0.1 rad.",
     )  # fmt: skip
-    current_speed_spread: float = Field(
-        0.0, ge=0, lt=1,
-        description="The mission's current is scaled by U(1 - spread, 1 + spread), dimensionless: a constant "
+    current_speed_spread: float = field(
+        0.0, unit=DIMENSIONLESS, ge=0, lt=1,
+        description="The mission's current is scaled by U(1 - spread, 1 + spread): a constant "
         "current's velocity, a gauss_markov current's speed mean and limits.",
     )  # fmt: skip
-    current_direction_spread: float = Field(
-        0.0, ge=0, le=math.pi,
-        description="The mission's current is turned about the vertical by U(-spread, spread), rad: a constant "
+    current_direction_spread: float = field(
+        0.0, unit="rad", ge=0, le=math.pi,
+        description="The mission's current is turned about the vertical by U(-spread, spread): a constant "
         "current's horizontal part, a gauss_markov current's azimuth mean and limits.",
     )  # fmt: skip
     current_seed: bool = Field(
@@ -133,10 +134,14 @@ class Scenario(StrictModel):
         description="Nested mapping merged into the mission mapping before validation, in the "
         "mission's own keys and units, e.g. {simulation: {duration: 60.0}} (s).",
     )
-    runs: int = Field(
-        1, ge=1, le=100_000, description="Number of runs; with a dispersion each one is a Monte Carlo draw."
-    )
-    seed: int = Field(0, ge=0, description="Seed of every draw: run i uses numpy SeedSequence(seed, spawn_key=(i, k)).")
+    runs: int = field(
+        1, unit=DIMENSIONLESS, ge=1, le=100_000,
+        description="Number of runs; with a dispersion each one is a Monte Carlo draw.",
+    )  # fmt: skip
+    seed: int = field(
+        0, unit=DIMENSIONLESS, ge=0,
+        description="Seed of every draw: run i uses numpy SeedSequence(seed, spawn_key=(i, k)).",
+    )  # fmt: skip
     dispersion: Dispersion | None = Field(
         None, description="Monte Carlo dispersion; absent: every run is the nominal mission."
     )

@@ -8,22 +8,8 @@ and calls the core (:func:`auvpf.run.simulate.run`) and the output writer
 (:func:`auvpf.report.files.write_outputs`). Options shared by several commands are defined
 once below.
 
-Errors are click exceptions, so that click prints them and sets the exit code:
-
-====  ===================================================================================
-code  meaning
-====  ===================================================================================
-0     the run finished with status ``ok`` (``validate``: every file is valid)
-1     the run failed (status ``failed``, outputs still written), or an output could not
-      be written (an output folder or file that cannot be made, a rename that fails,
-      standard output on a full disk)
-2     bad input: a mission, vehicle, gains, suite or waypoints file (one line per problem
-      on stderr, as ``FILE: field.path: what is wrong (what was expected)``), a bad
-      command line, an output folder that already holds a run (without ``--force``) or
-      that another run holds; ``validate``, ``check``: a mission that would stop at t = 0
-130   interrupted by Ctrl-C (SIGINT) or ``kill`` (SIGTERM), wherever it lands: during a
-      run, what was computed is written with status ``interrupted``
-====  ===================================================================================
+Errors are click exceptions, so that click prints them and sets the exit code; the
+codes are :data:`EXIT_CODES` (docs/cli.md is generated from it).
 
 Output folders: a simulating command refuses, before simulating, to write into a folder
 that already holds a run (any file of :data:`auvpf.report.files.OUTPUT_FILES`) unless
@@ -42,7 +28,20 @@ import click
 
 from auvpf.cli.common import Interrupted, RunFailed
 
-__all__ = ["main"]
+__all__ = ["main", "EXIT_CODES"]
+
+EXIT_CODES: tuple[tuple[int, str], ...] = (
+    (0, "the run finished with status `ok` (`validate`: every file is valid)"),
+    (1, "the run failed (status `failed`, outputs still written), or an output could not be written (an output "
+        "folder or file that cannot be made, a rename that fails, standard output on a full disk)"),
+    (2, "bad input: a mission, vehicle, gains, suite or waypoints file (one line per problem on stderr, as "
+        "`FILE: field.path: what is wrong (what was expected)`), a bad command line, an output folder that already "
+        "holds a run (without `--force`) or that another run holds; `validate`, `check`: a mission that would stop "
+        "at t = 0"),
+    (130, "interrupted by Ctrl-C (SIGINT) or `kill` (SIGTERM), wherever it lands: during a run, what was computed "
+          "is written with status `interrupted`"),
+)  # fmt: skip
+"""The exit codes of every command and what each means."""
 
 # --------------------------------------------------------------------------- commands
 _STREAM_ERRORS = (errno.ENOSPC, errno.EIO, errno.EDQUOT, errno.EFBIG, errno.EBADF)

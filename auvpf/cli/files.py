@@ -14,11 +14,13 @@ from auvpf.cli.build import _start_problems
 from auvpf.cli.common import InputError, RunFailed, compile_notice, file_kind_of
 from auvpf.config import (
     ConfigError,
+    gains_schema,
     load_file,
     mission_schema,
+    vehicle_schema,
 )
 
-__all__ = ["validate", "schema", "init"]
+__all__ = ["SCHEMA_KINDS", "validate", "schema", "init"]
 
 
 @main.command()
@@ -56,17 +58,23 @@ def validate(ctx: click.Context, files: tuple[Path, ...]) -> None:
         ctx.exit(2)
 
 
-@main.command()
-@click.argument("what", type=click.Choice(["mission", "suite"]))
-def schema(what: str) -> None:
-    """Print the JSON Schema of a WHAT file (mission: units and frames of every key;
-    suite: the scenarios of auvpf batch)."""
-    if what == "suite":
+SCHEMA_KINDS = ("mission", "vehicle", "gains", "suite")
+"""The kinds of file whose JSON Schema ``auvpf schema`` prints."""
+
+
+@main.command(short_help="Print the JSON Schema of a mission, vehicle, gains or suite file.")
+@click.argument("kind", metavar="KIND", type=click.Choice(SCHEMA_KINDS))
+def schema(kind: str) -> None:
+    """Print the JSON Schema of a KIND file (mission, vehicle, gains or suite): every key
+    with its type, bounds, default, description and unit ("unit"). The same keys, as
+    tables: docs/missions.md, docs/vehicles.md, docs/gains.md, docs/suites.md."""
+    if kind == "suite":
         from auvpf.batch import suite_schema
 
-        click.echo(json.dumps(suite_schema(), indent=2))
+        out = suite_schema()
     else:
-        click.echo(json.dumps(mission_schema(), indent=2))
+        out = {"mission": mission_schema, "vehicle": vehicle_schema, "gains": gains_schema}[kind]()
+    click.echo(json.dumps(out, indent=2))
 
 
 # --------------------------------------------------------------------------- init

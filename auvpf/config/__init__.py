@@ -39,7 +39,7 @@ The conversion from these models to the packed arrays of the numerical core happ
 in one place only: :func:`auvpf.run.problem.build_problem`."""
 
 from auvpf.config.actuators import INPUTS, ActuatorInput, Actuators
-from auvpf.config.base import AXES, ConfigError, StrictModel, printable
+from auvpf.config.base import AXES, DIMENSIONLESS, ConfigError, StrictModel, field, printable, unit_of
 from auvpf.config.disturbance import AxisDisturbance, Disturbance, Sinusoid
 from auvpf.config.gains import (
     CONTROLLER_KINDS,
@@ -53,6 +53,7 @@ from auvpf.config.gains import (
 from auvpf.config.loading import (
     file_kind,
     gains_rule,
+    gains_schema,
     load_file,
     load_gains,
     load_mission,
@@ -62,6 +63,7 @@ from auvpf.config.loading import (
     resolve_path,
     resolved_mission_dict,
     switch_controller,
+    vehicle_schema,
     with_controller,
 )
 from auvpf.config.messages import FILE_PARTS, format_errors, located
@@ -101,6 +103,9 @@ __all__ = [
     "located",
     "resolve_path",
     "StrictModel",
+    "DIMENSIONLESS",
+    "field",
+    "unit_of",
     "FILE_PARTS",
     "ConfigError",
     "DEFAULT_CORNER_RADIUS",
@@ -150,5 +155,7 @@ __all__ = [
     "load_gains",
     "mission_from_mapping",
     "mission_schema",
+    "vehicle_schema",
+    "gains_schema",
     "resolved_mission_dict",
 ]

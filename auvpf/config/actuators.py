@@ -11,7 +11,7 @@ from pydantic import (
     model_validator,
 )
 
-from auvpf.config.base import Num, Pos, _Check, _fmt_num, _Strict
+from auvpf.config.base import Num, Pos, _Check, _fmt_num, _Strict, field
 
 __all__ = ["INPUTS", "ActuatorInput", "Actuators"]
 
@@ -20,20 +20,26 @@ INPUTS = ("tau_u", "tau_p", "tau_q", "tau_r")
 """The four inputs of the underactuated vehicle: surge force (N), roll, pitch and yaw
 moments (N m), in the order of tau = [tau_u; tau_2] (13.7)."""
 
+_INPUT = "N (tau_u) or N m (moments)"
+"""The unit of an input's limits: a force for the surge input, a moment for the others."""
+
 
 class ActuatorInput(_Strict):
     """Limits and dynamics of one input (auvpf.actuators). Every key is optional: without
     ``rate`` and ``time_constant`` the input is algebraic, tau = clip(command, min, max)."""
 
-    max: Num | None = Field(None, description="Largest input, N (tau_u) or N m (moments); default: none. "
-                                              "0 with min 0: an actuator that is off.")  # fmt: skip
-    min: Num | None = Field(None, description="Smallest input, N or N m; default -max (none without max).")
-    rate: Pos | None = Field(
+    max: Num | None = field(None, unit=_INPUT, description="Largest input; default: none. "
+                                                          "0 with min 0: an actuator that is off.")  # fmt: skip
+    min: Num | None = field(None, unit=_INPUT, description="Smallest input; default -max (none without max).")
+    rate: Pos | None = field(
         None,
-        description="Largest |d tau/dt|, N/s (tau_u) or N m/s; > 0; default: none. "
-        "Without time_constant: a lag of 0.01 s bounded by this rate.",
+        unit="N/s (tau_u) or N m/s (moments)",
+        description="Largest |d tau/dt|; > 0; default: none. Without time_constant: a lag of 0.01 s bounded by this "
+        "rate.",
     )
-    time_constant: Pos | None = Field(None, description="Time constant of a first-order lag, s; > 0; default: none.")
+    time_constant: Pos | None = field(
+        None, unit="s", description="Time constant of a first-order lag; > 0; default: none."
+    )
 
     @model_validator(mode="after")
     def _range(self) -> ActuatorInput:
@@ -69,9 +75,10 @@ class Actuators(_Strict):
     tau_p: ActuatorInput = Field(default_factory=ActuatorInput, description="Roll moment tau_p, N m.")
     tau_q: ActuatorInput = Field(default_factory=ActuatorInput, description="Pitch moment tau_q, N m.")
     tau_r: ActuatorInput = Field(default_factory=ActuatorInput, description="Yaw moment tau_r, N m.")
-    scale_with_speed: Pos | None = Field(
+    scale_with_speed: Pos | None = field(
         None,
-        description="U_REF, m/s, for fins: the limits of tau_p, tau_q, tau_r are given at surge speed U_REF and "
+        unit="m/s",
+        description="U_REF, for fins: the limits of tau_p, tau_q, tau_r are given at surge speed U_REF and "
         "scale with (u/U_REF)^2 (none at u = 0; the same astern); default: not scaled.",
     )
     anti_windup: Literal["freeze", "none"] = Field(

@@ -12,9 +12,12 @@ from pydantic import (
     Field,
     Strict,
 )
-from pydantic_core import PydanticCustomError
+from pydantic_core import PydanticCustomError, PydanticUndefined
 
-__all__ = ["AXES", "printable", "ConfigError", "Num", "Pos", "NonNeg", "Vec3", "PosVec3", "StrictModel"]
+__all__ = [
+    "AXES", "printable", "ConfigError", "Num", "Pos", "NonNeg", "Vec3", "PosVec3", "StrictModel",
+    "DIMENSIONLESS", "field", "unit_of",
+]  # fmt: skip
 
 AXES = ("u", "v", "w", "p", "q", "r")
 """The six body axes, in the order of tau_E = [tau_1E; tau_2E] (13.8)."""
@@ -71,9 +74,31 @@ _MINIMUM_ONLY = {"points", "scenarios"}
 """Names of the list fields with a least length only (waypoints.points; a suite's scenarios)."""
 
 
-# --------------------------------------------------------------------------- vehicle
-def _f(desc: str, positive: bool = True):
-    return Field(gt=0, description=desc) if positive else Field(ge=0, description=desc)
+# --------------------------------------------------------------------------- units
+DIMENSIONLESS = "dimensionless"
+"""The unit of a pure number (a ratio, a fraction, a count, a seed)."""
+
+
+def field(default: Any = PydanticUndefined, *, unit: str, description: str, **constraints: Any) -> Any:
+    """A field that holds a number or numbers, with its ``unit`` (SI and rad, as written in
+    the files: ``"m/s"``, ``"N m"``, :data:`DIMENSIONLESS`; a field whose unit depends on
+    the axis says so: ``"N (u, v, w) or N m (p, q, r)"``). The unit is kept in the field's
+    JSON Schema as ``"unit"``, where the reference pages (:mod:`auvpf.reference`), the
+    messages and ``auvpf schema`` read it, so ``description`` need not repeat it.
+    ``constraints`` are pydantic's (``gt``, ``le``, ``default_factory``, ...).
+    tests/test_reference.py requires every numeric field of every file to have one."""
+    return Field(default, description=description, json_schema_extra={"unit": unit}, **constraints)
+
+
+def unit_of(info: Any) -> str | None:
+    """The unit of a pydantic ``FieldInfo`` made by :func:`field`, or None."""
+    extra = getattr(info, "json_schema_extra", None)
+    return extra.get("unit") if isinstance(extra, dict) else None
+
+
+def _f(desc: str, unit: str, positive: bool = True):
+    """A required number > 0 (``positive``) or >= 0, of ``unit``."""
+    return field(unit=unit, description=desc, **({"gt": 0} if positive else {"ge": 0}))
 
 
 def _tag(key: str, default: str) -> Callable[[Any], str]:

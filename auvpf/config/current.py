@@ -14,7 +14,7 @@ from pydantic import (
     field_validator,
 )
 
-from auvpf.config.base import NonNeg, Num, Pos, Vec3, _Check, _Strict
+from auvpf.config.base import DIMENSIONLESS, NonNeg, Num, Pos, Vec3, _Check, _Strict, field
 
 __all__ = [
     "MAX_CURRENT_SAMPLES",
@@ -26,6 +26,9 @@ __all__ = [
 ]
 
 # --------------------------------------------------------------------------- current
+_OF_PROCESS = "m/s (speed) or rad (azimuth, elevation)"
+"""The unit of a value of a Gauss-Markov process: that of the quantity it draws."""
+
 MAX_CURRENT_SAMPLES = 5_000_000
 """The most samples of a Gauss-Markov current series (duration / current.step): 3 float64
 columns each, 120 MB at most."""
@@ -36,14 +39,14 @@ class CurrentProcess(_Strict):
     [min, max] (auvpf.environment.currents): stationary standard deviation sigma sqrt(T/2),
     autocorrelation exp(-|tau|/T)."""
 
-    mean: Num = Field(description="The value the process relaxes toward (m/s for the speed, rad for the angles).")
-    time_constant: Pos = Field(description="T, s: the correlation time.")
-    noise: NonNeg = Field(
-        description="sigma, the intensity of the white noise: m/s per sqrt(s) for the speed, rad per sqrt(s) "
-        "for the angles (stationary standard deviation sigma sqrt(T/2))."
+    mean: Num = field(unit=_OF_PROCESS, description="The value the process relaxes toward.")
+    time_constant: Pos = field(unit="s", description="T: the correlation time.")
+    noise: NonNeg = field(
+        unit="m/s per sqrt(s) (speed) or rad per sqrt(s) (azimuth, elevation)",
+        description="sigma, the intensity of the white noise (stationary standard deviation sigma sqrt(T/2)).",
     )
-    limits: Annotated[list[Num], Field(min_length=2, max_length=2)] = Field(
-        description="[min, max]: every sample is clipped to them; min <= mean <= max."
+    limits: Annotated[list[Num], Field(min_length=2, max_length=2)] = field(
+        unit=_OF_PROCESS, description="[min, max]: every sample is clipped to them; min <= mean <= max."
     )
 
     @field_validator("limits")
@@ -64,9 +67,10 @@ DepthProfile = Annotated[list[Annotated[list[Num], Field(min_length=2, max_lengt
 
 
 class _CurrentCommon(_Strict):
-    depth_profile: DepthProfile | None = Field(
+    depth_profile: DepthProfile | None = field(
         None,
-        description="[[depth (m, z down), speed factor], ...], depths strictly increasing, factors >= 0: the "
+        unit=f"[m, {DIMENSIONLESS}]",
+        description="[[depth (z down), speed factor], ...], depths strictly increasing, factors >= 0: the "
         "current is scaled by the factor interpolated linearly at the vehicle's depth, held at the end values "
         "outside the table; absent: factor 1 everywhere.",
     )
@@ -91,7 +95,7 @@ class ConstantCurrent(_CurrentCommon):
     section), optionally scaled by a depth profile."""
 
     model: Literal["constant"] = Field(description="constant: the same velocity at every time.")
-    velocity: Vec3 = Field(description="[north, east, down], m/s, earth frame NED.")
+    velocity: Vec3 = field(unit="m/s", description="[north, east, down], earth frame NED.")
 
 
 class GaussMarkovCurrent(_CurrentCommon):
@@ -110,11 +114,12 @@ class GaussMarkovCurrent(_CurrentCommon):
         description="Vertical direction, rad, positive upward (toward the surface), within [-pi/2, pi/2]; "
         "absent: 0, a horizontal current.",
     )
-    seed: int = Field(
-        0, ge=0, strict=True, description="Seed of numpy's random Generator: the same seed, the same current."
-    )
-    step: Pos = Field(
-        0.1, description="Sample step of the processes, s; the current is linear in time between the samples."
+    seed: int = field(
+        0, unit=DIMENSIONLESS, ge=0, strict=True,
+        description="Seed of numpy's random Generator: the same seed, the same current.",
+    )  # fmt: skip
+    step: Pos = field(
+        0.1, unit="s", description="Sample step of the processes; the current is linear in time between the samples."
     )
 
     @field_validator("speed")

@@ -9,21 +9,26 @@ from pydantic import (
     model_validator,
 )
 
-from auvpf.config.base import NonNeg, Num, _Check, _Strict
+from auvpf.config.base import NonNeg, Num, _Check, _Strict, field
 
 __all__ = ["Sinusoid", "AxisDisturbance", "Disturbance"]
 
+_FORCE = "N (u, v, w) or N m (p, q, r)"
+"""The unit of a disturbance term: a force on the linear axes, a moment on the angular ones."""
+
 
 class Sinusoid(_Strict):
-    amplitude: Num = Field(description="Amplitude, N (u, v, w) or N m (p, q, r).")
-    frequency: NonNeg = Field(description="Angular frequency, rad/s.")
-    phase: Num = Field(0.0, description="Phase, rad.")
+    """One term amplitude sin(frequency t + phase) of a disturbance."""
+
+    amplitude: Num = field(unit=_FORCE, description="Amplitude.")
+    frequency: NonNeg = field(unit="rad/s", description="Angular frequency.")
+    phase: Num = field(0.0, unit="rad", description="Phase.")
 
 
 class AxisDisturbance(_Strict):
     """tau_E,axis(t) = bias + sum_k amplitude_k sin(frequency_k t + phase_k)."""
 
-    bias: Num = Field(0.0, description="Constant part, N or N m.")
+    bias: Num = field(0.0, unit=_FORCE, description="Constant part.")
     sinusoids: list[Sinusoid] = Field(default_factory=list, description="Sinusoidal parts.")
 
     def bound(self) -> float:
@@ -40,17 +45,19 @@ class Disturbance(_Strict):
     by default it is the true bound of the applied disturbance."""
 
     preset: Literal["chapter", "none"] | None = Field(None, description="Named disturbance; excludes 'axes'.")
-    scale: NonNeg = Field(
+    scale: NonNeg = field(
         0.2,
+        unit="m/s^2 (u, v, w) or rad/s^2 (p, q, r)",
         description="Scale of the 'chapter' preset, tau_E,i = scale m_ii d(t) (section 13.7: 0.2): "
         "m/s^2 on u, v, w and rad/s^2 on p, q, r, so that scale m_ii is a force (N) or a moment (N m).",
     )
     axes: dict[Literal["u", "v", "w", "p", "q", "r"], AxisDisturbance] = Field(
         default_factory=dict, description="Per-axis disturbance; missing axes are zero."
     )
-    assumed_bound: Annotated[list[NonNeg], Field(min_length=6, max_length=6)] | None = Field(
+    assumed_bound: Annotated[list[NonNeg], Field(min_length=6, max_length=6)] | None = field(
         None,
-        description="tau_E^max per axis (u, v, w, p, q, r) known to the controller, N and N m; "
+        unit="N (u, v, w), N m (p, q, r)",
+        description="tau_E^max per axis (u, v, w, p, q, r) known to the controller; "
         "default: the true bound of the applied disturbance.",
     )
 

@@ -15,7 +15,7 @@ from pydantic import (
     model_validator,
 )
 
-from auvpf.config.base import Num, Pos, PosVec3, _f, _Strict, _tag
+from auvpf.config.base import DIMENSIONLESS, Num, Pos, PosVec3, _f, _Strict, _tag, field
 
 __all__ = [
     "Gains",
@@ -32,6 +32,10 @@ __all__ = [
 ]
 
 
+_MIXED = "mixed: one gain for estimates of different units"
+"""The unit of an adaptation gain Gamma_i = diag(gamma): its estimates are of different units."""
+
+
 # --------------------------------------------------------------------------- gains
 class Gains(_Strict):
     """Design constants of the controller (13.42)-(13.61) and of its adaptation."""
@@ -44,46 +48,51 @@ class Gains(_Strict):
         description="The controller these gains are for: do_pan (the chapter's, the default; "
         "alos_pid gains say 'controller: alos_pid').",
     )  # fmt: skip
-    k1: Num = _f("Surge-loop gain k1 in u_d (13.42), 1/s.")
-    delta_e: Num = _f("Look-ahead offset delta_e in u_d (13.42), m: d_e settles near it.")
-    c1: Num = _f("Surge feedback gain c1 in tau_u (13.48), N s/m.")
-    K2: PosVec3 = Field(description="diag(k21, k22, k23) of v2d (13.55), 1/s, for (phi, gamma1, gamma2).")
-    K3: PosVec3 = Field(description="diag(k31, k32, k33) of tau_2 (13.59), N m s/rad.")
-    gamma_theta1: Num = _f("Adaptation gain of every theta1 estimate (13.49), Gamma_1 = diag(gamma).")
-    gamma_theta2: Num = _f("Adaptation gain of every theta2 estimate (13.49), Gamma_2 = diag(gamma).")
-    gamma_theta3: Num = _f("Adaptation gain of every theta3 estimate (13.60), Gamma_3 = diag(gamma).")
-    gamma_theta4: Num = _f("Adaptation gain of every theta4 estimate (13.60), Gamma_4 = diag(gamma).")
-    epsilon_2: PosVec3 = Field(
+    k1: Num = _f("Surge-loop gain k1 in u_d (13.42).", "1/s")
+    delta_e: Num = _f("Look-ahead offset delta_e in u_d (13.42): d_e settles near it.", "m")
+    c1: Num = _f("Surge feedback gain c1 in tau_u (13.48).", "N s/m")
+    K2: PosVec3 = field(unit="1/s", description="diag(k21, k22, k23) of v2d (13.55), for (phi, gamma1, gamma2).")
+    K3: PosVec3 = field(unit="N m s/rad", description="diag(k31, k32, k33) of tau_2 (13.59).")
+    gamma_theta1: Num = _f("Adaptation gain of every theta1 estimate (13.49), Gamma_1 = diag(gamma).", _MIXED)
+    gamma_theta2: Num = _f("Adaptation gain of every theta2 estimate (13.49), Gamma_2 = diag(gamma).", _MIXED)
+    gamma_theta3: Num = _f("Adaptation gain of every theta3 estimate (13.60), Gamma_3 = diag(gamma).", _MIXED)
+    gamma_theta4: Num = _f("Adaptation gain of every theta4 estimate (13.60), Gamma_4 = diag(gamma).", _MIXED)
+    epsilon_2: PosVec3 = field(
+        unit="W",
         description="tanh widths epsilon_21..23 of the robust terms in tau_u (13.48), W = N m/s "
-        "(not printed in the chapter)."
+        "(not printed in the chapter).",
     )
-    epsilon_4: PosVec3 = Field(
-        description="tanh widths epsilon_41..43 of the robust terms in tau_2 (13.61), N m/s "
-        "(not printed in the chapter)."
+    epsilon_4: PosVec3 = field(
+        unit="N m/s",
+        description="tanh widths epsilon_41..43 of the robust terms in tau_2 (13.61) (not printed in the chapter).",
     )
     mu: Num = _f(
         "Projection width (13.52) as a fraction of each estimate's bound: mu_i = mu * omega_M,i "
-        "(dimensionless; the chapter's mu is not printed)."
+        "(the chapter's mu is not printed).",
+        DIMENSIONLESS,
     )
-    bound_spread: Num = Field(
+    bound_spread: Num = field(
         0.15,
+        unit=DIMENSIONLESS,
         gt=0,
         lt=1,
         description="Relative spread of the true parameters and disturbance bounds about nominal: "
         "projection bound omega_M = the largest |theta| over the box nominal x [1 - spread, 1 + spread] "
         "(13.52), minimum values (1 - spread) nominal (section 13.7: 0.15).",
     )
-    initial_fraction: Num = Field(
+    initial_fraction: Num = field(
         0.7,
+        unit=DIMENSIONLESS,
         ge=0,
         le=1.15,
         description="Initial estimate = fraction * nominal value, for every theta (section 13.7: 0.7); "
         "at most 1 + bound_spread, inside the projection's bound (13.52).",
     )
 
-    u_approach_max: Pos | None = Field(
+    u_approach_max: Pos | None = field(
         None,
-        description="Bound U of the approach term of u_d, m/s (> 0): U tanh(k1 (d_e - delta_e)/U) in place of "
+        unit="m/s",
+        description="Bound U of the approach term of u_d (> 0): U tanh(k1 (d_e - delta_e)/U) in place of "
         "k1 (d_e - delta_e) (13.42), so that a start far from the path asks for at most U of approach speed "
         "(a departure from the chapter: docs/controller.md, section 4.16). Unset: the chapter's term.",
     )
@@ -102,21 +111,23 @@ class Gains(_Strict):
 class AutopilotBand(_Strict):
     """Natural frequency and damping ratio of one autopilot (MSS SIMnpsauv.m)."""
 
-    omega: Num = _f("Natural frequency omega, rad/s: K_p = M_jj omega^2, K_d = 2 zeta omega M_jj, K_i = K_p omega/10.")
-    zeta: Num = _f("Damping ratio zeta (dimensionless).")
+    omega: Num = _f(
+        "Natural frequency omega: K_p = M_jj omega^2, K_d = 2 zeta omega M_jj, K_i = K_p omega/10.", "rad/s"
+    )
+    zeta: Num = _f("Damping ratio zeta.", DIMENSIONLESS)
 
 
 class SurgeBand(_Strict):
     """The surge speed loop: PI with damping feedforward."""
 
-    omega: Num = _f("Bandwidth omega_u, rad/s: K_p,u = M_11 omega_u, K_i,u = K_p,u omega_u/10.")
+    omega: Num = _f("Bandwidth omega_u: K_p,u = M_11 omega_u, K_i,u = K_p,u omega_u/10.", "rad/s")
 
 
 class ReferenceFilter(_Strict):
     """The reference filter of theta_d and psi_d (a continuous form of MSS LOSobserver.m)."""
 
-    omega_theta: Num = _f("Natural frequency of the theta_d filter, rad/s (critically damped).")
-    omega_psi: Num = _f("Natural frequency of the psi_d filter, rad/s (critically damped).")
+    omega_theta: Num = _f("Natural frequency of the theta_d filter (critically damped).", "rad/s")
+    omega_psi: Num = _f("Natural frequency of the psi_d filter (critically damped).", "rad/s")
 
 
 class AlosPidGains(_Strict):
@@ -129,21 +140,24 @@ class AlosPidGains(_Strict):
     DEFAULT_FILE: ClassVar[str] = "configs/gains/alos_pid.yaml"
 
     controller: Literal["alos_pid"] = Field(description="The controller these gains are for: alos_pid.")
-    delta_h: Num = Field(20.0, gt=0, description="Horizontal look-ahead distance Delta_h, m (MSS: 20).")
-    delta_v: Num = Field(20.0, gt=0, description="Vertical look-ahead distance Delta_v, m (MSS: 20).")
-    gamma_h: Num = Field(
-        0.001, gt=0, description="Adaptation gain of the horizontal crab angle beta_c^, rad/(m s) (MSS: 0.001)."
+    delta_h: Num = field(20.0, unit="m", gt=0, description="Horizontal look-ahead distance Delta_h (MSS: 20).")
+    delta_v: Num = field(20.0, unit="m", gt=0, description="Vertical look-ahead distance Delta_v (MSS: 20).")
+    gamma_h: Num = field(
+        0.001, unit="rad/(m s)", gt=0,
+        description="Adaptation gain of the horizontal crab angle beta_c^ (MSS: 0.001).",
+    )  # fmt: skip
+    gamma_v: Num = field(
+        0.001, unit="rad/(m s)", gt=0,
+        description="Adaptation gain of the vertical crab angle alpha_c^ (MSS: 0.001).",
+    )  # fmt: skip
+    m_theta_deg: Num = field(
+        20.0, unit="degree", gt=0, lt=90, description="Bound M_theta of |alpha_c^|, |beta_c^| (MSS: 20)."
     )
-    gamma_v: Num = Field(
-        0.001, gt=0, description="Adaptation gain of the vertical crab angle alpha_c^, rad/(m s) (MSS: 0.001)."
-    )
-    m_theta_deg: Num = Field(
-        20.0, gt=0, lt=90, description="Bound M_theta of |alpha_c^|, |beta_c^|, degrees (MSS: 20)."
-    )
-    mu: Num = Field(
-        0.05, gt=0, le=1, description="Width of the crab-angle projection (13.52) as a fraction of M_theta."
-    )
-    k_s: Num = Field(1.0, gt=0, description="Along-track gain k_s of s' = (t . p' + k_s x_e)/|p_d'|, 1/s.")
+    mu: Num = field(
+        0.05, unit=DIMENSIONLESS, gt=0, le=1,
+        description="Width of the crab-angle projection (13.52) as a fraction of M_theta.",
+    )  # fmt: skip
+    k_s: Num = field(1.0, unit="1/s", gt=0, description="Along-track gain k_s of s' = (t . p' + k_s x_e)/|p_d'|.")
     filter: ReferenceFilter = Field(default_factory=lambda: ReferenceFilter(omega_theta=0.5, omega_psi=0.5),
                                     description="Reference filter of theta_d and psi_d.")  # fmt: skip
     pitch: AutopilotBand = Field(default_factory=lambda: AutopilotBand(omega=0.6, zeta=0.8),

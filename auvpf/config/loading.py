@@ -37,6 +37,8 @@ __all__ = [
     "load_file",
     "resolved_mission_dict",
     "mission_schema",
+    "vehicle_schema",
+    "gains_schema",
 ]
 
 
@@ -430,4 +432,27 @@ def mission_schema() -> dict:
     each = schema["properties"]["gains_for"]["anyOf"][0]["additionalProperties"]
     each.pop("discriminator", None)
     each["oneOf" if "oneOf" in each else "anyOf"].append({"type": "string", "description": _FILE_FORM["gains"]})
+    return schema
+
+
+def vehicle_schema() -> dict:
+    """JSON Schema of a vehicle file (:class:`Vehicle`)."""
+    return Vehicle.model_json_schema()
+
+
+def gains_schema() -> dict:
+    """JSON Schema of a gains file: one of the gains models of
+    :data:`auvpf.config.gains.GAINS_MODELS`, told apart by the key ``controller``
+    (absent: the default controller's)."""
+    from pydantic import TypeAdapter
+
+    from auvpf.config.gains import GainsSpec
+
+    schema = TypeAdapter(GainsSpec).json_schema()
+    schema["title"] = "Gains file"
+    schema["description"] = (
+        "The constants of one controller: "
+        + " or ".join(f"{m.__name__} (controller: {m.KIND})" for m in GAINS_MODELS)
+        + f"; without the key controller, {DEFAULT_CONTROLLER}."
+    )
     return schema

@@ -13,7 +13,7 @@ from pydantic import (
 )
 
 from auvpf.config.actuators import AW_TIME, INPUTS, RATE_ONLY_LAG, Actuators
-from auvpf.config.base import AXES, Num, Vec3, _Check, _Strict
+from auvpf.config.base import AXES, Num, Vec3, _Check, _Strict, field
 from auvpf.config.current import MAX_CURRENT_SAMPLES, CurrentSpec, series_length
 from auvpf.config.disturbance import AxisDisturbance, Disturbance, Sinusoid
 from auvpf.config.gains import CONTROLLER_KINDS, DEFAULT_CONTROLLER, ControllerName, GainsSpec, gains_model
@@ -36,27 +36,32 @@ __all__ = ["Initial", "Mission"]
 
 # --------------------------------------------------------------------------- mission parts
 class Initial(_Strict):
-    position: Vec3 = Field(description="eta_1(t0) = (x, y, z), earth frame NED, m.")
-    attitude: Vec3 = Field(description="eta_2(t0) = (phi, theta, psi), rad; theta positive nose up.")
-    velocity: Annotated[list[Num], Field(min_length=6, max_length=6)] = Field(
-        [0.0] * 6, description="(u, v, w, p, q, r)(t0), body frame, m/s and rad/s."
+    """The state at t0: position, attitude and velocities, the path parameter, and the
+    start conditions of section 13.5."""
+
+    position: Vec3 = field(unit="m", description="eta_1(t0) = (x, y, z), earth frame NED.")
+    attitude: Vec3 = field(unit="rad", description="eta_2(t0) = (phi, theta, psi); theta positive nose up.")
+    velocity: Annotated[list[Num], Field(min_length=6, max_length=6)] = field(
+        [0.0] * 6, unit="m/s (u, v, w), rad/s (p, q, r)", description="(u, v, w, p, q, r)(t0), body frame."
     )
-    s: Num | Literal["auto"] = Field(
+    s: Num | Literal["auto"] = field(
         "auto",
-        description="Path parameter s(t0) (rad for a helix, m along a line or a chain), or 'auto': "
+        unit="rad (helix) or m (line, waypoint chain)",
+        description="Path parameter s(t0), or 'auto': "
         "the s whose path point the vehicle heads towards best (section 13.5; docs/controller.md, "
         "'Starting: s(t0), the start rule and the turn').",
     )
-    cone_half_angle: Num = Field(
+    cone_half_angle: Num = field(
         1.0,
+        unit="rad",
         gt=0,
         lt=math.acos(0.5),
-        description="delta_0 of figure 13.2, rad: path following starts only while "
+        description="delta_0 of figure 13.2: path following starts only while "
         "|(phi, gamma1, gamma2)| <= delta_0 (13.93 requires < arccos(0.5)); otherwise the vehicle "
         "first turns with surge off (section 13.5).",
     )
-    a_e_min: Num = Field(
-        1.0, gt=0, description="a_e^0 of (13.95), m: the horizontal distance needed to start path following."
+    a_e_min: Num = field(
+        1.0, unit="m", gt=0, description="a_e^0 of (13.95): the horizontal distance needed to start path following."
     )
 
     @field_validator("attitude")
@@ -108,11 +113,15 @@ class Mission(_Strict):
     )
     parking: Parking | None = Field(None, description="Parking pose; parking missions only.")
     waypoints: Waypoints | None = Field(None, description="Waypoints; waypoints missions only.")
-    initial: Initial
+    initial: Initial = Field(description="The state at t0 and the start conditions of section 13.5.")
     speed: SpeedLaw = Field(
         description="Speed of the virtual vessel: (13.44), or (13.96) with law: '13.96' (parking, waypoints)."
     )
-    disturbance: Disturbance = Field(default_factory=lambda: Disturbance(preset="none"))
+    disturbance: Disturbance = Field(
+        default_factory=lambda: Disturbance(preset="none"),
+        description="Environmental disturbances tau_E(t) (13.8), body frame: a preset or per-axis terms; "
+        "default: none.",
+    )
     current: CurrentSpec | None = Field(
         None,
         description="Ocean current, earth frame NED: model constant (velocity) or gauss_markov (speed, azimuth, "

@@ -12,7 +12,7 @@ from pydantic import (
     model_validator,
 )
 
-from auvpf.config.base import NonNeg, Num, Vec3, _Check, _f, _Strict
+from auvpf.config.base import NonNeg, Num, Vec3, _Check, _f, _Strict, field
 
 __all__ = [
     "Helix",
@@ -35,11 +35,11 @@ class Helix(_Strict):
     counterclockwise. s is in rad. Regular (13.14) for every s when R > 0:
     |dp_d/ds| = sqrt(R^2 + dz_per_rad^2) and its horizontal part is R."""
 
-    type: Literal["helix"]
-    centre: Vec3 = Field([0.0, 0.0, 0.0], description="Helix axis point at s = 0, earth frame NED, m.")
-    radius: Num = _f("Helix radius R, m; > 0, else the path is vertical (Assumption 13.1, 13.14).")
-    dz_per_rad: Num = Field(description="Change of z (down) per radian of s, m/rad: positive descends. Must be finite.")
-    start_angle: Num = Field(0.0, description="Angle of p_d(0) about the axis, from north towards east, rad.")
+    type: Literal["helix"] = Field(description="helix: the path of section 13.7.")
+    centre: Vec3 = field([0.0, 0.0, 0.0], unit="m", description="Helix axis point at s = 0, earth frame NED.")
+    radius: Num = _f("Helix radius R; > 0, else the path is vertical (Assumption 13.1, 13.14).", "m")
+    dz_per_rad: Num = field(unit="m/rad", description="Change of z (down) per radian of s: positive descends.")
+    start_angle: Num = field(0.0, unit="rad", description="Angle of p_d(0) about the axis, from north towards east.")
     turn: Literal["clockwise", "counterclockwise"] = Field(
         "clockwise", description="Direction of travel for increasing s, seen from above (z down)."
     )
@@ -49,9 +49,9 @@ class Line(_Strict):
     """Straight line p_d(s) = start + s (end - start)/|end - start|; s is arc length, m,
     and the line extends beyond both ends. Regular (13.14) unless it is vertical."""
 
-    type: Literal["line"]
-    start: Vec3 = Field(description="Point at s = 0, earth frame NED, m.")
-    end: Vec3 = Field(description="Point at s = |end - start|, earth frame NED, m.")
+    type: Literal["line"] = Field(description="line: a straight line through start and end.")
+    start: Vec3 = field(unit="m", description="Point at s = 0, earth frame NED.")
+    end: Vec3 = field(unit="m", description="Point at s = |end - start|, earth frame NED.")
 
     @model_validator(mode="after")
     def _regular(self) -> Line:
@@ -74,21 +74,24 @@ class Parking(_Strict):
     """Parking pose of section 13.6.1 and how the approach is built (docs/controller.md,
     'Parking')."""
 
-    position: Vec3 = Field(description="(x_p, y_p, z_p), earth frame NED, m.")
-    attitude: Vec3 = Field(
-        description="(phi_p, theta_p, psi_p), rad. phi_p must be 0: the controller drives roll to zero."
+    position: Vec3 = field(unit="m", description="Parking point (x_p, y_p, z_p), earth frame NED.")
+    attitude: Vec3 = field(
+        unit="rad",
+        description="Parking attitude (phi_p, theta_p, psi_p). phi_p must be 0: the controller drives roll to zero.",
     )
-    approach_length: Num = Field(
+    approach_length: Num = field(
         0.0,
+        unit="m",
         ge=0,
-        description="Least length of straight approach before the parking point, m; 0: max(20 m, half the "
+        description="Least length of straight approach before the parking point; 0: max(20 m, half the "
         "start distance).",
     )
-    calm_radius: Num = Field(
+    calm_radius: Num = field(
         10.0,
+        unit="m",
         gt=0,
         description="The applied disturbance is scaled by 1 - exp(-(r/calm_radius)^4), r the distance to the "
-        "parking point, m: negligible at the point, as section 13.6.1 assumes.",
+        "parking point: negligible at the point, as section 13.6.1 assumes.",
     )
 
     @field_validator("attitude")
@@ -143,39 +146,43 @@ def _chain_message(exc: ValueError, where: str = "") -> str:
 class Waypoints(_Strict):
     """Point-to-point navigation of section 13.6.2 through ``points`` in order."""
 
-    points: Annotated[list[Vec3], Field(min_length=2)] = Field(
-        description="Waypoints (x, y, z), earth frame NED, m; at least two."
+    points: Annotated[list[Vec3], Field(min_length=2)] = field(
+        unit="m", description="Waypoints (x, y, z), earth frame NED; at least two."
     )
-    radius: NonNeg = Field(
+    radius: NonNeg = field(
         DEFAULT_CORNER_RADIUS,
-        description="Radius of the arcs of the corner curve at every interior waypoint, m; 0: sharp corners.",
+        unit="m",
+        description="Radius of the arcs of the corner curve at every interior waypoint; 0: sharp corners.",
     )
     corners: Literal["through", "cut"] = Field(
         "through",
         description="Corner curves: 'through' passes through each waypoint (four arcs of the radius); "
         "'cut' is one arc tangent to both legs, which cuts inside the waypoint by R (1/cos(a/2) - 1).",
     )
-    calm_radius: Num = Field(
+    calm_radius: Num = field(
         10.0,
+        unit="m",
         gt=0,
         description="The applied disturbance is scaled by 1 - exp(-(r/calm_radius)^4), r the distance to the "
-        "last waypoint, m: the vehicle stops there, which it cannot do against a steady disturbance "
+        "last waypoint: the vehicle stops there, which it cannot do against a steady disturbance "
         "(Remark 13.4).",
     )
-    end_within: Num | None = Field(
+    end_within: Num | None = field(
         None,
+        unit="m",
         gt=0,
         description="The run ends, status ok, when the vehicle first comes within this distance of the last "
-        "waypoint while the virtual vessel is past the second to last one, m (a survey that is over); unset: "
+        "waypoint while the virtual vessel is past the second to last one (a survey that is over); unset: "
         "the run lasts simulation.duration (the chapter's: the vehicle parks at the last waypoint). The steady "
         "window stays the last 40 % of simulation.duration: set duration a little above the arrival time.",
     )
-    turn_angle: Num = Field(
+    turn_angle: Num = field(
         1.2,
+        unit="rad",
         gt=0,
         lt=0.5 * math.pi,
         description="After a corner, path following hands back to the section 13.5 turn when "
-        "|(phi, gamma1, gamma2)| exceeds this angle, rad (greater than initial.cone_half_angle).",
+        "|(phi, gamma1, gamma2)| exceeds this angle (greater than initial.cone_half_angle).",
     )
 
     @model_validator(mode="after")

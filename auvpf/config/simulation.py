@@ -14,7 +14,7 @@ from pydantic import (
     field_validator,
 )
 
-from auvpf.config.base import Num, _Check, _f, _fmt_num, _Strict, _tag
+from auvpf.config.base import DIMENSIONLESS, Num, _Check, _f, _fmt_num, _Strict, _tag, field
 from auvpf.layout import ESTIMATE_GROUPS, TRAJECTORY_COLUMNS
 
 __all__ = [
@@ -84,10 +84,10 @@ class Simulation(_Strict):
     method: Literal["rk4"] = Field(
         "rk4", description="Integrator: rk4, classical Runge-Kutta at the fixed step (the default)."
     )
-    step: Num = _f("Fixed RK4 step, s.")
-    output_step: Num = _f("Interval between saved samples, s; a whole multiple of step.")
+    step: Num = _f("Fixed RK4 step.", "s")
+    output_step: Num = _f("Interval between saved samples; a whole multiple of step.", "s")
     duration: Num = _f(
-        "Simulated time, s; at most 2e8 steps, and the run's memory (counted from the saved rows) at most 4 GiB."
+        "Simulated time; at most 2e8 steps, and the run's memory (counted from the saved rows) at most 4 GiB.", "s"
     )
 
     @field_validator("output_step")
@@ -145,14 +145,17 @@ class AdaptiveSimulation(_Strict):
         description="Integrator with adaptive steps: dopri5, Dormand-Prince 5(4) (6 evaluations a step), "
         "or bs3, Bogacki-Shampine 3(2) (3 evaluations a step)."
     )
-    output_step: Num = _f("Interval between saved samples, s; every one is a step end.")
-    duration: Num = _f("Simulated time, s; the run's memory (counted from the saved rows) at most 4 GiB.")
-    rtol: Num = Field(1e-6, gt=0, lt=1, description="Relative error tolerance per step (dimensionless).")
-    atol: Num = Field(1e-6, gt=0, description="Absolute error tolerance per step, in each state's own unit.")
-    first_step: Num = Field(1e-4, gt=0, description="First trial step, s; the controller adapts it.")
-    min_step: Num = Field(1e-8, gt=0, description="Smallest step, s: the run fails if the error control asks for less.")
-    max_steps: int = Field(
+    output_step: Num = _f("Interval between saved samples; every one is a step end.", "s")
+    duration: Num = _f("Simulated time; the run's memory (counted from the saved rows) at most 4 GiB.", "s")
+    rtol: Num = field(1e-6, unit=DIMENSIONLESS, gt=0, lt=1, description="Relative error tolerance per step.")
+    atol: Num = field(1e-6, unit="each state's own", gt=0, description="Absolute error tolerance per step.")
+    first_step: Num = field(1e-4, unit="s", gt=0, description="First trial step; the controller adapts it.")
+    min_step: Num = field(
+        1e-8, unit="s", gt=0, description="Smallest step: the run fails if the error control asks for less."
+    )
+    max_steps: int = field(
         100_000_000,
+        unit=DIMENSIONLESS,
         gt=0,
         strict=True,
         description="Most accepted steps; the run fails if it needs more (a runaway step size).",

@@ -11,7 +11,7 @@ from pydantic import (
     field_validator,
 )
 
-from auvpf.config.base import Num, _Check, _f, _Strict, _tag
+from auvpf.config.base import DIMENSIONLESS, Num, _Check, _f, _Strict, _tag, field
 
 __all__ = ["Speed", "ArrivalSpeed", "SpeedLaw"]
 
@@ -21,10 +21,10 @@ class Speed(_Strict):
 
     law: Literal["13.44"] = Field("13.44", description="Speed law of the virtual vessel: (13.44).")
 
-    u0_star: Num = Field(description="Cruise speed of the virtual vessel u0*, m/s (non-zero).")
-    chi1: Num = Field(gt=0, lt=1, description="Start-up fraction chi1, 0 < chi1 < 1 (dimensionless).")
-    chi2: Num = _f("Start-up rate chi2, 1/s.")
-    chi3: Num = _f("Wait-for-vehicle rate chi3, 1/m.")
+    u0_star: Num = field(unit="m/s", description="Cruise speed of the virtual vessel u0* (non-zero).")
+    chi1: Num = field(unit=DIMENSIONLESS, gt=0, lt=1, description="Start-up fraction chi1.")
+    chi2: Num = _f("Start-up rate chi2.", "1/s")
+    chi3: Num = _f("Wait-for-vehicle rate chi3.", "1/m")
 
     @field_validator("u0_star")
     @classmethod
@@ -40,9 +40,11 @@ class ArrivalSpeed(_Strict):
     last waypoint for waypoints."""
 
     law: Literal["13.96"] = Field(description="Speed law of the virtual vessel: (13.96).")
-    u0_star: Num = Field(gt=0, description="Cruise speed of the virtual vessel u0*, m/s (> 0: towards the end point).")
-    chi1: Num = Field(gt=0, description="Slow-down rate chi1 on d_ep, 1/m.")
-    chi2: Num = Field(gt=0, description="Wait-for-vehicle rate chi2 on d_e, 1/m.")
+    u0_star: Num = field(
+        unit="m/s", gt=0, description="Cruise speed of the virtual vessel u0* (> 0: towards the end point)."
+    )
+    chi1: Num = field(unit="1/m", gt=0, description="Slow-down rate chi1 on d_ep.")
+    chi2: Num = field(unit="1/m", gt=0, description="Wait-for-vehicle rate chi2 on d_e.")
 
 
 SpeedLaw = Annotated[

@@ -10,7 +10,7 @@ import numpy as np
 
 from auvpf.core import output
 
-__all__ = ["STEADY_FRACTION", "CONVERGED_MARGIN", "summarise"]
+__all__ = ["STEADY_FRACTION", "CONVERGED_MARGIN", "SUMMARY_KEYS", "INPUT", "summarise"]
 
 STEADY_FRACTION = output.STEADY_FRACTION
 """The steady-state window is the last 40 % of the requested duration."""
@@ -21,6 +21,109 @@ CONVERGED_MARGIN = 0.3
 delta_e + CONVERGED_MARGIN of the path and d_e within delta_e + CONVERGED_MARGIN (d_e
 settles near delta_e by design, 13.42): 0.5 m with delta_e = 0.2 m, the tolerance
 within which a waypoint counts as visited."""
+
+
+INPUT = "INPUT"
+"""The placeholder of an input's name (tau_u, tau_p, tau_q, tau_r) in :data:`SUMMARY_KEYS`."""
+
+_TAUS = (("tau_u", "N", "N^2 s", "surge force"), ("tau_p", "N m", "N^2 m^2 s", "roll moment"),
+         ("tau_q", "N m", "N^2 m^2 s", "pitch moment"), ("tau_r", "N m", "N^2 m^2 s", "yaw moment"))  # fmt: skip
+_WINDOW = "over the steady window (t >= steady.from_t)"
+
+SUMMARY_KEYS: tuple[tuple[str, str, str], ...] = (
+    ("mission", "text", "the mission's name"),
+    ("controller", "text", "the controller that ran: the mission's `controller`, or --controller"),
+    ("status", "text", "`ok`, `failed` (a run-time guard stopped the run) or `interrupted` (Ctrl-C, SIGTERM)"),
+    ("reason", "text", "why the run failed or stopped; empty when ok"),
+    ("t_end", "s", "the time of the last saved sample"),
+    ("steps", "count", "integration steps taken (adaptive methods: accepted steps)"),
+    ("wall_time_s", "s", "the simulation's wall-clock time"),
+    ("integration.method", "text", "the integrator: rk4, dopri5 or bs3"),
+    ("integration.steps", "count", "accepted steps"),
+    ("integration.rejected_steps", "count", "steps rejected by the error control (0 for rk4)"),
+    ("integration.step_min_s", "s", "the smallest step taken (rk4: the step)"),
+    ("integration.step_max_s", "s", "the largest step taken (rk4: the step)"),
+    ("steady.from_t", "s", "start of the steady window: t0 + 0.6 duration, the last 40 % of the requested duration; "
+     "every steady metric is null when the run stopped before it"),
+    ("steady.d_e_max", "m", f"max d_e, the distance to the virtual vessel (13.11), {_WINDOW}"),
+    ("steady.d_e_mean", "m", f"time average of d_e {_WINDOW} (trapezoidal rule on every step)"),
+    ("steady.gamma1_abs_max", "rad", f"max |gamma1| (13.32) {_WINDOW}"),
+    ("steady.gamma2_abs_max", "rad", f"max |gamma2| (13.32) {_WINDOW}"),
+    ("steady.phi_abs_max", "rad", f"max |phi|, the roll angle, {_WINDOW}"),
+    ("steady.dist_path_max", "m", "max distance from the vehicle to the nearest point of the path (trajectory column "
+     "dist_path), over the saved samples of the window"),
+    ("steady.dist_path_mean", "m", "mean of dist_path over the saved samples of the window"),
+    ("steady.depth_error_abs_max", "m", "max |z - z_c|, z_c the depth of the nearest path point, over the saved "
+     "samples of the window; positive below the path"),
+    ("steady.depth_error_mean", "m", "mean z - z_c (signed: the bias)"),
+    ("steady.depth_error_rms", "m", "root mean square of z - z_c"),
+    ("steady.heading_error_abs_max", "rad", "max |psi - chi_c|, chi_c the azimuth of the path's tangent at its "
+     "nearest point, wrapped to [-pi, pi); a vehicle that crabs in a current holds one by design"),
+    ("steady.heading_error_mean", "rad", "mean psi - chi_c (signed)"),
+    ("steady.heading_error_rms", "rad", "root mean square of psi - chi_c"),
+    ("converged", "true or false", "the run ended ok and, over the steady window, dist_path_max and d_e_max are both "
+     "at most converged_within_m"),
+    ("converged_within_m", "m", "delta_e + 0.3 m (CONVERGED_MARGIN): d_e settles near delta_e by design (13.42)"),
+    *((f"max_abs_tau.{n}", u, f"max |{n}|, the {what} acting on the plant (after the actuators), over the run")
+      for n, u, _, what in _TAUS),
+    ("tau_u_peak.value", "N", "the signed applied tau_u at max |tau_u| (the first such state)"),
+    ("tau_u_peak.t", "s", "the time of tau_u_peak.value"),
+    *((f"peak_times_s.{n}", "s", f"the time of max_abs_tau.{n}") for n, *_ in _TAUS),
+    *((f"peak_times_s.{n}", "s", f"the time of steady.{n}{'_max' if n == 'd_e' else '_abs_max'}")
+      for n in ("d_e", "gamma1", "gamma2", "phi")),
+    ("effort.energy_J", "J", "int |tau_u u| dt over the run, u the surge speed (trapezoidal rule on every step)"),
+    *((f"effort.tau_sq_int.{n}", sq, f"int {n}^2 dt over the run") for n, _, sq, _ in _TAUS),
+    ("effort.steady.energy_J", "J", f"int |tau_u u| dt {_WINDOW}"),
+    *((f"effort.steady.tau_sq_int.{n}", sq, f"int {n}^2 dt {_WINDOW}") for n, _, sq, _ in _TAUS),
+    ("effort.steady.power_mean_W", "W", "the steady window's energy over its span"),
+    *((f"max_abs_tau_cmd.{n}", u, f"max |{n}| commanded by the controller (missions with actuators only)")
+      for n, u, _, _ in _TAUS),
+    (f"saturation.{INPUT}.fraction", "fraction", "share of the time run, t_end - t0, that the input spent at a limit "
+     "(its command beyond its magnitude limits, or its rate limit active); missions with actuators only"),
+    (f"saturation.{INPUT}.longest_s", "s", "the longest stretch at a limit"),
+    (f"saturation.{INPUT}.at_end", "true or false", "at a limit at the last state"),
+    ("switch_time_s", "s", "when the turn first of section 13.5 handed over to path following; null without one"),
+    ("feasibility[].name", "text", "a start condition at t0 (auvpf check shows the same table)"),
+    ("feasibility[].equation", "text", "its equation in the chapter"),
+    ("feasibility[].value", "unit of the row", "its value at t0"),
+    ("feasibility[].limit", "unit of the row", "its limit"),
+    ("feasibility[].margin", "unit of the row", "how far it is from its limit (positive: holds)"),
+    ("feasibility[].holds", "true or false", "whether it holds"),
+    ("feasibility[].unit", "text", "the unit of value, limit and margin (1: dimensionless)"),
+    ("feasibility[].role", "text", "required, start, proof, warning, or summary for the start rule as a whole"),
+    ("guard", "mapping", "for a failed run, the values involved when the run-time guard stopped it; null otherwise"),
+    ("guard.code", "integer", "the guard that tripped (auvpf.core.guards.Guard)"),
+    ("guard.what", "text", "what it says"),
+    ("guard.t", "s", "when"),
+    ("guard.COLUMN", "unit of the column", "the trajectory columns d_e, gamma1, gamma2, theta, phi, u, tau_u (and "
+     "tau_u_cmd with actuators) at the last state"),
+    ("guard.speed", "m/s", "|v_1| at the last state (the speed and rate guards)"),
+    ("guard.rate", "rad/s", "|v_2| at the last state (the speed and rate guards)"),
+    ("parking.final_position_error", "m", "|eta_1 - p_p| at the last sample (parking missions)"),
+    ("parking.final_pitch_error", "rad", "theta - theta_p at the last sample"),
+    ("parking.final_heading_error", "rad", "psi - psi_p wrapped to (-pi, pi] at the last sample"),
+    ("parking.final_roll", "rad", "phi at the last sample"),
+    ("parking.final_speed", "m/s", "|v_1| at the last sample"),
+    ("parking.t", "s", "the time of the last sample"),
+    ("waypoints.waypoints[].index", "index", "the waypoint (waypoints missions)"),
+    ("waypoints.waypoints[].closest_approach", "m", "the vehicle's closest approach to it, over every step while "
+     "the virtual vessel is between its neighbours"),
+    ("waypoints.waypoints[].t", "s", "the time of the closest approach"),
+    ("waypoints.reached_within_m[]", "m", "per waypoint, the distance within which it counts as reached: "
+     "delta_e + 0.3 m, plus with corners: cut the depth R (1/cos(a/2) - 1) by which the arc passes inside it"),
+    ("waypoints.not_reached[]", "index", "the waypoints whose closest approach is larger"),
+    ("waypoints.in_order", "true or false", "every waypoint reached, at increasing times"),
+    ("waypoints.final_distance_to_last", "m", "distance to the last waypoint at the last sample"),
+    ("waypoints.end_within_m", "m", "waypoints.end_within; null when unset"),
+    ("waypoints.arrived", "true or false", "the run ended within end_within_m of the last waypoint"),
+    ("current.model", "text", "constant or gauss_markov (missions with a current)"),
+    ("current.mean[]", "m/s", "mean current at the vehicle [north, east, down] over the saved samples"),
+    ("current.speed_mean", "m/s", "mean |V_c| at the vehicle over the saved samples"),
+    ("current.speed_max", "m/s", "largest |V_c| at the vehicle over the saved samples"),
+)  # fmt: skip
+"""Every key of summary.json: (dotted path, unit, meaning); ``[]`` marks the entries of a
+list, :data:`INPUT` an input's name, COLUMN a trajectory column's. docs/outputs.md is generated from
+it, and tests/test_reference.py checks it against the summaries of real runs."""
 
 
 # --------------------------------------------------------------------------- metrics
@@ -48,87 +151,17 @@ def _jsonable(x: Any) -> Any:
 
 
 def summarise(result: Any) -> dict:
-    """The content of summary.json, from a :class:`auvpf.run.simulate.SimResult`.
+    """The content of summary.json, from a :class:`auvpf.run.simulate.SimResult`: the
+    keys of :data:`SUMMARY_KEYS`, where each is defined with its unit.
 
-    Keys:
-
-    * ``mission``, ``status`` (``"ok"``, ``"failed"`` or ``"interrupted"``), ``reason``
-      (``""`` when ok),
-      ``t_end`` (s, ``result.t_end``: the time of the last saved sample), ``steps``
-      (integration steps taken; adaptive methods: accepted steps), ``wall_time_s`` (s,
-      ``result.wall_time_s``: the simulation's wall time).
-    * ``integration``: ``method`` (``rk4``, ``dopri5`` or ``bs3``), ``steps``,
-      ``rejected_steps`` (0 for rk4), ``step_min_s`` and ``step_max_s`` (s, the smallest
-      and largest step taken; rk4: the step).
-    * ``steady``, ``max_abs_tau``, ``tau_u_peak``, ``peak_times_s``: the running extremes
-      of ``result.peaks`` (:func:`auvpf.run.simulate.peak_figures`), kept inside the compiled
-      loop over every accepted integration step, not over the saved samples only, so
-      they do not depend on ``output_step``:
-
-      - ``steady``: over the states with ``t >= from_t``, where
-        ``from_t = t0 + (1 - 0.4) * duration`` (s) is the start of the last 40 % of the
-        *requested* duration (a round-off of 1e-9 relative is allowed); a failed run may
-        stop before ``from_t``: then every metric below is null. ``d_e_max``, m: max d_e,
-        the distance to the virtual vessel (13.11); ``d_e_mean``, m: the time average of
-        d_e over the window, by the trapezoidal rule on every step; ``gamma1_abs_max``,
-        ``gamma2_abs_max``, rad: max |gamma1|, |gamma2| (13.32); ``phi_abs_max``, rad:
-        max |phi|, the roll angle. Besides these, over the *saved samples* of the window
-        (:func:`_steady_path_distance`): ``dist_path_max``, ``dist_path_mean``, m, the max
-        and mean of the distance from the vehicle to the nearest point of the path
-        (trajectory column ``dist_path``); and, against that nearest point p_c of the
-        path (:func:`_steady_path_errors`), the depth error z - z_c (m, positive below
-        the path) and the heading error psi - chi_c (rad, wrapped to [-pi, pi), chi_c the
-        azimuth of the path's tangent at p_c): ``depth_error_abs_max``,
-        ``depth_error_mean`` (signed), ``depth_error_rms``, and the same for
-        ``heading_error``. These mean the same for every controller.
-      - ``max_abs_tau``: max |tau_u| (N), |tau_p| (roll), |tau_q| (pitch), |tau_r| (yaw),
-        N m, over the run (null if no state counted), of the inputs that act on the
-        plant (after the actuators; without the ``actuators`` key, the commands).
-      - ``tau_u_peak``: ``value`` (N), the signed applied tau_u at max |tau_u| (the first
-        such state), and ``t`` (s), its time.
-      - with the ``actuators`` key only: ``max_abs_tau_cmd``, the same maxima of the
-        controller's commands; ``saturation``: per input, ``fraction`` (of the time run,
-        t_end - t0, that the input spent at a limit: its command beyond its magnitude
-        limits or its rate limit active, auvpf.actuators; each interval between accepted
-        integration steps counted by the state at its start), ``longest_s`` (s, the
-        longest stretch at a limit) and ``at_end`` (at a limit at the last state).
-      - ``peak_times_s``: the time (s) of each maximum: ``tau_u``, ``tau_p``, ``tau_q``,
-        ``tau_r`` of ``max_abs_tau``, and ``d_e``, ``gamma1``, ``gamma2``, ``phi`` of
-        ``steady``.
-    * ``effort``: the control effort of the inputs the plant receives, integrals by the
-      trapezoidal rule over every accepted integration step (compiled loop):
-      ``energy_J`` = int |tau_u u| dt (J), ``tau_sq_int`` = int tau_i^2 dt per input
-      (``tau_u`` N^2 s; ``tau_p``, ``tau_q``, ``tau_r`` N^2 m^2 s) over the run, and
-      ``steady``: the same over the steady window with ``power_mean_W`` (W), its energy
-      over its span (:func:`auvpf.run.simulate.peak_figures`).
-    * ``converged``: true when the run ended ``ok`` and over the steady window
-      ``dist_path_max`` and ``d_e_max`` are both at most ``converged_within_m`` =
-      delta_e + :data:`CONVERGED_MARGIN` (m); false otherwise (also when the run stopped
-      before the window).
-    * ``switch_time_s``: when the turn-first manoeuvre of section 13.5 handed over to
-      path following (s), null if the run started by following the path (or never
-      switched).
-    * ``feasibility``: the start conditions evaluated at t0, a list of mappings with
-      ``name``, ``equation``, ``value``, ``limit``, ``margin`` and ``holds``.
-    * ``guard``: for a failed run, the values involved when the run-time guard stopped
-      it (``result.guard``); null otherwise.
-
-    * ``parking`` (parking missions, :func:`auvpf.run.missions.parking_metrics`): at the last
-      sample, ``final_position_error`` |eta1 - p_p| (m), ``final_pitch_error``
-      theta - theta_p and ``final_heading_error`` psi - psi_p wrapped to (-pi, pi] (rad),
-      ``final_roll`` (rad), ``final_speed`` |v1| (m/s) and ``t`` (s).
-    * ``waypoints`` (waypoints missions, :func:`auvpf.run.missions.waypoint_metrics`): for each
-      waypoint its ``index``, ``closest_approach`` (m) and the time ``t`` (s) of it, sought
-      while the virtual vessel is between the neighbouring waypoints; ``in_order``,
-      ``final_distance_to_last`` (m), ``end_within_m`` (``waypoints.end_within``, m, null
-      when unset) and ``arrived`` (the run ended there, status ok).
-
-    * ``current`` (missions with a ``current``): the ocean current at the vehicle over the
-      saved samples (trajectory columns ``current_x``, ``current_y``, ``current_z``):
-      ``model``, ``mean`` [north, east, down] (m/s), ``speed_mean`` and ``speed_max``, the
-      mean and largest |V_c| (m/s).
-
-    The last three are read with defaults (null, [], null) from results that lack them.
+    ``steady``, ``max_abs_tau``, ``tau_u_peak``, ``peak_times_s``, the waypoints' closest
+    approaches and ``effort`` are the running extremes and integrals of ``result.peaks``
+    (:func:`auvpf.run.simulate.peak_figures`), kept inside the compiled loop over every
+    accepted integration step, not over the saved samples only, so they do not depend on
+    ``output_step``. ``steady.dist_path_*`` and the depth and heading errors are over the
+    saved samples of the window (:func:`_steady_path_distance`,
+    :func:`_steady_path_errors`). ``switch_time_s``, ``feasibility`` and ``guard`` are read
+    with defaults (null, [], null) from results that lack them.
     """
     peaks = result.peaks
     from_t = peaks["steady"]["from_t"]
