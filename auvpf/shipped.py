@@ -19,7 +19,7 @@ from pathlib import Path
 
 __all__ = [
     "FOLDERS", "DEFAULT_VEHICLE", "KIND_FOLDERS", "data_root", "shipped_files", "data_file", "named", "find_named",
-    "summary_of", "write_examples",
+    "locate", "locate_any", "names_text", "summary_of", "write_examples",
 ]  # fmt: skip
 
 FOLDERS = ("configs", "missions", "suites")
@@ -83,6 +83,37 @@ def find_named(kind: str, name: str) -> Path | None:
     ``remus100``), or None when ``name`` is not one (a path, say: no '/' nor '.yaml')."""
     rel = named(kind).get(name)
     return data_root() / rel if rel is not None and "/" not in name and not name.endswith(".yaml") else None
+
+
+def locate(kind: str, given: str | Path, base: Path | None = None) -> Path:
+    """The file a user gives where a file of ``kind`` is taken: the path ``given``
+    (relative to ``base`` when given and relative) when it exists, else the shipped file
+    of that name (``remus100``, :func:`find_named`), else the path, for the loader to
+    report as not found."""
+    path = Path(given)
+    if base is not None and not path.is_absolute():
+        path = base / path
+    try:
+        if path.exists():
+            return path
+    except (OSError, ValueError):
+        return path
+    found = find_named(kind, str(given))
+    return found if found is not None else path
+
+
+def locate_any(given: str | Path, kinds: tuple[str, ...] = ("mission", "vehicle", "gains", "suite")) -> Path:
+    """:func:`locate` for a file of any of ``kinds`` (the first shipped one of that name)."""
+    for kind in kinds:
+        found = locate(kind, given)
+        if found.exists():
+            return found
+    return Path(given)
+
+
+def names_text(kind: str) -> str:
+    """The names of the shipped files of ``kind``, for a message: ``lauv, remus100, stand-in``."""
+    return ", ".join(named(kind))
 
 
 def summary_of(rel: str) -> str:

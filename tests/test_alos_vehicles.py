@@ -84,7 +84,9 @@ def test_without_gains_for_the_shipped_gains_are_used_and_said():
      "gains_for.alos_pid: GAINS/lauv.yaml holds gains for controller do_pan, but the key names alos_pid (expected a "
      "gains file with 'controller: alos_pid', as configs/gains/alos_pid.yaml) (line LINE)"),
     ({"alos_pid": "nothing.yaml"},
-     "gains_for.alos_pid: file not found: DIR/nothing.yaml (expected an existing gains file) (line LINE)"),
+     "gains_for.alos_pid: file not found: DIR/nothing.yaml (expected an existing gains file or a shipped gains file's "
+     "name: alos_pid-lauv, alos_pid-remus100, alos_pid, lauv, remus100, section-13.7, stand-in; "
+     "a relative path is from the folder of the file that names it, DIR) (line LINE)"),
     ({"do_pan": "GAINS/lauv.yaml"},
      "gains_for.do_pan: do_pan is the mission's controller, whose gains are 'gains' (expected only other "
      "controllers) (line LINE)"),

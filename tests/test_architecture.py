@@ -97,7 +97,7 @@ LAYERS = [
     {"run"},
     {"report"},
     {"compare", "batch"},
-    {"cli", "__main__", "auvpf", "reference"},
+    {"cli", "__main__", "auvpf", "api", "reference"},
 ]
 
 

@@ -202,7 +202,7 @@ def test_compare_a_failed_run_is_a_row_and_exit_code_1(tmp_path):
         (["--runs", "2", "--dispersion", "parameter_spread=2"], "--dispersion parameter_spread: must be < 1 (got 2)\n"),
         (
             ["--runs", "2", "--dispersion", "position_sigma=west"],
-            "--dispersion position_sigma: must be a number (got 'west')\n",
+            "--dispersion position_sigma: must be a plain number, in m (got 'west')\n",
         ),
         (
             ["--runs", "2", "--dispersion", "attitude_sigma="],

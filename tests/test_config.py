@@ -28,7 +28,7 @@ from auvpf.config import (
     resolved_mission_dict,
 )
 from auvpf.config.base import Num, Vec3, _Strict
-from auvpf.config.messages import _problems, known_keys
+from auvpf.config.messages import _problems, close_key, known_keys
 from auvpf.config.simulation import _fits_memory
 from helpers import HELIX, ROOT
 from mission_files import GAINS, VEHICLE, helix_text, line_of, write_mission
@@ -158,14 +158,14 @@ def test_wrong_type_is_reported_with_what_was_received(tmp_path):
     text = helix_text().replace("duration: 400.0", "duration: long")
     path = write_mission(tmp_path, text)
     n = line_of(text, "duration:")
-    assert messages(path) == [f"{path}: simulation.duration: must be a number (got 'long') (line {n})"]
+    assert messages(path) == [f"{path}: simulation.duration: must be a plain number, in s (got 'long') (line {n})"]
 
 
 def test_wrong_type_inside_a_list_names_the_item(tmp_path):
     text = helix_text().replace("position: [-145.0,", "position: [west,")
     path = write_mission(tmp_path, text)
     n = line_of(text, "position:")
-    assert messages(path) == [f"{path}: initial.position.0: must be a number (got 'west') (line {n})"]
+    assert messages(path) == [f"{path}: initial.position.0: must be a plain number, in m (got 'west') (line {n})"]
 
 
 def test_missing_field_points_at_its_section(tmp_path):
@@ -180,7 +180,8 @@ def test_missing_vehicle_file_is_reported_with_the_other_problems(tmp_path):
     path = write_mission(tmp_path, text)
     assert messages(path) == [
         f"{path}: vehicle: file not found: {tmp_path / 'no-such-vehicle.yaml'} "
-        f"(expected an existing vehicle file) (line {line_of(text, 'vehicle:')})",
+        f"(expected an existing vehicle file or a shipped vehicle's name: lauv, remus100, stand-in; "
+        f"a relative path is from the folder of the file that names it, {tmp_path}) (line {line_of(text, 'vehicle:')})",
         f"{path}: speed.chi1: must be > 0 (got 0) (line {line_of(text, 'chi1:')})",
     ]
 
@@ -191,8 +192,10 @@ def test_a_file_name_with_a_control_character_is_escaped_in_its_message(tmp_path
     text = helix_text().replace(VEHICLE.as_posix(), '"\\x1e"')  # YAML's escape of U+001E
     path = write_mission(tmp_path, text)
     msg = messages(path)[0]
-    assert msg == (f"{path}: vehicle: file not found: {tmp_path}/\\x1e (expected an existing vehicle file) "
-                   f"(line {line_of(text, 'vehicle:')})")  # fmt: skip
+    assert msg == (f"{path}: vehicle: file not found: {tmp_path}/\\x1e (expected an existing vehicle file or a "
+                   f"shipped vehicle's name: lauv, remus100, stand-in; a relative path is from the folder of the file "
+                   "that names it, "
+                   f"{tmp_path}) (line {line_of(text, 'vehicle:')})")  # fmt: skip
     assert len(msg.splitlines()) == 1
 
 
@@ -291,7 +294,7 @@ def test_empty_value_is_nothing_not_nonetype(tmp_path):
     "old, new, field, got",
     [
         ("  radius: 90.0", "  radius: true", "path.radius", "true"),
-        ("duration: 400.0", "duration: '400'", "simulation.duration", "'400'"),
+        ("duration: 400.0", "duration: '400'", "simulation.duration", "'400'"),  # text: 'a plain number, in s'
         ("chi1: 0.8", "chi1: [0.8]", "speed.chi1", "a list of 1 entry"),
         ("chi1: 0.8", "chi1: 2024-01-01", "speed.chi1", "date 2024-01-01"),
     ],
@@ -300,7 +303,8 @@ def test_booleans_strings_and_others_are_not_numbers(tmp_path, old, new, field, 
     text = _sub(helix_text(), old, new)
     path = write_mission(tmp_path, text)
     n = line_of(text, new.strip())
-    assert messages(path) == [f"{path}: {field}: must be a number (got {got}) (line {n})"]
+    plain = "a plain number, in s" if got.startswith("'") else "a number"
+    assert messages(path) == [f"{path}: {field}: must be {plain} (got {got}) (line {n})"]
 
 
 def test_ints_and_exponents_without_a_dot_are_numbers(tmp_path):
@@ -687,7 +691,11 @@ def test_adaptive_defaults_and_output_times():
 def test_a_file_name_with_a_control_character_keeps_the_message_on_one_line(tmp_path):
     path = write_mission(tmp_path, 'gains: "a\\rb"\n')
     got = messages(path)
-    assert got[0] == f"{path}: gains: file not found: {tmp_path}/a\\rb (expected an existing gains file) (line 1)"
+    assert got[0] == (f"{path}: gains: file not found: {tmp_path}/a\\rb (expected an existing gains file or a shipped "
+                      f"gains file's name: alos_pid-lauv, alos_pid-remus100, alos_pid, lauv, remus100, section-13.7, "
+                      "stand-in; "
+                      "a relative path is from the folder of the file that names it, "
+                      f"{tmp_path}) (line 1)")  # fmt: skip
     assert all("\r" not in m for m in got)
 
 
@@ -701,3 +709,19 @@ def test_u_approach_max_must_be_positive(tmp_path, value):
     line = line_of(gains.read_text(), "u_approach_max:")
     assert messages(path) == [f"{gains}: u_approach_max: must be > 0 (got {value}) (line {line})"]
     assert load_mission(HELIX).gains.u_approach_max is None
+
+
+def test_a_number_given_as_text_names_its_unit_and_long_or_short_keys_get_a_hint(tmp_path):
+    """'7 min' for a duration says the unit it is read in (s); 'maximum' gets 'max', 'dur' 'duration'."""
+    text = helix_text().replace("  duration:", "  dur: 4\n  duration:")
+    text += "actuators: {tau_u: {maximum: 100}, tau_q: {max: 5, rate: '3 N m/s'}}\n"
+    path = write_mission(tmp_path, text)
+    got = messages(path)
+    assert f"{path}: simulation.dur: unknown key (did you mean 'duration'?) (line {line_of(text, 'dur: 4')})" in got
+    assert (
+        f"{path}: actuators.tau_u.maximum: unknown key (did you mean 'max'?) (line {line_of(text, 'actuators')})" in got
+    )
+    assert (f"{path}: actuators.tau_q.rate: must be a plain number, in N/s (tau_u) or N m/s (moments) "
+            f"(got '3 N m/s') (line {line_of(text, 'actuators')})") in got  # fmt: skip
+    assert close_key("seed", ["speed", "steps"]) == "speed"  # difflib first (0.89)
+    assert close_key("xy", ["x", "y"]) is None  # too short to be a prefix hint

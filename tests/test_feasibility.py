@@ -241,3 +241,23 @@ def test_sigma1_uses_the_smallest_damping_of_the_box_plus_k3():
     expected = 2 * (0.85 * 30.0 + 2.0) / (1.15 * 80.0)
     assert feasibility._sigma1(mm) == pytest.approx(min(1.0, expected), rel=1e-14)
     assert math.isclose(feasibility._sigma1(m), 0.1)  # 2 lambda_min(K2) for section 13.7
+
+
+def test_a_closed_relation_holds_at_its_limit():
+    """a_e(t0) = a_e^0 meets (13.95) (>=), as the start rule counts it; a strict one does not."""
+    at = feasibility._cond("a_e(t0) >= a_e^0", "13.95", 1.0, 1.0, 0.0, "m", "start")
+    assert at["holds"] and at["margin"] == 0.0
+    assert feasibility._cond("|(phi, gamma1, gamma2)| <= delta_0", "13.93", 1.0, 1.0, 0.0, "rad")["holds"]
+    assert not feasibility._cond("|gamma1| < pi/2", "13.40", 1.0, 1.0, 0.0, "rad")["holds"]
+    assert not feasibility._cond("sigma2 > 2 k1", "13.77", 0.2, 0.2, 0.0, "1/s")["holds"]
+    assert not feasibility._cond("a_e(t0) >= a_e^0", "13.95", 0.5, 1.0, -0.5, "m")["holds"]
+
+
+def test_check_of_a_built_waypoints_mission_says_a_e_at_a_e0_holds(tmp_path):
+    """The default start of a waypoints mission built from options is at a_e = a_e^0 = 1 m."""
+    points = tmp_path / "route.csv"
+    points.write_text("x,y,z\n0,0,10\n50,0,10\n50,50,12\n")
+    res = CliRunner().invoke(main, ["check", str(points)])
+    assert res.exit_code == 0, res.output
+    (row,) = [line for line in res.stdout.splitlines() if line.startswith("13.95")]
+    assert row.split()[-6:] == ["1", "1", "m", "0", "yes", "start"]

@@ -14,7 +14,7 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, Field, ValidationError
 
-from auvpf import config
+from auvpf import config, shipped
 from auvpf.batch.expectations import (
     EXCLUDED_METRICS,
     Expectation,
@@ -128,7 +128,7 @@ class Scenario(StrictModel):
         "it names the plot files): the JUnit testcase name and the 'scenario' column of results.csv; "
         "unique in the suite.",
     )
-    mission: str = Field(description="Mission file, relative to the suite file.")
+    mission: str = Field(description="Mission file, relative to the suite file, or a shipped mission's name (helix).")
     overrides: dict[str, Any] = Field(
         default_factory=dict,
         description="Nested mapping merged into the mission mapping before validation, in the "
@@ -292,7 +292,7 @@ def _load_scenario(spec: Scenario, index: int, suite_file: Path,
     one the shipped gains of NAME."""
     from auvpf.config import with_controller
 
-    mission_file = Path(os.path.normpath(config.resolve_path(suite_file.parent, spec.mission)))
+    mission_file = Path(os.path.normpath(shipped.locate("mission", spec.mission, suite_file.parent)))
     over = spec.overrides
     switch = over.get("controller") if "gains" not in over else None
     if switch not in config.CONTROLLER_KINDS:
@@ -321,8 +321,9 @@ def _load_scenario(spec: Scenario, index: int, suite_file: Path,
 
 def load_suite(path: str | Path) -> LoadedSuite:
     """Read and validate a suite file, its missions and its expectations; raise
-    :class:`auvpf.config.ConfigError` listing every problem."""
-    path = Path(path)
+    :class:`auvpf.config.ConfigError` listing every problem. ``path`` may name a shipped
+    suite (``ci``)."""
+    path = shipped.locate("suite", path)
     data = config.read_yaml(path, "suite")
     errors = [_msg(path, data, loc, text, line) for loc, line, text in config.duplicate_keys(data)]
     try:

@@ -16,7 +16,6 @@ from auvpf.cli.common import (
     _progress,
     _sigterm_interrupts,
     compile_notice,
-    force_option,
     plots_option,
     quiet_option,
 )
@@ -70,7 +69,12 @@ __all__ = ["batch"]
 @click.option("--resume", is_flag=True, help="Keep the finished runs in DIR; run only the missing ones.")
 @plots_option
 @quiet_option
-@force_option
+@click.option(
+    "--force",
+    is_flag=True,
+    help="Start again in an output folder that holds a batch (its runs are "
+    "replaced; without it, such a folder is refused, unless --resume).",
+)
 @click.pass_context
 def batch(
     ctx: click.Context,

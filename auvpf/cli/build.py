@@ -132,13 +132,15 @@ def _vec(name: str, metavar: str, help_: str):
 
 
 vehicle_option = click.option("--vehicle", type=click.Path(dir_okay=False, path_type=Path), default=None,
-                              help="Vehicle file [default: the stand-in vehicle shipped with auvpf, "
-                                   "configs/vehicles/stand-in.yaml of auvpf init].")  # fmt: skip
+                              metavar="NAME|PATH",
+                              help="Vehicle: a shipped vehicle's name (auvpf list vehicle) or a vehicle file "
+                                   "[default: stand-in, configs/vehicles/stand-in.yaml of auvpf init].")  # fmt: skip
 
 
 gains_option = click.option("--gains", type=click.Path(dir_okay=False, path_type=Path), default=None,
-                            help="Gains file [default: the stand-in gains shipped with auvpf, "
-                                 "configs/gains/stand-in.yaml of auvpf init].")  # fmt: skip
+                            metavar="NAME|PATH",
+                            help="Gains: a shipped gains file's name (auvpf list gains) or a gains file "
+                                 "[default: stand-in, configs/gains/stand-in.yaml of auvpf init].")  # fmt: skip
 
 
 save_option = click.option(
@@ -293,7 +295,7 @@ def _labeller(command: str, points_file: Path | None = None, lines: list[int] | 
 
 
 def _defaults(vehicle: Path | None, gains: Path | None, controller: str) -> tuple[Path, Path]:
-    """The vehicle and gains files: as given, or the shipped defaults (the gains of
+    """The vehicle and gains files: as given (a path, or a shipped file's name), or the shipped defaults (the gains of
     ``controller``, its registry entry's ``default_gains``); every missing default is
     reported at once, naming the option that supplies it."""
     from auvpf import shipped
@@ -302,7 +304,7 @@ def _defaults(vehicle: Path | None, gains: Path | None, controller: str) -> tupl
     found, missing = {}, []
     defaults = {"vehicle": shipped.DEFAULT_VEHICLE, "gains": CONTROLLERS[controller].default_gains}
     for what, given in (("vehicle", vehicle), ("gains", gains)):
-        found[what] = given if given is not None else shipped.data_file(defaults[what])
+        found[what] = shipped.locate(what, given) if given is not None else shipped.data_file(defaults[what])
         if found[what] is None:
             missing.append(
                 f"--{what}: the default {what} file {shipped.data_root() / defaults[what]} is "
@@ -386,6 +388,12 @@ def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
         raise InputError(problems + exc.messages) from None
     if problems:
         raise InputError(problems)
+    if not o.get("quiet"):
+        from auvpf.config import radian_warnings
+
+        for loc, text in radian_warnings(m):
+            label = where(loc, text)
+            click.echo(f"auvpf: {label[0] if isinstance(label, tuple) else label}: {text}", err=True)
     if o.get("save") is not None:  # its files by absolute path: it may be saved and rerun elsewhere
         _save_mission({**mapping, "vehicle": str(Path(vehicle).absolute()), "gains": str(Path(gains).absolute())},
                       o["save"])  # fmt: skip

@@ -132,7 +132,12 @@ output_option = click.option(
 plots_option = click.option("--plots/--no-plots", default=True, show_default=True, help="Draw the PNG figures.")
 
 
-quiet_option = click.option("-q", "--quiet", is_flag=True, help="No progress bar and no summary line on stdout.")
+quiet_option = click.option(
+    "-q",
+    "--quiet",
+    is_flag=True,
+    help="Print only problems: no progress bar, no compile notice, no notes on stderr and no summary on stdout.",
+)
 
 
 force_option = click.option(
@@ -372,8 +377,10 @@ def simulate_and_report(mission: Mission, outdir: Path | None, plots: bool, quie
 def file_kind_of(path: Path) -> str | None:
     """:func:`auvpf.config.file_kind` of a file, or 'suite' for a mapping with
     'scenarios' (and no 'kind'); None if it cannot be read (the loader then says why)."""
+    from auvpf import shipped
+
     try:
-        data = read_yaml(Path(path), "mission, vehicle, gains or suite")
+        data = read_yaml(shipped.locate_any(path), "mission, vehicle, gains or suite")
     except ConfigError:
         return None
     if "kind" not in data and "scenarios" in data:

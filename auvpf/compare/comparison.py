@@ -130,9 +130,9 @@ METRICS: tuple[Metric, ...] = (
         Metric(f"max_abs_tau_cmd.{n}", f"max |{n} commanded|", u, actuators=True)
         for n, u in zip(_TAUS, _TAU_UNITS, strict=True)
     ),
-    *(Metric(f"saturation.{n}.fraction", f"time at a limit, {n}", "", actuators=True) for n in _TAUS),
+    *(Metric(f"saturation.{n}.fraction", f"time at a limit, {n}", "fraction", actuators=True) for n in _TAUS),
     Metric("waypoints.worst_closest_approach", "worst closest approach to a waypoint", "m", ("waypoints",)),
-    Metric("waypoints.not_reached_count", "waypoints not reached", "", ("waypoints",)),
+    Metric("waypoints.not_reached_count", "waypoints not reached", "count", ("waypoints",)),
     Metric("parking.final_position_error", "final position error", "m", ("parking",)),
     Metric("parking.final_heading_error_abs", "final |heading error|", "rad", ("parking",)),
 )

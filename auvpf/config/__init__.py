@@ -60,11 +60,13 @@ from auvpf.config.loading import (
     load_vehicle,
     mission_from_mapping,
     mission_schema,
+    radian_warnings,
     resolve_path,
     resolved_mission_dict,
     switch_controller,
     vehicle_schema,
     with_controller,
+    with_overrides,
 )
 from auvpf.config.messages import FILE_PARTS, format_errors, located
 from auvpf.config.mission import Initial, Mission
@@ -156,6 +158,8 @@ __all__ = [
     "mission_from_mapping",
     "mission_schema",
     "vehicle_schema",
+    "with_overrides",
+    "radian_warnings",
     "gains_schema",
     "resolved_mission_dict",
 ]

@@ -7,6 +7,7 @@ one place only: :func:`auvpf.run.problem.build_problem`."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +32,9 @@ __all__ = [
     "gains_rule",
     "with_controller",
     "switch_controller",
+    "OVERRIDE_OPTIONS",
+    "radian_warnings",
+    "with_overrides",
     "mission_from_mapping",
     "load_mission",
     "file_kind",
@@ -74,20 +78,24 @@ def _load_model(path: Path, model: type[BaseModel], what: str) -> BaseModel:
 
 
 def load_vehicle(path: str | Path) -> Vehicle:
-    """Read and validate a vehicle file; raise :class:`ConfigError` listing every problem."""
-    return _load_model(Path(path), Vehicle, "vehicle")
+    """Read and validate a vehicle file (a path, or a shipped vehicle's name: ``remus100``);
+    raise :class:`ConfigError` listing every problem."""
+    return _load_model(shipped.locate("vehicle", path), Vehicle, "vehicle")
 
 
 def load_gains(path: str | Path) -> Gains | AlosPidGains:
-    """Read and validate a gains file; raise :class:`ConfigError` listing every problem."""
-    return _load_model(Path(path), Gains, "gains")
+    """Read and validate a gains file (a path, or a shipped gains file's name: ``remus100``);
+    raise :class:`ConfigError` listing every problem."""
+    return _load_model(shipped.locate("gains", path), Gains, "gains")
 
 
 def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field: str | tuple,
                line: int | None, mission_file: str, where: Where | None = None,
                ) -> tuple[BaseModel | None, list[str]]:  # fmt: skip
-    """Validate the file that a mission's ``field`` refers to: (model or None, messages)."""
-    path = resolve_path(base, value)
+    """Validate the file that a mission's ``field`` refers to: (model or None, messages).
+    ``value`` is a path, relative to ``base`` (the folder of the file that names it), or
+    the name of a shipped file of its kind (``remus100``, :func:`auvpf.shipped.locate`)."""
+    path = shipped.locate(what, value, base)
     shown = _display(path)
     try:
         is_file = path.is_file()
@@ -95,7 +103,9 @@ def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field:
     except (OSError, ValueError):
         is_file = exists = False
     if not exists or not is_file:
-        text = (f"file not found: {shown} (expected an existing {what} file)" if not exists
+        noun = "gains file" if what == "gains" else what
+        text = (f"file not found: {shown} (expected an existing {what} file or a shipped {noun}'s name: "
+                f"{shipped.names_text(what)}{_relative_text(value, base, where)})" if not exists
                 else f"not a file: {shown} (expected a {what} file)")  # fmt: skip
         loc = field if isinstance(field, tuple) else (field,)
         return None, _messages([(loc, line, text)], mission_file, where=where)
@@ -103,6 +113,15 @@ def _load_part(value: str, base: Path, model: type[BaseModel], what: str, field:
         return _load_model(path, model, what), []
     except ConfigError as exc:
         return None, exc.messages
+
+
+def _relative_text(value: str, base: Path, where: Where | None) -> str:
+    """For a relative path that is not found: the folder it was resolved against."""
+    if Path(value).is_absolute():
+        return ""
+    if where is not None:  # a mission built from options
+        return f"; a relative path is from the current folder, {_display(Path.cwd())}"
+    return f"; a relative path is from the folder of the file that names it, {_display(base.absolute())}"
 
 
 _Placeholder = object()  # stands in for a referenced file that could not be loaded
@@ -217,6 +236,82 @@ def switch_controller(mission: Mission, controller: str, gains: BaseModel | None
         gains = mission.gains
     fields = {k: getattr(mission, k) for k in type(mission).model_fields}
     return Mission.model_validate({**fields, "controller": controller, "gains": gains, "gains_for": others or None})
+
+
+def radian_warnings(model: BaseModel, loc: tuple = ()) -> list[tuple[tuple, str]]:
+    """(field path, warning) for every angle of ``model`` (a field whose unit is ``rad``,
+    :func:`auvpf.config.base.field`, the attitudes, headings and angles of every part)
+    larger than 2 pi in magnitude: most likely degrees, as angles are in radians."""
+    from auvpf.config.base import unit_of
+
+    out: list[tuple[tuple, str]] = []
+    for name, info in type(model).model_fields.items():
+        value = getattr(model, name)
+        here = (*loc, name)
+        if isinstance(value, BaseModel):
+            out += radian_warnings(value, here)
+        elif isinstance(value, dict):
+            for k, v in value.items():
+                if isinstance(v, BaseModel):
+                    out += radian_warnings(v, (*here, k))
+        elif (unit_of(info) or "").split(" ")[0] == "rad":
+            items = list(enumerate(value)) if isinstance(value, (list, tuple)) else [(None, value)]
+            for i, v in items:
+                if isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) > 2 * math.pi:
+                    at = here if i is None else (*here, i)
+                    out.append((at, f"{v:g} rad is more than 2 pi: angles are in radians ({v:g} degrees would "
+                                    f"be {math.radians(v):.6g} rad)"))  # fmt: skip
+    return out
+
+
+OVERRIDE_OPTIONS = {"duration": "--duration", "current": "--current", "vehicle": "--vehicle"}
+"""The overrides of :func:`with_overrides` and the option of ``auvpf run`` that gives each."""
+
+_OVERRIDE_FIELDS = {("simulation", "duration"): "duration", ("current",): "current", ("vehicle",): "vehicle",
+                    ("nominal_vehicle",): "vehicle"}  # fmt: skip
+
+
+def with_overrides(mission: Mission, *, duration: float | None = None,
+                   current: tuple[float, float, float] | list[float] | None = None,
+                   vehicle: Vehicle | str | Path | None = None,
+                   options: dict[str, str] | None = None) -> Mission:  # fmt: skip
+    """``mission`` with some of its keys replaced, validated again as a whole (so that
+    resolved.yaml records them and repeats the run): ``duration`` (s) its
+    simulation.duration; ``current`` (north, east, down, m/s, NED) a constant current in
+    place of its current, which the controller is not told about; ``vehicle`` (a Vehicle,
+    a vehicle file or a shipped vehicle's name) its vehicle, which the controller then
+    believes too (nominal_vehicle is dropped); its gains stay. None: kept.
+    :class:`ConfigError` names the override as ``options`` calls it (default
+    :data:`OVERRIDE_OPTIONS`, the options of ``auvpf run``)."""
+    names = {**OVERRIDE_OPTIONS, **(options or {})}
+    fields = {k: getattr(mission, k) for k in type(mission).model_fields}
+    if duration is not None:
+        fields["simulation"] = {**mission.simulation.model_dump(), "duration": duration}
+    if current is not None:
+        fields["current"] = {"model": "constant", "velocity": [float(v) for v in current]}
+    if vehicle is not None:
+        if not isinstance(vehicle, Vehicle):
+            if not shipped.locate("vehicle", vehicle).exists():
+                raise ConfigError([f"{names['vehicle']}: {_display(Path(vehicle))}: no such file, nor a shipped "
+                                   f"vehicle (expected a vehicle file, or the name of a shipped one: "
+                                   f"{shipped.names_text('vehicle')})"])  # fmt: skip
+            try:
+                vehicle = load_vehicle(vehicle)
+            except ConfigError as exc:
+                raise ConfigError([f"{names['vehicle']}: {m}" for m in exc.messages]) from None
+        fields["vehicle"], fields["nominal_vehicle"] = vehicle, None
+
+    def where(loc: tuple, text: str) -> str:
+        for n in range(len(loc), 0, -1):
+            if tuple(loc[:n]) in _OVERRIDE_FIELDS:
+                return names[_OVERRIDE_FIELDS[tuple(loc[:n])]]
+        return f"{mission.name}: " + ".".join(str(p) for p in loc)
+
+    try:
+        return Mission.model_validate(fields)
+    except ValidationError as exc:
+        shape = {k: v for k, v in fields.items() if isinstance(v, dict)}  # the overridden mappings, for the paths
+        raise ConfigError(_messages(_problems(exc, shape, model=Mission), mission.name, where=where)) from None
 
 
 def mission_from_mapping(data: dict, file: Path, where: Where | None = None, notes: list[str] | None = None) -> Mission:
@@ -336,7 +431,7 @@ def _load_gains_table(owner: dict, base: Path, shown: str, where: Where | None,
 def load_mission(path: str | Path, notes: list[str] | None = None) -> Mission:
     """Read and validate a mission file; raise :class:`ConfigError` listing every problem.
     The notes of the gains rule (:func:`gains_rule`) are appended to ``notes``."""
-    path = Path(path)
+    path = shipped.locate("mission", path)
     data = _read_yaml(path, "mission")
     kind = file_kind(data)
     if kind in ("vehicle", "gains"):
@@ -344,7 +439,10 @@ def load_mission(path: str | Path, notes: list[str] | None = None) -> Mission:
             f"{_display(path)}: (top level): this is a {kind} file, not a mission "
             "(expected a mission file, with a 'kind' key)"
         ])  # fmt: skip
-    return mission_from_mapping(data, path, notes=notes)
+    mission = mission_from_mapping(data, path, notes=notes)
+    if notes is not None:
+        notes += [f"{'.'.join(map(str, loc))}: {text}" for loc, text in radian_warnings(mission)]
+    return mission
 
 
 def file_kind(data: dict) -> str | None:
@@ -362,7 +460,7 @@ def file_kind(data: dict) -> str | None:
 def load_file(path: str | Path) -> tuple[str, BaseModel]:
     """Read a mission, vehicle or gains file, telling them apart by :func:`file_kind`:
     (kind, validated model). :class:`ConfigError` lists every problem."""
-    path = Path(path)
+    path = shipped.locate_any(path, ("mission", "vehicle", "gains"))
     data = _read_yaml(path, "mission, vehicle or gains")
     kind = file_kind(data)
     if kind == "mission":

@@ -16,7 +16,7 @@ from pydantic import (
 )
 
 from auvpf.config.actuators import INPUTS
-from auvpf.config.base import _MINIMUM_ONLY, _show
+from auvpf.config.base import _MINIMUM_ONLY, DIMENSIONLESS, _show, unit_of
 from auvpf.config.gains import CONTROLLER_KINDS
 from auvpf.config.simulation import AdaptiveSimulation, Simulation
 from auvpf.config.yamlfile import _display, _line_of
@@ -123,6 +123,30 @@ def known_keys(model: type[BaseModel], loc: tuple) -> list[str]:
     return keys
 
 
+def unit_at(model: type[BaseModel], loc: tuple) -> str | None:
+    """The unit (:func:`auvpf.config.base.field`) of the field at the raw pydantic location
+    ``loc`` below ``model`` (the field itself, or the list or mapping that holds the value),
+    or None."""
+    cands: list[Any] = [model]
+    info = None
+    for part in loc:
+        flat = [m for c in cands for m in _members(c)]
+        if isinstance(part, int):
+            cands = [a for m in flat if typing.get_origin(m) in (list, tuple) for a in typing.get_args(m)[:1]]
+            continue
+        models = [m for m in flat if _is_model(m)]
+        infos = [m.model_fields[part] for m in models if part in m.model_fields]
+        values = [typing.get_args(m)[1] for m in flat if typing.get_origin(m) is dict]
+        if infos:
+            info = infos[0]
+            cands = [i.annotation for i in infos] + values
+        elif values:
+            cands = values
+        else:  # a union member's tag
+            cands = [m for m in models if _has_tag(m, part)] or models
+    return unit_of(info) if info is not None else None
+
+
 _LOOKALIKE = str.maketrans("lio", "110")
 """Letters typed for the digits they look like (m1l for m11, m5O for m50), after case folding."""
 
@@ -139,7 +163,14 @@ def close_key(key: str, keys: list[str]) -> str | None:
     for k in keys:
         folded.setdefault(k.lower().translate(_LOOKALIKE), k)
     close = difflib.get_close_matches(key.lower().translate(_LOOKALIKE), list(folded), n=1, cutoff=0.7)
-    return folded[close[0]] if close else None
+    if close:
+        return folded[close[0]]
+    # a key written out or cut short: 'maximum' for 'max', 'dur' for 'duration'
+    low = key.lower()
+    within = [
+        k for k in keys if min(len(k), len(low)) >= 3 and (low.startswith(k.lower()) or k.lower().startswith(low))
+    ]
+    return min(within, key=lambda k: abs(len(k) - len(low))) if within else None
 
 
 def _unknown_key(err: dict, model: type[BaseModel] | None) -> str:
@@ -174,6 +205,9 @@ _PLAIN = {
 }
 """pydantic's errors whose message is a fixed text, then what the value was."""
 
+_NUMBER_ERRORS = {"float_type", "float_parsing", "int_type", "int_parsing"}
+"""The errors of a number given as something else: a text among them names the unit."""
+
 
 def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> str:
     """The "what is wrong (what was expected)" part of a message for one pydantic error
@@ -200,6 +234,9 @@ def _describe(err: dict, loc: tuple, model: type[BaseModel] | None = None) -> st
         op, key = _BOUNDS[typ]
         return f"must be {op} {_bound(ctx[key])} (got {shown}){why if typ == 'greater_than' else ''}"
     if typ in _PLAIN:
+        unit = unit_at(model, tuple(err["loc"])) if model is not None and typ in _NUMBER_ERRORS else None
+        if unit and unit != DIMENSIONLESS and isinstance(got, str):  # '7 min': say the unit it is read in
+            return f"{_PLAIN[typ].replace('a ', 'a plain ', 1)}, in {unit} (got {shown})"
         return f"{_PLAIN[typ]} (got {shown})"
     if typ == "string_too_long":
         return f"must be at most {ctx.get('max_length')} characters (got {len(got)})"

@@ -87,7 +87,10 @@ class Mission(_Strict):
         description="Mission kind: path_following (a given path), parking (section 13.6.1) or "
         "waypoints (section 13.6.2)."
     )
-    vehicle: Vehicle = Field(description="The true plant (13.1)-(13.9); a mapping or a file path.")
+    vehicle: Vehicle = Field(
+        description="The true plant (13.1)-(13.9): a mapping, a file path (relative to "
+        "the mission file) or a shipped vehicle's name (remus100)."
+    )
     nominal_vehicle: Vehicle | None = Field(
         None, description="What the controller believes; default: the plant itself."
     )
@@ -97,13 +100,15 @@ class Mission(_Strict):
         "chapter's adaptive backstepping controller); its gains follow the gains rule (docs/gains.md).",
     )
     gains: GainsSpec = Field(
-        description="Controller constants of the mission's controller; a mapping or a file path. Gains of another "
+        description="Controller constants of the mission's controller: a mapping, a file path (relative to the "
+        "mission file) or a shipped gains file's name (remus100). Gains of another "
         "controller are kept for it, and the mission's controller then takes its gains by the gains rule "
         "(docs/gains.md): its gains_for entry, else its vehicle's, else the shipped ones."
     )
     gains_for: dict[ControllerName, GainsSpec] | None = Field(
         None,
-        description="The gains of other controllers, keyed by name, each a mapping or a file path, e.g. "
+        description="The gains of other controllers, keyed by name, each a mapping, a file path or a shipped name, "
+        "e.g. "
         "{CONTROLLER: ../configs/gains/FILE.yaml}: used when the mission is run by that controller "
         "(auvpf run --controller, auvpf compare, a suite's override controller: NAME). Absent: its vehicle's "
         "gains_for entry, else the shipped gains of that controller (the gains rule, docs/gains.md).",

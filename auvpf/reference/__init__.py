@@ -30,7 +30,7 @@ def _missions() -> str:
     from auvpf.reference.schemas import render_sections, shipped_values
     from auvpf.reference.shipped import shipped_table
 
-    files = "path or mapping"
+    files = "shipped name, path or mapping"
     links = {
         "vehicle": f"vehicle: {files} ([vehicles.md](vehicles.md))",
         "nominal_vehicle": f"vehicle: {files} ([vehicles.md](vehicles.md))",
@@ -47,7 +47,7 @@ def _vehicles() -> str:
     from auvpf.reference.schemas import render_sections, shipped_values
     from auvpf.reference.shipped import shipped_table
 
-    links = {"gains_for": "mapping of controller to gains: path or mapping ([gains.md](gains.md))"}
+    links = {"gains_for": "mapping of controller to gains: shipped name, path or mapping ([gains.md](gains.md))"}
     body = render_sections(Vehicle, shipped_values("configs/vehicles"), stop=GAINS_MODELS, links=links)
     return "## Shipped vehicles\n\n" + shipped_table("configs/vehicles") + "\n" + body
 

@@ -86,9 +86,14 @@ table; its outcome is the first phase."""
 
 def _cond(name: str, equation: str, value: float | None, limit: float, margin: float | None,
           unit: str = "", role: str | None = None) -> dict:  # fmt: skip
-    """One condition: ``value`` against ``limit`` (both in ``unit``), ``margin`` > 0 when
-    it holds; ``role`` a key of :data:`ROLES` (or ``summary``)."""
-    holds = margin is not None and math.isfinite(margin) and margin > 0.0
+    """One condition: ``value`` against ``limit`` (both in ``unit``), ``margin`` the signed
+    distance to the limit; ``role`` a key of :data:`ROLES` (or ``summary``). It holds when
+    ``margin`` > 0, or >= 0 for a condition whose relation (the first in ``name``) is
+    ``>=`` or ``<=``: a_e(t0) = a_e^0 meets (13.95), as the start rule
+    (:func:`auvpf.core.guards.start_ok`) counts it."""
+    relation = next((op for op in name.split() if op in ("<", ">", "<=", ">=")), "<")
+    closed = relation in ("<=", ">=")
+    holds = margin is not None and math.isfinite(margin) and (margin >= 0.0 if closed else margin > 0.0)
     clean = lambda v: None if v is None or not math.isfinite(v) else float(v)  # noqa: E731
     return {"name": name, "equation": equation, "value": clean(value), "limit": clean(limit),
             "margin": clean(margin), "holds": bool(holds), "unit": unit, "role": role}  # fmt: skip
