@@ -45,7 +45,7 @@ def render_commands() -> str:
     from auvpf.cli import main
     from auvpf.cli.app import EXIT_CODES
 
-    root = click.Context(main, info_name="auvpf")
+    root = click.Context(main, info_name="auvpf", **main.context_settings)  # -h, --help, as auvpf gives them
     names = main.list_commands(root)
     out = ["## Commands", "", "| command | what it does |", "|---|---|"]
     for name in names:
