@@ -86,6 +86,17 @@ def test_shipped_files_are_taken_by_name_everywhere(tmp_path):
     ]
 
 
+def test_check_park_and_waypoints_take_a_shipped_missions_name():
+    res = _invoke("check", "helix")
+    assert res.exit_code == 0, res.output
+    assert res.stdout.splitlines()[-1].startswith("verdict: the run can start")
+    res = _invoke("park", "waypoints", "-o", "unused")
+    assert (res.exit_code, res.stderr.split(": kind: ")[1]) == (
+        2,
+        "is 'waypoints' (expected 'parking' for auvpf park)\n",
+    )
+
+
 def test_a_file_of_that_name_comes_before_the_shipped_one(tmp_path, monkeypatch):
     """A path that exists is always the file meant; the name is only a fallback."""
     own = write_mission(tmp_path, helix_text(duration=0.3), name="helix")

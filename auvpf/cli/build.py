@@ -429,7 +429,12 @@ def _mission_or_build(command: str, mission: Path | None, o: dict,
     """The mission of a simulating or checking command: the MISSION file (of ``kind``
     if given), or the one built from the options ``o``; for check (kind None) the kind
     built follows from the options (park's --target, or a points file). With it, the
-    ``where`` of a built mission (:func:`_build`), None for a file."""
+    ``where`` of a built mission (:func:`_build`), None for a file. MISSION may name a
+    shipped mission (auvpf check helix)."""
+    if mission is not None:
+        from auvpf import shipped
+
+        mission = shipped.locate("mission", mission)
     if mission is not None and kind in (None, "waypoints") and _positional(mission) == "points":
         if o["points"] is not None:
             raise click.UsageError(f"give the waypoints once: {mission} or --points {o['points']}")
