@@ -548,10 +548,11 @@ def test_schema_lists_the_mission_sections():
     assert schema["additionalProperties"] is False
 
 
-def test_readme_documents_every_mission_key():
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    undocumented = sorted({name for model in _models() for name in model.model_fields if f"`{name}`" not in readme})
-    assert undocumented == [], f"README.md does not document: {undocumented}"
+def test_the_reference_pages_document_every_mission_key():
+    """docs/missions.md, vehicles.md and gains.md (generated: tests/test_reference.py)."""
+    pages = "".join((ROOT / "docs" / f).read_text(encoding="utf-8") for f in ("missions.md", "vehicles.md", "gains.md"))
+    undocumented = sorted({name for model in _models() for name in model.model_fields if f"`{name}`" not in pages})
+    assert undocumented == [], f"docs/missions.md, vehicles.md, gains.md do not document: {undocumented}"
 
 
 def test_schema_allows_a_file_path_for_vehicle_and_gains():
