@@ -791,7 +791,9 @@ def test_check_rows_have_a_unit_a_role_and_no_verdict_without_a_limit():
     for r in rows:
         limit, unit, margin, holds, role = r[-5:]
         assert role in ROLES and unit in ("m", "rad", "1/s", "1"), r
-        assert holds == ("-" if limit == "-" else ("yes" if float(margin) > 0 else "no")), r
+        closed = next((op for op in r if op in ("<", ">", "<=", ">=")), "<") in ("<=", ">=")  # holds at its limit
+        met = limit != "-" and (float(margin) >= 0 if closed else float(margin) > 0)
+        assert holds == ("-" if limit == "-" else ("yes" if met else "no")), r
     assert any(r[-5] == "-" for r in rows), "the case has a row that cannot be evaluated"
     assert [ln.split(":")[0] for ln in lines if ln.split(":")[0] in ROLES] == list(ROLES)
 
