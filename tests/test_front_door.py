@@ -11,7 +11,14 @@ from click.testing import CliRunner
 
 from auvpf import shipped
 from auvpf.cli.app import main
-from auvpf.config import ConfigError, load_mission, load_vehicle, resolved_mission_dict, with_overrides
+from auvpf.config import (
+    ConfigError,
+    load_mission,
+    load_vehicle,
+    radian_warnings,
+    resolved_mission_dict,
+    with_overrides,
+)
 from mission_files import helix_text, write_mission
 
 
@@ -162,6 +169,9 @@ def test_an_angle_above_two_pi_warns_that_angles_are_in_radians(tmp_path):
     notes: list[str] = []
     load_mission(mission, notes=notes)
     assert notes == [warning]
+    far = with_overrides(load_mission(mission), duration=0.2)
+    far = far.model_copy(update={"initial": far.initial.model_copy(update={"s": 20.0, "attitude": [0.0, 0.0, 1.0]})})
+    assert radian_warnings(far) == []  # s is a path parameter (rad on a helix, several turns), not an angle
     res = _invoke("check", "--target", "50", "0", "10", "--heading", "90")
     assert res.exit_code == 0
     assert res.stderr.startswith("auvpf: --heading: 90 rad is more than 2 pi: angles are in radians")

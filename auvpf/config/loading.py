@@ -254,7 +254,7 @@ def radian_warnings(model: BaseModel, loc: tuple = ()) -> list[tuple[tuple, str]
             for k, v in value.items():
                 if isinstance(v, BaseModel):
                     out += radian_warnings(v, (*here, k))
-        elif (unit_of(info) or "").split(" ")[0] == "rad":
+        elif unit_of(info) == "rad":  # not a path parameter s, rad on a helix but m on a line
             items = list(enumerate(value)) if isinstance(value, (list, tuple)) else [(None, value)]
             for i, v in items:
                 if isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) > 2 * math.pi:
