@@ -147,13 +147,15 @@ def _vec(name: str, metavar: str, help_: str):
 
 
 vehicle_option = click.option("--vehicle", type=PathType(dir_okay=False), default=None,
-                              help="Vehicle file [default: the stand-in vehicle shipped with auvpf, "
-                                   "configs/vehicles/stand-in.yaml of auvpf init].")  # fmt: skip
+                              metavar="NAME|PATH",
+                              help="Vehicle: a shipped vehicle's name (auvpf list vehicle) or a vehicle file "
+                                   "[default: stand-in, configs/vehicles/stand-in.yaml of auvpf init].")  # fmt: skip
 
 
 gains_option = click.option("--gains", type=PathType(dir_okay=False), default=None,
-                            help="Gains file [default: the stand-in gains shipped with auvpf, "
-                                 "configs/gains/stand-in.yaml of auvpf init].")  # fmt: skip
+                            metavar="NAME|PATH",
+                            help="Gains: a shipped gains file's name (auvpf list gains) or a gains file "
+                                 "[default: stand-in, configs/gains/stand-in.yaml of auvpf init].")  # fmt: skip
 
 
 save_option = click.option(
@@ -309,7 +311,7 @@ def _labeller(command: str, points_file: Path | None = None, lines: list[int] | 
 
 
 def _defaults(vehicle: Path | None, gains: Path | None, controller: str) -> tuple[Path, Path]:
-    """The vehicle and gains files: as given, or the shipped defaults (the gains of
+    """The vehicle and gains files: as given (a path, or a shipped file's name), or the shipped defaults (the gains of
     ``controller``, its registry entry's ``default_gains``); every missing default is
     reported at once, naming the option that supplies it."""
     from auvpf import shipped
@@ -318,7 +320,7 @@ def _defaults(vehicle: Path | None, gains: Path | None, controller: str) -> tupl
     found, missing = {}, []
     defaults = {"vehicle": shipped.DEFAULT_VEHICLE, "gains": CONTROLLERS[controller].default_gains}
     for what, given in (("vehicle", vehicle), ("gains", gains)):
-        found[what] = given if given is not None else shipped.data_file(defaults[what])
+        found[what] = shipped.locate(what, given) if given is not None else shipped.data_file(defaults[what])
         if found[what] is None:
             missing.append(
                 f"--{what}: the default {what} file {shipped.data_root() / defaults[what]} is "
@@ -402,6 +404,12 @@ def _build(command: str, kind: str, o: dict) -> tuple[Mission, Callable]:
         raise InputError(problems + exc.messages) from None
     if problems:
         raise InputError(problems)
+    if not o.get("quiet"):
+        from auvpf.config import radian_warnings
+
+        for loc, text in radian_warnings(m):
+            label = where(loc, text)
+            click.echo(f"auvpf: {label[0] if isinstance(label, tuple) else label}: {text}", err=True)
     if o.get("save") is not None:  # its files by absolute path: it may be saved and rerun elsewhere
         inputs = {"points": o["points"], "vehicle": vehicle, "gains": gains}
         _save_mission({**mapping, "vehicle": str(Path(vehicle).absolute()), "gains": str(Path(gains).absolute())},
@@ -438,7 +446,12 @@ def _mission_or_build(command: str, mission: Path | None, o: dict,
     """The mission of a simulating or checking command: the MISSION file (of ``kind``
     if given), or the one built from the options ``o``; for check (kind None) the kind
     built follows from the options (park's --target, or a points file). With it, the
-    ``where`` of a built mission (:func:`_build`), None for a file."""
+    ``where`` of a built mission (:func:`_build`), None for a file. MISSION may name a
+    shipped mission (auvpf check helix)."""
+    if mission is not None:
+        from auvpf import shipped
+
+        mission = shipped.locate("mission", mission)
     if mission is not None and kind in (None, "waypoints") and _positional(mission) == "points":
         if o["points"] is not None:
             raise click.UsageError(f"give the waypoints once: {mission} or --points {o['points']}")
