@@ -5,7 +5,7 @@ that the validated layer (:mod:`auvpf.config`), the output layer (:mod:`auvpf.re
 and the compiled one (:mod:`auvpf.controllers.do_pan.control`, :mod:`auvpf.core`) share them."""
 
 __all__ = [
-    "TRAJECTORY_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR", "THETA_NAMES",
+    "TRAJECTORY_COLUMNS", "MEASURED_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR", "THETA_NAMES",
     "THETA3_SHARED", "THETA3_ROW", "THETA4_ROW", "theta_expr", "N_SHARED", "N_ROW", "N_G_ROW", "X_S", "X_TH",
     "NX",
 ]  # fmt: skip
@@ -30,6 +30,16 @@ current; :mod:`auvpf.environment.currents`). tau_u..tau_r
 are the inputs that act on the plant (after the actuators, :mod:`auvpf.actuators`),
 tau_u_cmd..tau_r_cmd the controller's commands (N, N m); without the ``actuators`` mission
 key they are equal."""
+
+
+MEASURED_COLUMNS = (
+    "x_m", "y_m", "z_m", "phi_m", "theta_m", "psi_m", "u_m", "v_m", "w_m", "p_m", "q_m", "r_m", "dist_path_m",
+)  # fmt: skip
+"""Columns that trajectory.csv gets after :data:`TRAJECTORY_COLUMNS` in a sampled run (the
+``sensing`` mission key): the measured plant state the controller last read (held between
+ticks; the same units and frames as x .. r), and dist_path_m, the distance from the
+measured position to the nearest point of the path (the distance the vehicle believes),
+m."""
 
 
 VEHICLE_KEYS = (

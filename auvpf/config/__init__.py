@@ -2,7 +2,7 @@
 
 This is the outside world of auvpf, one module per concept: :mod:`.vehicle`,
 :mod:`.gains`, :mod:`.path`, :mod:`.speed`, :mod:`.disturbance`, :mod:`.current`,
-:mod:`.actuators`, :mod:`.simulation` and :mod:`.mission` hold the schemas;
+:mod:`.actuators`, :mod:`.sensing`, :mod:`.simulation` and :mod:`.mission` hold the schemas;
 :mod:`.base` their common base and number types; :mod:`.yamlfile` the reading of YAML
 files within limits; :mod:`.messages` the wording of every problem; :mod:`.loading`
 the loading of files and the references between them. The names below are the public
@@ -67,6 +67,7 @@ from auvpf.config.loading import (
 from auvpf.config.messages import FILE_PARTS, format_errors, located
 from auvpf.config.mission import Initial, Mission
 from auvpf.config.path import DEFAULT_CORNER_RADIUS, Helix, Line, Parking, Waypoints
+from auvpf.config.sensing import SENSOR_GROUPS, SensorGroup, Sensing, preset_names
 from auvpf.config.simulation import (
     BASE_BYTES,
     MAX_STEPS,
@@ -133,6 +134,10 @@ __all__ = [
     "INPUTS",
     "ActuatorInput",
     "Actuators",
+    "SENSOR_GROUPS",
+    "SensorGroup",
+    "Sensing",
+    "preset_names",
     "MAX_FILE_BYTES",
     "MAX_YAML_NODES",
     "MAX_VALUES",

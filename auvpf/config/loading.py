@@ -395,6 +395,8 @@ def resolved_mission_dict(mission: Mission) -> dict:
         del d["gains"]["u_approach_max"]
     if d.get("gains_for") is None:  # resolved.yaml as before the key existed
         d.pop("gains_for", None)
+    if mission.sensing is None:
+        del d["sensing"]  # continuous control: resolved.yaml as without the key
     if mission.actuators is None:
         del d["actuators"]  # ideal actuators: resolved.yaml as without the key
     else:

@@ -364,6 +364,8 @@ _FIELDS_OF_TEXT = (
     )
     + tuple(f"actuators.{i}.{k}" for i in INPUTS for k in ("time_constant", "rate"))
     + ("actuators.anti_windup",)
+    + ("sensing.preset",)
+    + tuple(f"sensing.{g}.rate" for g in ("position", "attitude", "velocity", "angular_rate"))
     + tuple(f"gains_for.{c}" for c in CONTROLLER_KINDS)
 )
 """Field paths that a model-level validator names at the start of its message (``initial.s:

@@ -27,6 +27,7 @@ from auvpf.config.path import (
     Waypoints,
     _chain_message,
 )
+from auvpf.config.sensing import Sensing
 from auvpf.config.simulation import SimulationSpec
 from auvpf.config.speed import SpeedLaw
 from auvpf.config.vehicle import Vehicle
@@ -121,6 +122,13 @@ class Mission(_Strict):
     )
     actuators: Actuators | None = Field(
         None, description="Actuator limits and dynamics between the commands and the plant; default: ideal actuators."
+    )
+    sensing: Sensing | None = Field(
+        None,
+        description="Sampled-data control on measured states: the control rate (Hz), the delay of the commands (s), "
+        "the seed of the noise, and the navigation outputs with their noise, bias, update rate and dropouts, or "
+        "a preset (survey_grade, low_cost); docs/controller.md section 11. Absent: the controller is continuous "
+        "on the true state.",
     )
     simulation: SimulationSpec = Field(
         description="Integration: fixed-step RK4 (method rk4, the default), or adaptive steps of "

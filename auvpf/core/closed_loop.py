@@ -83,6 +83,7 @@ from auvpf.layout import X_S, X_TH
 from auvpf.plants import PLANT_DIAGONAL
 from auvpf.plants.diagonal import plant_rhs_current, plant_rhs_trig
 from auvpf.plants.kinematics import body_current_velocity
+from auvpf.sensing.hold import held_controller
 
 __all__ = ["Evaluation", "evaluate", "closed_loop_rhs"]
 
@@ -159,7 +160,9 @@ def closed_loop_rhs(t, x, phase, t0, model, work, dx):
         sinusoidal_disturbance(t, x, model.env, tau_e)  # (13.8)
         current_at(t, x[2], model.current, work.current)  # V_c(t, z), docs/controller.md section 8
     sd = 0.0
-    if kd.controller == CTL_DO_PAN:
+    if kd.sampled != 0:  # sampled-data control: the command of the last tick is held in aux (auvpf.sensing)
+        sd = held_controller(x, work.e, dx)
+    elif kd.controller == CTL_DO_PAN:
         if kd.actuators == ACT_IDEAL:
             sd = control(t, x, phase, t0, model.ctl, work, dx[X_TH:])  # (13.41)-(13.61)
         else:  # with the anti-windup's weights, functions of the state (auvpf.actuators.limited.aw_weights)
@@ -175,7 +178,7 @@ def closed_loop_rhs(t, x, phase, t0, model, work, dx):
         if kd.environment == ENV_CURRENT:  # u - u_c, u_c = (J1^T V_c)_1, the plant's (vehicle.body_current)
             u_flow -= body_current_velocity(work.current, e[E_RJ : E_RJ + 9])[0]
         tau = apply_actuators(x, aux, am, work.act, dx, u_flow)
-        if am.anti_windup != 0 and kd.controller == CTL_ALOS_PID:
+        if am.anti_windup != 0 and kd.controller == CTL_ALOS_PID and kd.sampled == 0:
             alos_anti_windup(work.act[A_W:], dx[X_TH:])  # conditional integration of the PIDs
     if kd.plant == PLANT_DIAGONAL:
         if kd.environment == ENV_CURRENT:  # (13.1) on nu_r = nu - nu_c, docs/controller.md section 8

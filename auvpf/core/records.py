@@ -26,6 +26,7 @@ from auvpf.core.output import NWPK
 from auvpf.environment.currents import NCUR, NO_CURRENT, Current
 from auvpf.integrators import INTEGRATORS
 from auvpf.plants.diagonal import VehicleParams
+from auvpf.sensing.model import NO_SENSING, SensorModel
 
 __all__ = [
     "Kinds",
@@ -64,6 +65,7 @@ class Kinds(NamedTuple):
     environment: int
     actuators: int
     controller: int
+    sampled: int = 0  # 1: between the controller's ticks (auvpf.sensing): its command held, its states still
 
 
 # indices of the integer state istate: phase, whether xprev holds the previous state
@@ -200,6 +202,12 @@ class Problem(NamedTuple):
     alos: AlosModel = NO_ALOS  # alos_pid's constants (kinds.controller == CTL_ALOS_PID)
     state_names: tuple[str, ...] = ()  # the controller's states in x after s (ControllerSetup.names)
     state_bound: np.ndarray = np.zeros(0)  # their bounds in figures and summaries (ControllerSetup.bound; NaN: none)
+    sensor: SensorModel = NO_SENSING  # sampled-data control on measured states (auvpf.sensing; rate 0: continuous)
+
+    @property
+    def sampled(self) -> bool:
+        """Whether the controller runs sampled, on measured states (the ``sensing`` key)."""
+        return self.sensor.rate > 0.0
 
     @property
     def adaptive(self) -> bool:

@@ -34,6 +34,7 @@ from auvpf.environment import ENV_CURRENT, ENV_SINUSOIDS
 from auvpf.environment.currents import pack_current
 from auvpf.plants import PLANT_DIAGONAL
 from auvpf.plants.diagonal import pack_vehicle
+from auvpf.sensing.model import NO_SENSING, sensor_model
 
 __all__ = ["steady_from", "actuator_model", "build_problem"]
 
@@ -98,7 +99,8 @@ def build_problem(mission: Mission) -> Problem:
         kinds=_kinds(mission), guards=_guards(mission, mp, act, kind.chapter), t0=0.0, nominal=cs.nominal,
         phase0=FOLLOW, steady_from=steady_from(mission), wpk=wpk,
         current=pack_current(mission.current, 0.0, timing["t_end"]), act=act, state_names=cs.names,
-        state_bound=cs.bound, **cs.fields, **timing,
+        state_bound=cs.bound, sensor=NO_SENSING if mission.sensing is None else sensor_model(mission.sensing),
+        **cs.fields, **timing,
     )  # fmt: skip
 
 

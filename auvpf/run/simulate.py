@@ -79,9 +79,13 @@ from auvpf.integrators import INTEGRATORS
 from auvpf.integrators.adaptive import integrate_adaptive
 from auvpf.integrators.fixed import integrate
 from auvpf.integrators.tableaus import Tableau
-from auvpf.layout import TRAJECTORY_COLUMNS
+from auvpf.integrators.segments import segments_for
+from auvpf.layout import MEASURED_COLUMNS, TRAJECTORY_COLUMNS
 from auvpf.paths.geometry import path_errors
 from auvpf.run.problem import build_problem
+from auvpf.sensing.driver import SampledRun, run_ticks
+from auvpf.sensing import SENSOR_GROUPS
+from auvpf.sensing.model import G_LOST, G_UPDATES, S_RATE, SenseWork, new_sense_work
 
 __all__ = [
     "NCOL",
@@ -141,6 +145,7 @@ class SimResult:
     estimate_bound: np.ndarray | None = None  # omega_M of each estimate (13.52), as estimate_nominal
     path_errors: np.ndarray | None = None  # (rows, 3): PATH_ERROR_COLUMNS of each saved sample
     arrived: bool = False  # the run ended by waypoints.end_within (core.ARRIVED) at t_end
+    sensing: dict | None = None  # a sampled run: rate, delay, seed, each group's updates (sensing_figures)
 
 
 COLD_COMPILE_S = 25
@@ -181,6 +186,7 @@ class Integration(NamedTuple):
     step_max: float = 0.0  # s, largest step taken
     pk: np.ndarray = np.zeros(NPK)  # running extremes (P_* indices)
     wpk: np.ndarray = np.zeros((0, NWPK))  # waypoints and their closest approaches (W_* columns)
+    sensing: SenseWork | None = None  # a sampled run: its counters at the end (auvpf.sensing.model.SenseWork)
 
 
 def simulate_problem(prob: Problem, tableau: Tableau | None = None,
@@ -189,6 +195,8 @@ def simulate_problem(prob: Problem, tableau: Tableau | None = None,
     ``prob.adaptive``, adaptive steps of the embedded pair of INTEGRATORS[prob.method]. Runs in chunks of
     ``chunk`` steps (rk4) or of ``chunk // 20`` output intervals (bs3, dopri5); progress(done,
     total) is called between chunks, in those units; Ctrl-C is honoured between chunks."""
+    if prob.sampled:  # the controller at its ticks, on measured states (auvpf.sensing)
+        return _simulate_sampled(prob, progress, max(1, chunk // 10))
     if prob.adaptive:
         return _simulate_adaptive(prob, progress, max(1, chunk // 20))
     tableau = INTEGRATORS[prob.method].tableau if tableau is None else tableau
@@ -230,7 +238,7 @@ def _in_chunks(call: Callable[[int, int, int], tuple], total: int, chunk: int,
     return code, done, row, time.perf_counter() - start, compile_time
 
 
-def _buffers(prob: Problem, n_rows: int, stages: int) -> tuple[Stepper, Output, Work]:
+def _buffers(prob: Problem, n_rows: int, stages: int, n_cols: int = NCOL) -> tuple[Stepper, Output, Work]:
     """Everything a compiled loop writes into: the stepper state (with a copy of x0),
     the output rows and running extremes, the per-evaluation arrays."""
     pk = np.full(NPK, -1.0)
@@ -257,7 +265,7 @@ def _buffers(prob: Problem, n_rows: int, stages: int) -> tuple[Stepper, Output, 
     st = Stepper(x, np.zeros(nx), np.array([prob.phase0, 0], dtype=np.int64), fs, np.zeros((stages, nx)),
                  np.zeros(nx), np.zeros(nx))  # fmt: skip
     n_c = len(prob.state_names)  # the controller's states in x
-    out = Output(np.zeros((n_rows, NCOL)), np.zeros((n_rows, 1 + n_c)), pk, wpk)
+    out = Output(np.zeros((n_rows, n_cols)), np.zeros((n_rows, 1 + n_c)), pk, wpk)
     return st, out, new_work()
 
 
@@ -278,6 +286,33 @@ def _simulate_adaptive(prob: Problem, progress: Callable[[int, int], None] | Non
         out.traj[:row], out.est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time, float(fs[F_T]),
         int(fs[F_NREJ]), float(fs[F_HMIN]) if n else 0.0, float(fs[F_HMAX]), out.pk, out.wpk,
     )  # fmt: skip
+
+
+def _simulate_sampled(prob: Problem, progress: Callable[[int, int], None] | None, chunk: int) -> Integration:
+    """The sampled-data loop (:func:`auvpf.sensing.driver.run_ticks`) in chunks of ``chunk``
+    ticks; progress in ticks. The integrator serves it through its segment record
+    (:func:`auvpf.integrators.segments.segments_for`)."""
+    seg = segments_for(prob)
+    stages = (seg.pair.c if prob.adaptive else seg.tab.b).shape[0]
+    sm = prob.sensor
+    t_end = prob.t0 + prob.t_end
+    n_out = max(1, math.ceil(prob.t_end / prob.out_dt - 1e-9))
+    n_ticks = max(1, math.ceil(prob.t_end * sm.rate - 1e-9))
+    st, out, work = _buffers(prob, n_out + 1, stages, NCOL + len(MEASURED_COLUMNS))
+    run = SampledRun(prob.t0, t_end, prob.out_dt, n_out, n_ticks, len(prob.state_names), sm)
+    model = prob.model
+    models = (model, model._replace(kinds=model.kinds._replace(sampled=1)))
+    sw = new_sense_work(sm, prob.x0.shape[0])
+
+    def call(k_begin, k_end, row):
+        return run_ticks(st, k_begin, k_end, row, models, prob.guards, seg, run, sw, out, work)
+
+    code, _, row, wall, compile_time = _in_chunks(call, n_ticks, chunk, progress)
+    fs = st.fs
+    n = int(fs[F_NACC])
+    steps = dict(rejected=int(fs[F_NREJ]), step_min=float(fs[F_HMIN]) if n else 0.0, step_max=float(fs[F_HMAX]))
+    return Integration(out.traj[:row], out.est[:row], code, n, wall, float(fs[F_SWITCH]), compile_time,
+                       float(fs[F_T]), wpk=out.wpk, pk=out.pk, sensing=sw, **steps)  # fmt: skip
 
 
 def peak_figures(prob: Problem, res: Integration) -> dict:
@@ -362,6 +397,20 @@ def peak_figures(prob: Problem, res: Integration) -> dict:
     return out
 
 
+def sensing_figures(prob: Problem, sw: SenseWork) -> dict:
+    """What summary.json says of a sampled run's sensing: the control rate (Hz), the delay
+    (s), the seed, and per group its rate (Hz; None: exact), its updates received and
+    lost, and the fraction lost."""
+    sm = prob.sensor
+    groups = {}
+    for g, name in enumerate(SENSOR_GROUPS):
+        rate = float(sm.spec[g, S_RATE])
+        got, lost = int(sw.grp[g, G_UPDATES]), int(sw.grp[g, G_LOST])
+        groups[name] = {"rate": rate if rate > 0 else None, "updates": got, "lost": lost,
+                        "lost_fraction": lost / (got + lost) if got + lost else 0.0}  # fmt: skip
+    return {"control_rate": sm.rate, "delay": sm.delay, "seed": sm.seed, "groups": groups}
+
+
 def run(mission: Mission, progress: Callable[[int, int], None] | None = None) -> SimResult:
     """Simulate a mission end to end: pack it, choose the start (section 13.5), integrate."""
     from auvpf.run.feasibility import prepare
@@ -372,6 +421,13 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
     errors = np.zeros((len(traj), 4))  # distance, depth and heading error, s of the nearest path point
     path_errors(prob.pkind, prob.pprm, traj[:, 1:4], traj[:, _PSI], traj[:, _S], errors)
     traj[:, _DIST] = errors[:, 0]
+    columns = TRAJECTORY_COLUMNS
+    if prob.sampled:  # the measured state beside the true one, and the distance the vehicle believes
+        columns = TRAJECTORY_COLUMNS + MEASURED_COLUMNS
+        believed = np.zeros((len(traj), 4))
+        path_errors(prob.pkind, prob.pprm, np.ascontiguousarray(traj[:, NCOL : NCOL + 3]),
+                    np.ascontiguousarray(traj[:, NCOL + 5]), np.ascontiguousarray(traj[:, _S]), believed)  # fmt: skip
+        traj[:, columns.index("dist_path_m")] = believed[:, 0]
     t_end = float(traj[-1, 0]) if len(traj) else prob.t0
     guard: dict = {}
     if res.code in (0, ARRIVED):
@@ -409,7 +465,7 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
     }
     return SimResult(
         mission=mission,
-        columns=TRAJECTORY_COLUMNS,
+        columns=columns,
         trajectory=traj,
         estimate_names=prob.state_names,
         estimate_nominal=prob.nominal,
@@ -429,4 +485,5 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         peaks=peak_figures(prob, res),
         path_errors=errors[:, 1:],
         arrived=res.code == ARRIVED,
+        sensing=None if not prob.sampled else sensing_figures(prob, res.sensing),
     )
