@@ -91,9 +91,9 @@ def test_every_package_folder_and_module_is_described():
 LAYERS = [
     {"layout", "registry", "shipped", "folders", "paths"},
     {"config"},
-    {"plants", "environment", "actuators", "controllers", "integrators.tableaus", "integrators"},
+    {"plants", "environment", "actuators", "controllers", "integrators.tableaus", "integrators", "sensing"},
     {"core"},
-    {"integrators.fixed", "integrators.adaptive"},
+    {"integrators.fixed", "integrators.adaptive", "integrators.segments", "sensing.driver"},
     {"run"},
     {"report"},
     {"compare", "batch"},

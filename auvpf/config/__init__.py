@@ -67,7 +67,7 @@ from auvpf.config.loading import (
 from auvpf.config.messages import FILE_PARTS, format_errors, located
 from auvpf.config.mission import Initial, Mission
 from auvpf.config.path import DEFAULT_CORNER_RADIUS, Helix, Line, Parking, Waypoints
-from auvpf.config.sensing import SENSOR_GROUPS, SensorGroup, Sensing, preset_names
+from auvpf.config.sensing import SENSOR_GROUPS, Sensing, SensorGroup, preset_names
 from auvpf.config.simulation import (
     BASE_BYTES,
     MAX_STEPS,

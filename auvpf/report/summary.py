@@ -123,6 +123,8 @@ def summarise(result: Any) -> dict:
       ``final_distance_to_last`` (m), ``end_within_m`` (``waypoints.end_within``, m, null
       when unset) and ``arrived`` (the run ended there, status ok).
 
+    * ``sensing`` (missions with a ``sensing`` key): :func:`_sensing_metrics`.
+
     * ``current`` (missions with a ``current``): the ocean current at the vehicle over the
       saved samples (trajectory columns ``current_x``, ``current_y``, ``current_z``):
       ``model``, ``mean`` [north, east, down] (m/s), ``speed_mean`` and ``speed_max``, the
@@ -136,6 +138,7 @@ def summarise(result: Any) -> dict:
         **_jsonable(peaks["steady"]),
         **_steady_path_distance(result, from_t),
         **_steady_path_errors(result, from_t),
+        **_steady_path_distance(result, from_t, "dist_path_m", "dist_path_believed"),
     }
     return {
         "mission": result.mission.name,
@@ -159,7 +162,21 @@ def summarise(result: Any) -> dict:
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
         **_current_metrics(result),
+        **_sensing_metrics(result),
     }
+
+
+def _sensing_metrics(result: Any) -> dict:
+    """``sensing`` of :func:`summarise` (:func:`auvpf.run.simulate.sensing_figures`):
+    ``preset``, ``control_rate`` (Hz), ``delay`` (s), ``seed``, and per group
+    (``position``, ``attitude``, ``velocity``, ``angular_rate``) its update ``rate`` (Hz;
+    null: exact, the truth at every tick), ``updates`` received, ``lost`` and
+    ``lost_fraction``. Such a run also has in ``steady``, besides ``dist_path_*``,
+    ``dist_path_believed_max`` and ``dist_path_believed_mean`` (m): the same distance
+    from the measured position (trajectory column ``dist_path_m``), the distance the
+    vehicle believes. Empty for a continuous run."""
+    sensing = getattr(result, "sensing", None)
+    return {} if sensing is None else {"sensing": _jsonable(sensing)}
 
 
 def _current_metrics(result: Any) -> dict:
@@ -182,15 +199,19 @@ def _column(result: Any, name: str) -> np.ndarray:
     return result.trajectory[:, list(result.columns).index(name)]
 
 
-def _steady_path_distance(result: Any, from_t: float) -> dict:
+def _steady_path_distance(result: Any, from_t: float, column: str = "dist_path", key: str = "dist_path") -> dict:
     """``dist_path_max`` and ``dist_path_mean`` (m) over the saved samples with
-    t >= from_t (a round-off of 1e-9 relative allowed); null when there is none."""
+    t >= from_t (a round-off of 1e-9 relative allowed); null when there is none. Of the
+    trajectory column ``column`` under the names ``key``_max, ``key``_mean; empty when
+    the run has no such column (``dist_path_m``: a sampled run only)."""
+    if column not in result.columns:
+        return {}
     t = _column(result, "t")
     window = t >= from_t - 1e-9 * max(1.0, abs(from_t))
-    dist = _column(result, "dist_path")[window]
+    dist = _column(result, column)[window]
     return {
-        "dist_path_max": _num(np.max(dist)) if dist.size else None,
-        "dist_path_mean": _num(np.mean(dist)) if dist.size else None,
+        f"{key}_max": _num(np.max(dist)) if dist.size else None,
+        f"{key}_mean": _num(np.mean(dist)) if dist.size else None,
     }
 
 

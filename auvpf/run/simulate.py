@@ -78,13 +78,13 @@ from auvpf.core.records import (
 from auvpf.integrators import INTEGRATORS
 from auvpf.integrators.adaptive import integrate_adaptive
 from auvpf.integrators.fixed import integrate
-from auvpf.integrators.tableaus import Tableau
 from auvpf.integrators.segments import segments_for
+from auvpf.integrators.tableaus import Tableau
 from auvpf.layout import MEASURED_COLUMNS, TRAJECTORY_COLUMNS
 from auvpf.paths.geometry import path_errors
 from auvpf.run.problem import build_problem
-from auvpf.sensing.driver import SampledRun, run_ticks
 from auvpf.sensing import SENSOR_GROUPS
+from auvpf.sensing.driver import SampledRun, run_ticks
 from auvpf.sensing.model import G_LOST, G_UPDATES, S_RATE, SenseWork, new_sense_work
 
 __all__ = [
@@ -485,5 +485,5 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         peaks=peak_figures(prob, res),
         path_errors=errors[:, 1:],
         arrived=res.code == ARRIVED,
-        sensing=None if not prob.sampled else sensing_figures(prob, res.sensing),
+        sensing=None if not prob.sampled else {"preset": mission.sensing.preset, **sensing_figures(prob, res.sensing)},
     )

@@ -24,6 +24,7 @@ from typing import NamedTuple
 
 from numba import njit
 
+from auvpf.actuators import ACT_IDEAL
 from auvpf.actuators.limited import A_UF
 from auvpf.controllers.interface import ATU, FOLLOW, TURN
 from auvpf.core.borrow import borrowed
@@ -32,7 +33,6 @@ from auvpf.core.guards import _guard, start_ok, turn_again
 from auvpf.core.output import NCOL, _peaks, _record
 from auvpf.core.records import F_SWITCH, F_T, F_T0, I_PHASE
 from auvpf.core.stepper import _all_finite, _clip_estimates, _stop
-from auvpf.actuators import ACT_IDEAL
 from auvpf.integrators.segments import advance
 from auvpf.layout import X_S, X_TH
 from auvpf.sensing.measure import sense
@@ -147,7 +147,10 @@ def run_ticks(st, k_begin, k_end, row, models, gd, seg, run, sw, out, work):
         if code != 0:
             return code, k, _halt(code, st, held, sw, out, work, row)
         t_next = run.t_end if k + 1 >= run.n_ticks else min(run.t_end, run.t0 + (k + 1) / run.sm.rate)
+        last = k + 1 >= run.n_ticks
         while True:
+            if not last and t >= t_next - TIME_TOL:
+                break  # the next tick evaluates, checks and records at t_next, after its measurement
             while iq[I_COUNT] > 0 and q[iq[I_HEAD], Q_T] <= t + TIME_TOL:  # the commands due act
                 for i in range(4):
                     sw.applied[i] = q[iq[I_HEAD], 1 + i]
