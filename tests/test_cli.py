@@ -670,6 +670,7 @@ def test_schema_mission_is_json_with_the_mission_sections():
         "disturbance",
         "current",
         "actuators",
+        "sensing",
         "simulation",
     }
     assert "Surge mass" in schema["$defs"]["Vehicle"]["properties"]["m11"]["description"]
