@@ -39,7 +39,7 @@ The conversion from these models to the packed arrays of the numerical core happ
 in one place only: :func:`auvpf.run.problem.build_problem`."""
 
 from auvpf.config.actuators import INPUTS, ActuatorInput, Actuators
-from auvpf.config.base import AXES, ConfigError, StrictModel, printable
+from auvpf.config.base import AXES, DIMENSIONLESS, ConfigError, StrictModel, field, printable, unit_of
 from auvpf.config.disturbance import AxisDisturbance, Disturbance, Sinusoid
 from auvpf.config.gains import (
     CONTROLLER_KINDS,
@@ -53,16 +53,20 @@ from auvpf.config.gains import (
 from auvpf.config.loading import (
     file_kind,
     gains_rule,
+    gains_schema,
     load_file,
     load_gains,
     load_mission,
     load_vehicle,
     mission_from_mapping,
     mission_schema,
+    radian_warnings,
     resolve_path,
     resolved_mission_dict,
     switch_controller,
+    vehicle_schema,
     with_controller,
+    with_overrides,
 )
 from auvpf.config.messages import FILE_PARTS, format_errors, located
 from auvpf.config.mission import Initial, Mission
@@ -102,6 +106,9 @@ __all__ = [
     "located",
     "resolve_path",
     "StrictModel",
+    "DIMENSIONLESS",
+    "field",
+    "unit_of",
     "FILE_PARTS",
     "ConfigError",
     "DEFAULT_CORNER_RADIUS",
@@ -155,5 +162,9 @@ __all__ = [
     "load_gains",
     "mission_from_mapping",
     "mission_schema",
+    "vehicle_schema",
+    "with_overrides",
+    "radian_warnings",
+    "gains_schema",
     "resolved_mission_dict",
 ]

@@ -73,27 +73,32 @@ class SensorGroup(_Strict):
 
     sigma: PerAxis = Field(
         0.0,
+        json_schema_extra={"unit": "m (position), rad (attitude), m/s (velocity) or rad/s (angular_rate)"},
         description="Standard deviation of the white noise of each update, a scalar or one value per axis; in the "
         "group's unit (position m, attitude rad, velocity m/s, angular_rate rad/s); >= 0; default 0.",
     )
     rate: Pos | None = Field(
         None,
+        json_schema_extra={"unit": "Hz"},
         description="Update rate, Hz; at most the control rate (the controller reads at most one update a tick); "
         "default: the control rate. Between updates the last value is held.",
     )
     dropout: Num = Field(
         0.0,
+        json_schema_extra={"unit": "dimensionless"},
         ge=0,
         lt=1,
         description="Probability that an update is lost (the last value is then held), dimensionless, in [0, 1).",
     )
     bias: PerAxis = Field(
         0.0,
+        json_schema_extra={"unit": "m (position), rad (attitude), m/s (velocity) or rad/s (angular_rate)"},
         description="Standard deviation of the bias, a scalar or one value per axis, in the group's unit; >= 0; "
         "default 0. A Gauss-Markov process of time constant bias_tau, or a constant drawn once per run.",
     )
     bias_tau: Pos | Annotated[list[Pos | None], Field(min_length=3, max_length=3)] | None = Field(
         None,
+        json_schema_extra={"unit": "s"},
         description="Time constant of the Gauss-Markov bias, s (> 0), a scalar or one value per axis (null: that "
         "axis's bias is a constant drawn once per run); absent: every axis's bias is constant.",
     )
@@ -138,13 +143,25 @@ class Sensing(_Strict):
         description="A shipped set of sensor figures (configs/sensing/NAME.yaml: survey_grade, low_cost); the "
         "groups given beside it replace the preset's fields one by one.",
     )
-    control_rate: Pos = Field(20.0, description="Rate of the controller, Hz: it runs at t = k / control_rate.")
+    control_rate: Pos = Field(
+        20.0,
+        json_schema_extra={"unit": "Hz"},
+        description="Rate of the controller, Hz: it runs at t = k / control_rate.",
+    )
     delay: NonNeg = Field(
         0.0,
+        json_schema_extra={"unit": "s"},
         description=f"s: a command acts this long after the measurement it was computed from; at most "
         f"{MAX_DELAY_PERIODS} control periods.",
     )
-    seed: int = Field(0, ge=0, lt=2**63, strict=True, description="Seed of the noise: a seed repeats bit for bit.")
+    seed: int = Field(
+        0,
+        json_schema_extra={"unit": "dimensionless"},
+        ge=0,
+        lt=2**63,
+        strict=True,
+        description="Seed of the noise: a seed repeats bit for bit.",
+    )
     position: SensorGroup | None = _GROUP_FIELD["position"]
     attitude: SensorGroup | None = _GROUP_FIELD["attitude"]
     velocity: SensorGroup | None = _GROUP_FIELD["velocity"]
