@@ -395,6 +395,9 @@ def resolved_mission_dict(mission: Mission) -> dict:
         del d["gains"]["u_approach_max"]
     if d.get("gains_for") is None:  # resolved.yaml as before the key existed
         d.pop("gains_for", None)
+    for key in ("s_law", "cone_angles"):  # the law of s' (issue 20), left out while unset
+        if d["speed"].get(key, 0.0) is None:
+            del d["speed"][key]
     if mission.actuators is None:
         del d["actuators"]  # ideal actuators: resolved.yaml as without the key
     else:

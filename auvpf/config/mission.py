@@ -270,3 +270,11 @@ class Mission(_Strict):
             return list(self.disturbance.assumed_bound)
         axes = self.disturbance_axes()
         return [axes[a].bound() for a in AXES]
+
+    @property
+    def s_law(self) -> str:
+        """The law of s' in effect (do_pan): ``speed.s_law``, or unset 'cone' in a mission with a
+        current and '13.43' in still water (docs/controller.md section 4.17)."""
+        if self.speed.s_law is not None:
+            return self.speed.s_law
+        return "cone" if self.current is not None else "13.43"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
 from pydantic import (
@@ -13,10 +14,47 @@ from pydantic import (
 
 from auvpf.config.base import Num, _Check, _f, _Strict, _tag
 
-__all__ = ["Speed", "ArrivalSpeed", "SpeedLaw"]
+__all__ = ["Speed", "ArrivalSpeed", "SpeedLaw", "S_LAWS", "CONE_ANGLES"]
+
+S_LAWS = ("13.43", "cone")
+"""The laws of s' (do_pan): (13.43) as printed, or the cone law (docs/controller.md section 4.17)."""
+
+CONE_ANGLES = (0.5, 1.0)
+"""rad: the default (lambda_in, lambda_out) of the cone law."""
 
 
-class Speed(_Strict):
+class _SLaw(_Strict):
+    s_law: Literal[S_LAWS] | None = Field(
+        None,
+        description="The law of the path parameter's rate s' (the chapter's controller): '13.43' as printed, or 'cone' "
+        "(docs/controller.md section 4.17): as 13.43 while the error vector p_e lies within lambda_in of the path "
+        "tangent, and without waiting (for d_e or for gamma) beyond lambda_out, so that the line of sight cannot "
+        "swing through the path normal. Unset: 'cone' in a mission with a current, '13.43' without.",
+    )
+    cone_angles: Annotated[list[Num], Field(min_length=2, max_length=2)] | None = Field(
+        None,
+        description=f"The cone law's [lambda_in, lambda_out], rad, 0 < lambda_in < lambda_out < pi/2, lambda the "
+        f"angle between p_e and the path tangent p_d'; unset: {list(CONE_ANGLES)}.",
+    )
+
+    @field_validator("cone_angles")
+    @classmethod
+    def _cone(cls, v: list[float] | None) -> list[float] | None:
+        if v is not None and not 0.0 < v[0] < v[1] < 0.5 * math.pi:
+            raise _Check(
+                f"[{v[0]:g}, {v[1]:g}] rad is not an opening cone (expected 0 < lambda_in < lambda_out < "
+                f"pi/2 = {0.5 * math.pi:.4f} rad)"
+            )
+        return v
+
+    @property
+    def angles(self) -> tuple[float, float]:
+        """(lambda_in, lambda_out), rad."""
+        a = self.cone_angles if self.cone_angles is not None else CONE_ANGLES
+        return float(a[0]), float(a[1])
+
+
+class Speed(_SLaw):
     """u0(t, d_e) = u0_star (1 - chi1 exp(-chi2 (t - t0))) exp(-chi3 d_e)  (13.44)."""
 
     law: Literal["13.44"] = Field("13.44", description="Speed law of the virtual vessel: (13.44).")
@@ -34,7 +72,7 @@ class Speed(_Strict):
         return v
 
 
-class ArrivalSpeed(_Strict):
+class ArrivalSpeed(_SLaw):
     """u0 = u0_star (1 - exp(-chi1 d_ep)) exp(-chi2 d_e)  (13.96): the virtual vessel stops
     at the end point. d_ep is |p_d(s) - p_p| for parking and the path length left to the
     last waypoint for waypoints."""

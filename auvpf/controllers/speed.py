@@ -11,7 +11,7 @@ from numba import njit
 
 from auvpf.controllers import errors
 
-__all__ = ["SpeedLaw", "U0_PATH", "U0_PARK", "U0_ARRIVE", "u0_law", "distance_to_end"]
+__all__ = ["SpeedLaw", "U0_PATH", "U0_PARK", "U0_ARRIVE", "S_CHAPTER", "S_CONE", "u0_law", "distance_to_end"]
 
 
 class SpeedLaw(NamedTuple):
@@ -24,6 +24,14 @@ class SpeedLaw(NamedTuple):
     chi3: float  # 13.44: 1/m; 13.96: unused (0)
     p_p: tuple[float, float, float]  # m, parking point (U0_PARK)
     s_end: float  # path parameter of the final point (U0_ARRIVE)
+    s_law: int = 0  # S_CHAPTER: s' of (13.43); S_CONE: the cone law (controllers.do_pan.cone)
+    cone_in: float = 1.0  # cos(lambda_in): the cone law is (13.43) while cos(lambda) >= cone_in
+    cone_out: float = 0.0  # cos(lambda_out): no wait while cos(lambda) <= cone_out
+
+
+S_CHAPTER, S_CONE = 0, 1
+"""The law of s' in path following (do_pan): (13.43) as printed, or the cone law of
+docs/controller.md section 4.17 (:mod:`auvpf.controllers.do_pan.cone`)."""
 
 
 U0_PATH, U0_PARK, U0_ARRIVE = 0, 1, 2

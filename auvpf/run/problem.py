@@ -13,7 +13,7 @@ from auvpf.config import AXES, Mission
 from auvpf.config.actuators import RATE_ONLY_LAG
 from auvpf.controllers import CONTROLLERS
 from auvpf.controllers.interface import FOLLOW
-from auvpf.controllers.speed import SpeedLaw
+from auvpf.controllers.speed import S_CHAPTER, S_CONE, SpeedLaw
 from auvpf.core.guards import (
     AE_STAR,
     DE_STAR,
@@ -146,8 +146,12 @@ def _path_and_speed(mission: Mission):
     sp = mission.speed
     mp = mission_path(mission)
     chi3 = float(sp.chi3) if sp.law == "13.44" else 0.0
+    cone = mission.s_law == "cone" and CONTROLLERS[mission.controller].chapter
+    lam_in, lam_out = sp.angles
     speed = SpeedLaw(kind=int(mp.u0_kind), u0_star=float(sp.u0_star), chi1=float(sp.chi1), chi2=float(sp.chi2),
-                     chi3=chi3, p_p=_three(mp.end_point), s_end=float(mp.s_end))  # fmt: skip
+                     chi3=chi3, p_p=_three(mp.end_point), s_end=float(mp.s_end),
+                     s_law=S_CONE if cone else S_CHAPTER, cone_in=math.cos(lam_in) if cone else 1.0,
+                     cone_out=math.cos(lam_out) if cone else 0.0)  # fmt: skip
     return mp, speed
 
 

@@ -40,8 +40,9 @@ from numba import njit
 
 from auvpf.controllers import errors
 from auvpf.controllers.do_pan.attitude import attitude_input, attitude_virtual_control, regressors
+from auvpf.controllers.do_pan.cone import cone_rate, cone_rate_dot
 from auvpf.controllers.do_pan.parameters import N1, N2
-from auvpf.controllers.do_pan.surge import surge_input, surge_virtual_control
+from auvpf.controllers.do_pan.surge import surge_input, surge_virtual_control, surge_virtual_control_any
 from auvpf.controllers.errors import error_coordinates, error_rates
 from auvpf.controllers.interface import (
     AAE,
@@ -69,7 +70,7 @@ from auvpf.controllers.interface import (
     AVT3,
     FOLLOW,
 )
-from auvpf.controllers.speed import SpeedLaw, distance_to_end, u0_law
+from auvpf.controllers.speed import S_CONE, SpeedLaw, distance_to_end, u0_law
 from auvpf.layout import (
     X_S,
 )
@@ -153,7 +154,12 @@ def control(t, x, phase, t0, cm, work, dth, aw=(1.0, 1.0, 1.0, 1.0)):
     follow = phase == FOLLOW
     dep, ddep_ds = distance_to_end(x[X_S], e, sl)
     u0, du0_dt, du0_dde, du0_ddep = u0_law(t, t0, de, dep, sl)  # (13.44) or (13.96)
-    sd = a1 * u0 / (de * sig) if follow else 0.0  # s' (13.43); the virtual vessel waits in TURN
+    cone = follow and sl.s_law == S_CONE
+    if cone:  # the cone law (docs/controller.md section 4.17)
+        rate = cone_rate(t, t0, e, dep, sl)
+        sd = rate[0]
+    else:
+        sd = a1 * u0 / (de * sig) if follow else 0.0  # s' (13.43); the virtual vessel waits in TURN
     # p_e' = p_d' s' - J1 v1 (from 13.10 and 13.1)
     qx = x1 * sd - (R[0] * u + R[1] * v + R[2] * w)
     qy = y1 * sd - (R[3] * u + R[4] * v + R[5] * w)
@@ -164,7 +170,11 @@ def control(t, x, phase, t0, cm, work, dth, aw=(1.0, 1.0, 1.0, 1.0)):
     if follow:
         # u0' with d_e's part lumped in (text after 13.47), and d_ep's for (13.96)
         du0 = du0_dt + du0_dde * ed[errors.DDE] + du0_ddep * ddep_ds * sd
-        ud, ut, dudv, dudw, udk, dsd = surge_virtual_control(x, e, ed, sd, u0, du0, gains)
+        if cone:
+            dsd = cone_rate_dot(e, ed, sd, ddep_ds, rate, sl)
+            ud, ut, dudv, dudw, udk = surge_virtual_control_any(x, e, ed, sd, dsd, gains)
+        else:
+            ud, ut, dudv, dudw, udk, dsd = surge_virtual_control(x, e, ed, sd, u0, du0, gains)
         tau_u = surge_input(x, ud, ut, dudv, dudw, udk, gains, bound, mu, dth)
         if aw[0] < 1.0:  # the anti-windup of the surge loop
             for j in range(N1 + N2):

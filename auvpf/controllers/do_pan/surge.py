@@ -12,7 +12,7 @@ from auvpf.controllers import errors
 from auvpf.controllers.do_pan.parameters import N1, O1, O2
 from auvpf.controllers.projection import proj
 
-__all__ = ["approach_term", "surge_virtual_control", "surge_input"]
+__all__ = ["approach_term", "surge_virtual_control", "surge_virtual_control_any", "surge_input"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -61,6 +61,32 @@ def surge_virtual_control(x, e, ed, sd, u0, du0, gains):
     # s'' along the same direction (needed by v2d')
     dsd = (da1 * u0 + a1 * du0) / (de * sig) - sd * (dde / de + dsig / sig)
     return ud, ut, dudv, dudw, udk, dsd
+
+
+@njit(cache=True, error_model="numpy")
+def surge_virtual_control_any(x, e, ed, sd, dsd, gains):
+    """:func:`surge_virtual_control` for any law of s' that does not depend on nu (the cone
+    law, :mod:`auvpf.controllers.do_pan.cone`): the look-ahead term of (13.42) is written
+    rho s'/a1, which is u0 rho/(d_e sigma) for (13.43) and keeps (13.46) for every s'
+    (docs/controller.md section 4.17); ``dsd`` = s''. Returns (u_d, u~, du_d/dv, du_d/dw,
+    known u_d')."""
+    u, v, w = x[6], x[7], x[8]
+    de, a1, a2, a3 = e[errors.DE], e[errors.A1], e[errors.A2], e[errors.A3]
+    rho = e[errors.RHO]
+    x2, y2, z2 = e[errors.PD + 6], e[errors.PD + 7], e[errors.PD + 8]
+    dde = ed[errors.DDE]
+    da1, da2, da3 = ed[errors.DA1], ed[errors.DA2], ed[errors.DA3]
+    drho = ed[errors.DRHO_P] + (e[errors.XE] * x2 + e[errors.YE] * y2 + e[errors.ZE] * z2) * sd
+    appr, dappr = approach_term(de, gains)
+    lat = a2 * v + a3 * w
+    look = rho * sd / a1
+    ud = appr - lat / a1 + look  # (13.42) with the look-ahead term of any s'
+    ut = u - ud  # (13.41)
+    dudv = -a2 / a1
+    dudw = -a3 / a1
+    dlook = (drho * sd + rho * dsd) / a1 - look * da1 / a1
+    udk = dappr * dde - ((da2 * v + da3 * w) * a1 - lat * da1) / (a1 * a1) + dlook
+    return ud, ut, dudv, dudw, udk
 
 
 @njit(cache=True, error_model="numpy")
