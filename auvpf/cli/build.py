@@ -67,6 +67,9 @@ def _start_problems(file: Path | None, mission: Mission, prob=None, where=None) 
     from auvpf.run import feasibility, problem
 
     if prob is None:
+        from auvpf.run.currents import derive
+
+        mission, _ = derive(mission)
         prob, _ = feasibility.prepare(problem.build_problem(mission), mission)
     failure = feasibility.start_failure(prob)
     if failure is None:
@@ -558,13 +561,17 @@ def check(mission: Path | None, target, heading, pitch, points, radius, corners,
                  save=save)  # fmt: skip
     m, where = _mission_or_build("check", mission, o, None)
     from auvpf.run import feasibility, problem
+    from auvpf.run.currents import derive, format_derived
 
     compile_notice(None)
     try:
+        m, derived = derive(m)
         prob, conditions = feasibility.prepare(problem.build_problem(m), m)
     except ConfigError as exc:
         raise InputError(exc.messages) from None
     click.echo(feasibility.format_conditions(conditions, prob, m))
+    if derived:
+        click.echo(format_derived(derived))
     problems = _start_problems(mission, m, prob, where)
     if problems:
         raise InputError(problems)

@@ -23,6 +23,7 @@ __all__ = [
     "ConstantCurrent",
     "GaussMarkovCurrent",
     "CurrentSpec",
+    "Envelope",
 ]
 
 # --------------------------------------------------------------------------- current
@@ -63,7 +64,29 @@ class CurrentProcess(_Strict):
 DepthProfile = Annotated[list[Annotated[list[Num], Field(min_length=2, max_length=2)]], Field(min_length=2)]
 
 
+class Envelope(_Strict):
+    """The currents a mission is designed for (docs/controller.md section 8.4): every current of
+    horizontal speed at most ``speed`` flowing toward a direction of the sector ``directions``,
+    with a vertical part of at most ``vertical``. The derived disturbance bound
+    (disturbance.assumed_bound: auto), the steerage turn and the start checks use it in place
+    of the mission's own current: one design for a Monte Carlo or a grid of currents."""
+
+    speed: NonNeg = Field(description="Largest horizontal speed of the current, m/s.")
+    vertical: NonNeg = Field(0.0, description="Largest magnitude of the current's vertical part, m/s.")
+    directions: Annotated[list[Num], Field(min_length=2, max_length=2)] | None = Field(
+        None,
+        description="[from, to], rad: the sector of the directions the current flows toward (from north toward "
+        "east), swept clockwise from 'from' to 'to'; unset: every direction. It tightens the bounds only on "
+        "paths of a limited range of headings (a line), never on a helix or a survey.",
+    )
+
+
 class _CurrentCommon(_Strict):
+    envelope: Envelope | None = Field(
+        None,
+        description="The envelope of currents the mission is designed for (speed, vertical, directions; m/s, "
+        "m/s, rad); unset: the mission's own current (its largest speed, vertical part and depth factor).",
+    )
     depth_profile: DepthProfile | None = Field(
         None,
         description="[[depth (m, z down), speed factor], ...], depths strictly increasing, factors >= 0: the "

@@ -48,10 +48,12 @@ class Disturbance(_Strict):
     axes: dict[Literal["u", "v", "w", "p", "q", "r"], AxisDisturbance] = Field(
         default_factory=dict, description="Per-axis disturbance; missing axes are zero."
     )
-    assumed_bound: Annotated[list[NonNeg], Field(min_length=6, max_length=6)] | None = Field(
+    assumed_bound: Annotated[list[NonNeg], Field(min_length=6, max_length=6)] | Literal["auto"] | None = Field(
         None,
-        description="tau_E^max per axis (u, v, w, p, q, r) known to the controller, N and N m; "
-        "default: the true bound of the applied disturbance.",
+        description="tau_E^max per axis (u, v, w, p, q, r) known to the controller, N and N m; 'auto': the true "
+        "bound of the applied disturbance plus the bound of the equivalent disturbance that the current's "
+        "envelope adds to (13.1) (docs/controller.md section 8.4; auvpf check prints each term). Unset: 'auto' "
+        "in a mission with a current, else the true bound of the applied disturbance.",
     )
 
     @model_validator(mode="after")

@@ -395,6 +395,8 @@ def resolved_mission_dict(mission: Mission) -> dict:
         del d["gains"]["u_approach_max"]
     if d.get("gains_for") is None:  # resolved.yaml as before the key existed
         d.pop("gains_for", None)
+    if d.get("current") is not None and d["current"].get("envelope", 0.0) is None:  # issue 20, unset
+        del d["current"]["envelope"]
     for key in ("s_law", "cone_angles"):  # the law of s' (issue 20), left out while unset
         if d["speed"].get(key, 0.0) is None:
             del d["speed"][key]

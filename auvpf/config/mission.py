@@ -37,9 +37,17 @@ __all__ = ["Initial", "Mission"]
 # --------------------------------------------------------------------------- mission parts
 class Initial(_Strict):
     position: Vec3 = Field(description="eta_1(t0) = (x, y, z), earth frame NED, m.")
-    attitude: Vec3 = Field(description="eta_2(t0) = (phi, theta, psi), rad; theta positive nose up.")
-    velocity: Annotated[list[Num], Field(min_length=6, max_length=6)] = Field(
-        [0.0] * 6, description="(u, v, w, p, q, r)(t0), body frame, m/s and rad/s."
+    attitude: Vec3 | Literal["auto"] = Field(
+        description="eta_2(t0) = (phi, theta, psi), rad; theta positive nose up. 'auto' (with velocity: auto): "
+        "the crab attitude at the path point nearest the start, phi = 0 and the heading and pitch at which the "
+        "speed through the water along the body axis and the current give a velocity over the ground along "
+        "the path (docs/controller.md section 8.5)."
+    )
+    velocity: Annotated[list[Num], Field(min_length=6, max_length=6)] | Literal["auto"] = Field(
+        [0.0] * 6,
+        description="(u, v, w, p, q, r)(t0), body frame, velocity over the ground, m/s and rad/s. 'auto': cruising "
+        "through the water, nu = (U, 0, 0) + R^T V_c(t0) with U = |u0*| (m/s), "
+        "no rates; with attitude: auto, the crab start's velocity (docs/controller.md section 8.5).",
     )
     s: Num | Literal["auto"] = Field(
         "auto",
@@ -61,12 +69,26 @@ class Initial(_Strict):
 
     @field_validator("attitude")
     @classmethod
-    def _pitch(cls, v: list[float]) -> list[float]:
-        if abs(v[1]) >= 0.5 * math.pi:
+    def _pitch(cls, v: list[float] | str) -> list[float] | str:
+        if v != "auto" and abs(v[1]) >= 0.5 * math.pi:
             raise _Check(
                 f"theta = {v[1]!r} rad is at or beyond pi/2, where J2 (13.2) is singular (expected |theta| < 1.5708)"
             )
         return v
+
+    @model_validator(mode="after")
+    def _auto_pair(self) -> Initial:
+        if self.attitude == "auto" and self.velocity != "auto":
+            raise ValueError(
+                "initial.attitude: 'auto' is the crab attitude for a start cruising through the water (expected "
+                "initial.velocity: auto as well, or a given attitude)"
+            )
+        return self
+
+    @property
+    def derived(self) -> bool:
+        """Whether the start is given in numbers (no 'auto' attitude or velocity left)."""
+        return self.attitude != "auto" and self.velocity != "auto"
 
 
 class Mission(_Strict):
@@ -265,16 +287,28 @@ class Mission(_Strict):
         return {ax: d.axes.get(ax, AxisDisturbance()) for ax in AXES}
 
     def disturbance_bound(self) -> list[float]:
-        """tau_E^max per axis as the controller knows it (13.9)."""
-        if self.disturbance.assumed_bound is not None:
+        """tau_E^max per axis as the controller knows it (13.9): ``assumed_bound`` when given in
+        numbers, else the true bound of the applied disturbance. ``assumed_bound: auto`` (the
+        default in a current) adds the current's part, derived by
+        :func:`auvpf.run.currents.derive`, which writes the numbers into the mission it returns."""
+        if isinstance(self.disturbance.assumed_bound, list):
             return list(self.disturbance.assumed_bound)
+        return self.applied_bound()
+
+    def applied_bound(self) -> list[float]:
+        """The true bound of the applied disturbance per axis (13.9), N and N m."""
         axes = self.disturbance_axes()
         return [axes[a].bound() for a in AXES]
 
     @property
+    def bound_is_auto(self) -> bool:
+        """``disturbance.assumed_bound`` is derived from the current: 'auto', or unset in a current."""
+        ab = self.disturbance.assumed_bound
+        return ab == "auto" or (ab is None and self.current is not None)
+
+    @property
     def s_law(self) -> str:
-        """The law of s' in effect (do_pan): ``speed.s_law``, or unset 'cone' in a mission with a
-        current and '13.43' in still water (docs/controller.md section 4.17)."""
+        """The law of s' in effect: ``speed.s_law``, or unset 'cone' in a current and '13.43' in still water."""
         if self.speed.s_law is not None:
             return self.speed.s_law
         return "cone" if self.current is not None else "13.43"

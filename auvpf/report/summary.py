@@ -128,6 +128,13 @@ def summarise(result: Any) -> dict:
       ``model``, ``mean`` [north, east, down] (m/s), ``speed_mean`` and ``speed_max``, the
       mean and largest |V_c| (m/s).
 
+    * ``derived`` (missions that leave values to derive, :func:`auvpf.run.currents.derive`):
+      ``disturbance``: ``applied`` (the applied disturbance's bound), ``current`` (the
+      envelope, the assumed set of the motion, the bound of each axis and its ``terms``, N
+      and N m; null in still water) and ``assumed_bound``, their sum, the bound the
+      controller used; ``start``: the derived ``attitude`` and ``velocity``, the speed
+      through the water and the current at the start.
+
     The last three are read with defaults (null, [], null) from results that lack them.
     """
     peaks = result.peaks
@@ -159,6 +166,7 @@ def summarise(result: Any) -> dict:
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
         **_current_metrics(result),
+        **({"derived": _jsonable(result.derived)} if getattr(result, "derived", None) else {}),
     }
 
 

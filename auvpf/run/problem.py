@@ -88,7 +88,12 @@ def build_problem(mission: Mission) -> Problem:
     controller's states and constants from its kind's setup
     (:class:`auvpf.controllers.ControllerKind`). With ``initial.s: auto`` the returned x0
     holds s = 0 and phase0 = FOLLOW; call :func:`auvpf.run.feasibility.prepare` (as
-    :func:`auvpf.run.simulate.run` does) to choose s(t0) and the phase."""
+    :func:`auvpf.run.simulate.run` does) to choose s(t0) and the phase. A mission with
+    values to derive (``auto``, or the bound of a current) is first derived
+    (:func:`auvpf.run.currents.derive`); pass the derived mission on to ``prepare``."""
+    from auvpf.run.currents import derive
+
+    mission, _ = derive(mission)  # every 'auto' in numbers (the same mission when there is none)
     kind = CONTROLLERS[mission.controller]
     mp, speed = _path_and_speed(mission)
     cs = kind.make_setup(mission, speed, mp.kind, mp.prm)

@@ -141,6 +141,7 @@ class SimResult:
     estimate_bound: np.ndarray | None = None  # omega_M of each estimate (13.52), as estimate_nominal
     path_errors: np.ndarray | None = None  # (rows, 3): PATH_ERROR_COLUMNS of each saved sample
     arrived: bool = False  # the run ended by waypoints.end_within (core.ARRIVED) at t_end
+    derived: dict = field(default_factory=dict)  # what run.currents.derive derived, and from what
 
 
 COLD_COMPILE_S = 25
@@ -363,9 +364,12 @@ def peak_figures(prob: Problem, res: Integration) -> dict:
 
 
 def run(mission: Mission, progress: Callable[[int, int], None] | None = None) -> SimResult:
-    """Simulate a mission end to end: pack it, choose the start (section 13.5), integrate."""
+    """Simulate a mission end to end: derive what it leaves to derive
+    (:func:`auvpf.run.currents.derive`), pack it, choose the start (section 13.5), integrate."""
+    from auvpf.run.currents import derive
     from auvpf.run.feasibility import prepare
 
+    mission, derived = derive(mission)
     prob, conditions = prepare(build_problem(mission), mission)
     res = simulate_problem(prob, progress=progress)
     traj = res.traj
@@ -429,4 +433,5 @@ def run(mission: Mission, progress: Callable[[int, int], None] | None = None) ->
         peaks=peak_figures(prob, res),
         path_errors=errors[:, 1:],
         arrived=res.code == ARRIVED,
+        derived=derived,
     )
