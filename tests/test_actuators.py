@@ -150,8 +150,9 @@ def test_speed_scaled_moment_limits(current):
     u_ref = 3.0
     spec = {"tau_p": {"max": 200.0}, "tau_q": {"max": 200.0}, "tau_r": {"max": 200.0}, "scale_with_speed": u_ref}
     m = helix_mission(duration=20.0)
-    if current is not None:
-        m = m.model_copy(update={"current": ConstantCurrent(model="constant", velocity=current)})
+    if current is not None:  # the chapter's law of s' (13.43), whose run drives the commands beyond the limit
+        m = m.model_copy(update={"current": ConstantCurrent(model="constant", velocity=current),
+                                 "speed": m.speed.model_copy(update={"s_law": "13.43"})})  # fmt: skip
     res = run(with_actuators(m, **spec))
     tr = res.trajectory
     c = dict(zip(TRAJECTORY_COLUMNS, tr.T, strict=True))
