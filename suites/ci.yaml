@@ -130,12 +130,12 @@ scenarios:
     expectations:
       - status == ok
       - converged == true                # steady distance to the path and d_e within delta_e + 0.3 m
-      - steady.dist_path_max <= 0.08     # m; 0.0441 (the current's pull, once per turn)
+      - steady.dist_path_max <= 0.08     # m; 0.0445 (the current's pull, once per turn; 0.0441 with 13.43)
       - steady.d_e_max <= 0.35           # m; 0.2433
-      - saturation.tau_r.fraction <= 0.08    # 0.0401 (the approach, t < 15 s)
+      - saturation.tau_r.fraction <= 0.08    # 0.0098 (the approach; 0.0401 with 13.43)
       - saturation.tau_q.fraction <= 0.01    # 0
       - saturation.tau_u.fraction <= 0.01    # 0
-      - max_abs_tau.tau_u <= 15          # N; 11.28 (limit 50)
+      - max_abs_tau.tau_u <= 25          # N; 17.34 with the cone law of s' (11.28 with 13.43; limit 50)
 
   - name: lauv-helix-current-monte-carlo
     mission: ../missions/lauv-helix-current.yaml

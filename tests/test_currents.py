@@ -137,7 +137,9 @@ def test_the_plant_holds_on_a_simulated_trajectory_with_a_current():
     h = 0.0005
     m = helix_mission(vehicle=DISTINCT, duration=5.0, step=h, output_step=h)
     spec = ConstantCurrent(model="constant", velocity=[0.3, -0.4, 0.05], depth_profile=[[-100.0, 1.5], [100.0, 0.5]])
-    m = m.model_copy(update={"current": spec})
+    # the bound it was written for, the applied disturbance's (a bound derived from this current: mismatch 0.66)
+    bound = m.applied_bound()
+    m = m.model_copy(update={"current": spec, "disturbance": m.disturbance.model_copy(update={"assumed_bound": bound})})
     r = simulate.run(m)
     assert r.status == "ok", r.reason
     tr = r.trajectory

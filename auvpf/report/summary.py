@@ -128,12 +128,9 @@ def summarise(result: Any) -> dict:
       ``model``, ``mean`` [north, east, down] (m/s), ``speed_mean`` and ``speed_max``, the
       mean and largest |V_c| (m/s).
 
-    * ``derived`` (missions that leave values to derive, :func:`auvpf.run.currents.derive`):
-      ``disturbance``: ``applied`` (the applied disturbance's bound), ``current`` (the
-      envelope, the assumed set of the motion, the bound of each axis and its ``terms``, N
-      and N m; null in still water) and ``assumed_bound``, their sum, the bound the
-      controller used; ``start``: the derived ``attitude`` and ``velocity``, the speed
-      through the water and the current at the start.
+    * ``derived`` (values derived by :func:`auvpf.run.currents.derive`): ``disturbance``
+      (``applied``, ``current``: envelope, set, ``bounds`` and ``terms``; ``assumed_bound``,
+      N and N m) and ``start`` (``attitude``, ``velocity``; docs/controller.md 8.4, 8.5).
 
     The last three are read with defaults (null, [], null) from results that lack them.
     """
