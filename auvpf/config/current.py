@@ -14,7 +14,7 @@ from pydantic import (
     field_validator,
 )
 
-from auvpf.config.base import NonNeg, Num, Pos, Vec3, _Check, _Strict
+from auvpf.config.base import DIMENSIONLESS, NonNeg, Num, Pos, Vec3, _Check, _Strict, field
 
 __all__ = [
     "MAX_CURRENT_SAMPLES",
@@ -27,6 +27,9 @@ __all__ = [
 ]
 
 # --------------------------------------------------------------------------- current
+_OF_PROCESS = "m/s (speed) or rad (azimuth, elevation)"
+"""The unit of a value of a Gauss-Markov process: that of the quantity it draws."""
+
 MAX_CURRENT_SAMPLES = 5_000_000
 """The most samples of a Gauss-Markov current series (duration / current.step): 3 float64
 columns each, 120 MB at most."""
@@ -37,14 +40,14 @@ class CurrentProcess(_Strict):
     [min, max] (auvpf.environment.currents): stationary standard deviation sigma sqrt(T/2),
     autocorrelation exp(-|tau|/T)."""
 
-    mean: Num = Field(description="The value the process relaxes toward (m/s for the speed, rad for the angles).")
-    time_constant: Pos = Field(description="T, s: the correlation time.")
-    noise: NonNeg = Field(
-        description="sigma, the intensity of the white noise: m/s per sqrt(s) for the speed, rad per sqrt(s) "
-        "for the angles (stationary standard deviation sigma sqrt(T/2))."
+    mean: Num = field(unit=_OF_PROCESS, description="The value the process relaxes toward.")
+    time_constant: Pos = field(unit="s", description="T: the correlation time.")
+    noise: NonNeg = field(
+        unit="m/s per sqrt(s) (speed) or rad per sqrt(s) (azimuth, elevation)",
+        description="sigma, the intensity of the white noise (stationary standard deviation sigma sqrt(T/2)).",
     )
-    limits: Annotated[list[Num], Field(min_length=2, max_length=2)] = Field(
-        description="[min, max]: every sample is clipped to them; min <= mean <= max."
+    limits: Annotated[list[Num], Field(min_length=2, max_length=2)] = field(
+        unit=_OF_PROCESS, description="[min, max]: every sample is clipped to them; min <= mean <= max."
     )
 
     @field_validator("limits")
@@ -71,10 +74,11 @@ class Envelope(_Strict):
     (disturbance.assumed_bound: auto), the steerage turn and the start checks use it in place
     of the mission's own current: one design for a Monte Carlo or a grid of currents."""
 
-    speed: NonNeg = Field(description="Largest horizontal speed of the current, m/s.")
-    vertical: NonNeg = Field(0.0, description="Largest magnitude of the current's vertical part, m/s.")
-    directions: Annotated[list[Num], Field(min_length=2, max_length=2)] | None = Field(
+    speed: NonNeg = field(unit="m/s", description="Largest horizontal speed of the current.")
+    vertical: NonNeg = field(0.0, unit="m/s", description="Largest magnitude of the current's vertical part.")
+    directions: Annotated[list[Num], Field(min_length=2, max_length=2)] | None = field(
         None,
+        unit="rad",
         description="[from, to], rad: the sector of the directions the current flows toward (from north toward "
         "east), swept clockwise from 'from' to 'to'; unset: every direction. It tightens the bounds only on "
         "paths of a limited range of headings (a line), never on a helix or a survey.",
@@ -87,9 +91,10 @@ class _CurrentCommon(_Strict):
         description="The envelope of currents the mission is designed for (speed, vertical, directions; m/s, "
         "m/s, rad); unset: the mission's own current (its largest speed, vertical part and depth factor).",
     )
-    depth_profile: DepthProfile | None = Field(
+    depth_profile: DepthProfile | None = field(
         None,
-        description="[[depth (m, z down), speed factor], ...], depths strictly increasing, factors >= 0: the "
+        unit=f"[m, {DIMENSIONLESS}]",
+        description="[[depth (z down), speed factor], ...], depths strictly increasing, factors >= 0: the "
         "current is scaled by the factor interpolated linearly at the vehicle's depth, held at the end values "
         "outside the table; absent: factor 1 everywhere.",
     )
@@ -114,7 +119,7 @@ class ConstantCurrent(_CurrentCommon):
     section), optionally scaled by a depth profile."""
 
     model: Literal["constant"] = Field(description="constant: the same velocity at every time.")
-    velocity: Vec3 = Field(description="[north, east, down], m/s, earth frame NED.")
+    velocity: Vec3 = field(unit="m/s", description="[north, east, down], earth frame NED.")
 
 
 class GaussMarkovCurrent(_CurrentCommon):
@@ -133,11 +138,12 @@ class GaussMarkovCurrent(_CurrentCommon):
         description="Vertical direction, rad, positive upward (toward the surface), within [-pi/2, pi/2]; "
         "absent: 0, a horizontal current.",
     )
-    seed: int = Field(
-        0, ge=0, strict=True, description="Seed of numpy's random Generator: the same seed, the same current."
-    )
-    step: Pos = Field(
-        0.1, description="Sample step of the processes, s; the current is linear in time between the samples."
+    seed: int = field(
+        0, unit=DIMENSIONLESS, ge=0, strict=True,
+        description="Seed of numpy's random Generator: the same seed, the same current.",
+    )  # fmt: skip
+    step: Pos = field(
+        0.1, unit="s", description="Sample step of the processes; the current is linear in time between the samples."
     )
 
     @field_validator("speed")
