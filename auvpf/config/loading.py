@@ -500,6 +500,8 @@ def resolved_mission_dict(mission: Mission) -> dict:
     for key in ("s_law", "cone_angles"):  # the law of s' (issue 20), left out while unset
         if d["speed"].get(key, 0.0) is None:
             del d["speed"][key]
+    if mission.sensing is None:
+        del d["sensing"]  # continuous control: resolved.yaml as without the key
     if mission.actuators is None:
         del d["actuators"]  # ideal actuators: resolved.yaml as without the key
     else:
