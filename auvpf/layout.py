@@ -5,7 +5,7 @@ that the validated layer (:mod:`auvpf.config`), the output layer (:mod:`auvpf.re
 and the compiled one (:mod:`auvpf.controllers.do_pan.control`, :mod:`auvpf.core`) share them."""
 
 __all__ = [
-    "TRAJECTORY_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR", "THETA_NAMES",
+    "TRAJECTORY_COLUMNS", "DRIVE_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR", "THETA_NAMES",
     "THETA3_SHARED", "THETA3_ROW", "THETA4_ROW", "theta_expr", "N_SHARED", "N_ROW", "N_G_ROW", "X_S", "X_TH",
     "NX",
 ]  # fmt: skip
@@ -31,6 +31,14 @@ are the inputs that act on the plant (after the actuators, :mod:`auvpf.actuators
 tau_u_cmd..tau_r_cmd the controller's commands (N, N m); without the ``actuators`` mission
 key they are equal."""
 
+
+DRIVE_COLUMNS = (
+    "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+    "rudder", "stern", "rpm", "rudder_cmd", "stern_cmd", "rpm_cmd",
+)  # fmt: skip
+"""Columns of trajectory.csv of ``auvpf drive`` (open loop): the state (SI units, rad, as
+:data:`TRAJECTORY_COLUMNS`), the applied rudder and stern-plane angles (rad) and propeller
+speed (rpm), and the schedule's commands within the limits (``*_cmd``)."""
 
 VEHICLE_KEYS = (
     "m11", "m22", "m33", "m44", "m55", "m66",

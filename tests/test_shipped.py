@@ -97,7 +97,7 @@ def test_default_vehicle_and_gains_are_the_shipped_stand_in_files():
 def test_init_writes_every_example_and_the_helix_runs_from_there(tmp_path):
     res = runner().invoke(main, ["init", str(tmp_path / "demo")])
     assert res.exit_code == 0, res.output
-    assert res.stdout == (f"{tmp_path / 'demo'}: wrote configs/ (10 files), missions/ (7 files), suites/ (3 files); "
+    assert res.stdout == (f"{tmp_path / 'demo'}: wrote configs/ (11 files), missions/ (7 files), suites/ (3 files); "
                           f"run one with: auvpf run {tmp_path / 'demo' / 'missions' / 'helix.yaml'}\n")  # fmt: skip
     written = sorted(p.relative_to(tmp_path / "demo").as_posix() for p in (tmp_path / "demo").rglob("*") if p.is_file())
     assert written == originals()
@@ -121,7 +121,7 @@ def test_init_refuses_to_overwrite_unless_forced(tmp_path):
     assert res.exit_code == 2 and res.stdout == ""
     assert res.stderr == (
         f"auvpf: {demo} already holds configs/gains/alos_pid-lauv.yaml, configs/gains/alos_pid-remus100.yaml, "
-        "configs/gains/alos_pid.yaml and 17 more (use --force to overwrite them, or another "
+        "configs/gains/alos_pid.yaml and 18 more (use --force to overwrite them, or another "
         "folder); nothing written\n"
     )
     assert edited.read_text() == "# mine\n"

@@ -2,7 +2,7 @@
 and helpers that several commands share (:mod:`.common`), and one module per group of
 commands."""
 
-from auvpf.cli import batch, build, compare, files, run  # noqa: F401  (each registers its commands)
+from auvpf.cli import batch, build, compare, files, run, vehicle  # noqa: F401  (each registers its commands)
 from auvpf.cli.app import main
 
 __all__ = ["main"]

@@ -2,7 +2,10 @@
 
 This is the outside world of auvpf, one module per concept: :mod:`.vehicle`,
 :mod:`.gains`, :mod:`.path`, :mod:`.speed`, :mod:`.disturbance`, :mod:`.current`,
-:mod:`.actuators`, :mod:`.simulation` and :mod:`.mission` hold the schemas;
+:mod:`.actuators`, :mod:`.simulation` and :mod:`.mission` hold the schemas, with
+:mod:`.torpedo` (the full plant's vehicle file, ``auvpf drive``) and :mod:`.schedule`
+(its input schedule); :mod:`.nominal` derives the chapter's diagonal model from a full
+one (``auvpf nominal``);
 :mod:`.base` their common base and number types; :mod:`.yamlfile` the reading of YAML
 files within limits; :mod:`.messages` the wording of every problem; :mod:`.loading`
 the loading of files and the references between them. The names below are the public
@@ -66,7 +69,9 @@ from auvpf.config.loading import (
 )
 from auvpf.config.messages import FILE_PARTS, format_errors, located
 from auvpf.config.mission import Initial, Mission
+from auvpf.config.nominal import derive_nominal
 from auvpf.config.path import DEFAULT_CORNER_RADIUS, Helix, Line, Parking, Waypoints
+from auvpf.config.schedule import Schedule, load_schedule
 from auvpf.config.simulation import (
     BASE_BYTES,
     MAX_STEPS,
@@ -77,6 +82,7 @@ from auvpf.config.simulation import (
     Simulation,
 )
 from auvpf.config.speed import ArrivalSpeed, Speed
+from auvpf.config.torpedo import TorpedoVehicle
 from auvpf.config.vehicle import Vehicle
 from auvpf.config.yamlfile import (
     MAX_FILE_BYTES,
@@ -106,6 +112,10 @@ __all__ = [
     "DEFAULT_CORNER_RADIUS",
     "printable",
     "Vehicle",
+    "TorpedoVehicle",
+    "derive_nominal",
+    "Schedule",
+    "load_schedule",
     "Gains",
     "AlosPidGains",
     "AutopilotBand",

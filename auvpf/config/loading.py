@@ -21,6 +21,7 @@ from auvpf.config.base import AXES, ConfigError
 from auvpf.config.gains import CONTROLLER_KINDS, DEFAULT_CONTROLLER, GAINS_MODELS, AlosPidGains, Gains, gains_model
 from auvpf.config.messages import _PARTS, Where, _messages, _problems
 from auvpf.config.mission import Mission
+from auvpf.config.torpedo import TorpedoVehicle
 from auvpf.config.vehicle import Vehicle
 from auvpf.config.yamlfile import _display, _duplicates, _LinedDict, _read_yaml
 
@@ -55,10 +56,12 @@ def _load_model(path: Path, model: type[BaseModel], what: str) -> BaseModel:
     data = _read_yaml(path, what)
     if model is Gains and isinstance(data, dict) and data.get("controller") in CONTROLLER_KINDS:
         model = gains_model(data["controller"])
+    if model is Vehicle and isinstance(data, dict) and data.get("plant") == "torpedo":
+        model = TorpedoVehicle  # the full plant's vehicle file (auvpf.config.torpedo)
     problems = _duplicates(data)
     errors: list[str] = []
     values = dict(data) if isinstance(data, dict) else data
-    if model is Vehicle and isinstance(data, dict):  # its gains_for: files relative to the vehicle file
+    if model in (Vehicle, TorpedoVehicle) and isinstance(data, dict):  # its gains_for: relative to the vehicle file
         values = _vehicle_gains_paths(values, path.parent)
     try:
         obj = model.model_validate(values)
@@ -71,8 +74,9 @@ def _load_model(path: Path, model: type[BaseModel], what: str) -> BaseModel:
     return obj
 
 
-def load_vehicle(path: str | Path) -> Vehicle:
-    """Read and validate a vehicle file; raise :class:`ConfigError` listing every problem."""
+def load_vehicle(path: str | Path) -> Vehicle | TorpedoVehicle:
+    """Read and validate a vehicle file (the chapter's diagonal one, or the full plant's
+    with ``plant: torpedo``); raise :class:`ConfigError` listing every problem."""
     return _load_model(Path(path), Vehicle, "vehicle")
 
 
@@ -217,6 +221,13 @@ def switch_controller(mission: Mission, controller: str, gains: BaseModel | None
     return Mission.model_validate({**fields, "controller": controller, "gains": gains, "gains_for": others or None})
 
 
+_FULL_PLANT = (
+    "{} is a full-plant vehicle file (plant: torpedo), which auvpf drive and auvpf nominal take; a "
+    "mission takes the chapter's diagonal model (expected a vehicle file with the keys m11 ... d66, as "
+    "auvpf nominal VEHICLE --speed U prints)"
+)
+
+
 def mission_from_mapping(data: dict, file: Path, where: Where | None = None, notes: list[str] | None = None) -> Mission:
     """Validate a mission mapping whose file references are relative to ``file``;
     raise :class:`ConfigError` listing every problem, those of referenced files first.
@@ -234,9 +245,14 @@ def mission_from_mapping(data: dict, file: Path, where: Where | None = None, not
         if isinstance(value, str):
             model = Vehicle if what == "vehicle" else Gains
             got, msgs = _load_part(value, base, model, what, key, lines.get(key), shown, where)
+            if isinstance(got, TorpedoVehicle):
+                msgs, got = _messages([((key,), lines.get(key), _FULL_PLANT.format(value))], shown, where=where), None
             errors.extend(msgs)
             # keep the key present so that "missing" is not reported on top
             resolved[key] = _Placeholder if got is None else got
+        elif what == "vehicle" and isinstance(value, dict) and value.get("plant") == "torpedo":
+            errors.extend(_messages([((key,), lines.get(key), _FULL_PLANT.format("the mapping"))], shown, where=where))
+            resolved[key] = _Placeholder
         elif what == "vehicle" and isinstance(value, dict):  # inline: its gains_for relative to this file
             resolved[key] = _vehicle_gains_paths(value, base)
     table, msgs = _load_gains_table(data, base, shown, where)
@@ -347,10 +363,10 @@ def load_mission(path: str | Path, notes: list[str] | None = None) -> Mission:
 
 def file_kind(data: dict) -> str | None:
     """What a top-level mapping is taken for: ``"mission"`` if it has a ``kind`` key,
-    else ``"vehicle"`` if it has ``m11``, ``"gains"`` if it has ``k1``, else None."""
+    else ``"vehicle"`` if it has ``m11`` or ``plant: torpedo``, ``"gains"`` if it has ``k1``, else None."""
     if "kind" in data:
         return "mission"
-    if "m11" in data:
+    if "m11" in data or data.get("plant") == "torpedo":
         return "vehicle"
     if "k1" in data or data.get("controller") in CONTROLLER_KINDS:
         return "gains"
