@@ -1,4 +1,5 @@
-# REMUS 100, the full model of T. I. Fossen, Handbook of Marine Craft Hydrodynamics and
+# REMUS 100 as a full model: a coupled mass matrix, hull lift and drag, cross-flow drag, fins and a propeller.
+# The model of T. I. Fossen, Handbook of Marine Craft Hydrodynamics and
 # Motion Control, 2nd ed., Wiley 2021, section 8.4.2, as implemented in
 # PythonVehicleSimulator (PVS): github.com/cybergalactic/PythonVehicleSimulator, commit
 # c717e073d7a839dcb5956cf20c595132f1fa249a, src/python_vehicle_simulator/vehicles/remus100.py
