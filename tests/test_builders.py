@@ -182,7 +182,7 @@ def test_option_problems_name_the_option_all_at_once(tmp_path):
     assert res.exit_code == 2 and res.stdout == ""
     assert res.stderr.splitlines() == [
         "--vehicle: file not found: nope.yaml (expected an existing vehicle file or a shipped vehicle's name: "
-        f"lauv, remus100, stand-in; a relative path is from the current folder, {Path.cwd()})",
+        f"lauv, remus100-fossen, remus100, stand-in; a relative path is from the current folder, {Path.cwd()})",
         "--name: must contain only letters, digits, '_', '.' and '-' (got 'a b')",
         "--pitch: parking pitch |theta_p| must be < pi/2 - 0.05 (got 1.6): a vertical approach line breaks "
         "Assumption 13.1",

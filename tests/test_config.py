@@ -180,7 +180,7 @@ def test_missing_vehicle_file_is_reported_with_the_other_problems(tmp_path):
     path = write_mission(tmp_path, text)
     assert messages(path) == [
         f"{path}: vehicle: file not found: {tmp_path / 'no-such-vehicle.yaml'} "
-        f"(expected an existing vehicle file or a shipped vehicle's name: lauv, remus100, stand-in; "
+        f"(expected an existing vehicle file or a shipped vehicle's name: lauv, remus100-fossen, remus100, stand-in; "
         f"a relative path is from the folder of the file that names it, {tmp_path}) (line {line_of(text, 'vehicle:')})",
         f"{path}: speed.chi1: must be > 0 (got 0) (line {line_of(text, 'chi1:')})",
     ]
@@ -193,7 +193,8 @@ def test_a_file_name_with_a_control_character_is_escaped_in_its_message(tmp_path
     path = write_mission(tmp_path, text)
     msg = messages(path)[0]
     assert msg == (f"{path}: vehicle: file not found: {tmp_path}/\\x1e (expected an existing vehicle file or a "
-                   f"shipped vehicle's name: lauv, remus100, stand-in; a relative path is from the folder of the file "
+                   f"shipped vehicle's name: lauv, remus100-fossen, "
+                   f"remus100, stand-in; a relative path is from the folder of the file "
                    "that names it, "
                    f"{tmp_path}) (line {line_of(text, 'vehicle:')})")  # fmt: skip
     assert len(msg.splitlines()) == 1

@@ -47,7 +47,7 @@ def test_run_override_problems_name_the_option(tmp_path):
     assert res.exit_code == 2
     assert res.stderr == (
         "--vehicle: remus10: no such file, nor a shipped vehicle (expected a vehicle file, or the name of a "
-        "shipped one: lauv, remus100, stand-in)\n"
+        "shipped one: lauv, remus100-fossen, remus100, stand-in)\n"
     )
     assert not (tmp_path / "a").exists()
 
@@ -137,7 +137,8 @@ def test_a_relative_path_not_found_names_the_folder_it_was_resolved_against(tmp_
     assert res.exit_code == 2
     assert res.stderr.startswith(
         f"{mission}: vehicle: file not found: {tmp_path}/configs/vehicles/stand-in.yaml (expected an existing "
-        "vehicle file or a shipped vehicle's name: lauv, remus100, stand-in; a relative path is from the folder of "
+        "vehicle file or a shipped vehicle's name: lauv, remus100-fossen, "
+        "remus100, stand-in; a relative path is from the folder of "
         f"the file that names it, {folder}) (line "
     )
 
@@ -148,7 +149,7 @@ def test_a_built_missions_relative_vehicle_is_from_the_current_folder(tmp_path, 
     assert res.exit_code == 2
     assert res.stderr == (
         "--vehicle: file not found: configs/nope.yaml (expected an existing vehicle file or a shipped vehicle's "
-        f"name: lauv, remus100, stand-in; a relative path is from the current folder, {tmp_path})\n"
+        f"name: lauv, remus100-fossen, remus100, stand-in; a relative path is from the current folder, {tmp_path})\n"
     )
 
 

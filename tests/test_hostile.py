@@ -182,7 +182,8 @@ def test_control_characters_are_escaped_in_messages(tmp_path):
     assert code == 2
     assert err.splitlines() == [
         f"{path}: vehicle: file not found: {tmp_path}/veh\\x00icle\\x1b[31m.yaml (expected an existing vehicle "
-        f"file or a shipped vehicle's name: lauv, remus100, stand-in; a relative path is from the folder of the file "
+        f"file or a shipped vehicle's name: lauv, remus100-fossen, "
+        f"remus100, stand-in; a relative path is from the folder of the file "
         f"that names it, {tmp_path}) (line {vehicle_line})",
         f"{path}: name: must contain only letters, digits, '_', '.' and '-' (got 'he\\x07lix') (line 2)",
     ]
