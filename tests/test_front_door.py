@@ -120,7 +120,8 @@ def test_list_shows_every_shipped_file_by_name():
             assert f"\n  {name} " in res.stdout
     res = _invoke("list", "vehicle")
     assert res.stdout.splitlines()[0] == "vehicles (configs/vehicles/):"
-    assert [line.split()[0] for line in res.stdout.splitlines()[1:]] == ["lauv", "remus100", "stand-in"]
+    names = [line.split()[0] for line in res.stdout.splitlines()[1:]]
+    assert names == ["lauv", "remus100-fossen", "remus100", "stand-in"]
 
 
 # --------------------------------------------------------------------------- messages

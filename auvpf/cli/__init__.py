@@ -18,6 +18,8 @@ SHORT_HELP = {
     "schema": "Print the JSON Schema of a mission, vehicle, gains or suite file.",
     "list": "List the shipped missions, vehicles, gains and suites, by name.",
     "init": "Write the shipped missions, configs and suites into a folder.",
+    "drive": "Drive a full-plant vehicle in open loop under a schedule.",
+    "nominal": "Print the diagonal vehicle derived from a full-plant vehicle.",
 }
 """The line of each command in ``auvpf --help`` (click's ``short_help``), whole (click
 would cut the first sentence of the help text) and on one line of 80 columns;
