@@ -5,7 +5,8 @@ that the validated layer (:mod:`auvpf.config`), the output layer (:mod:`auvpf.re
 and the compiled one (:mod:`auvpf.controllers.do_pan.control`, :mod:`auvpf.core`) share them."""
 
 __all__ = [
-    "TRAJECTORY_COLUMNS", "TRAJECTORY_UNITS", "DRIVE_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS", "THETA_EXPR",
+    "TRAJECTORY_COLUMNS", "MEASURED_COLUMNS", "TRAJECTORY_UNITS", "DRIVE_COLUMNS", "ESTIMATE_GROUPS", "VEHICLE_KEYS",
+    "THETA_EXPR",
     "THETA_NAMES",
     "THETA3_SHARED", "THETA3_ROW", "THETA4_ROW", "theta_expr", "N_SHARED", "N_ROW", "N_G_ROW", "X_S", "X_TH",
     "NX",
@@ -40,6 +41,18 @@ DRIVE_COLUMNS = (
 """Columns of trajectory.csv of ``auvpf drive`` (open loop): the state (SI units, rad, as
 :data:`TRAJECTORY_COLUMNS`), the applied rudder and stern-plane angles (rad) and propeller
 speed (rpm), and the schedule's commands within the limits (``*_cmd``)."""
+
+
+MEASURED_COLUMNS = (
+    "x_m", "y_m", "z_m", "phi_m", "theta_m", "psi_m", "u_m", "v_m", "w_m", "p_m", "q_m", "r_m", "dist_path_m",
+)  # fmt: skip
+"""Columns that trajectory.csv gets after :data:`TRAJECTORY_COLUMNS` in a sampled run (the
+``sensing`` mission key): the measured plant state the controller last read (held between
+ticks; the same units and frames as x .. r), and dist_path_m, the distance from the
+measured position to the nearest point of the path (the distance the vehicle believes),
+m."""
+
+
 _AXES = {"u": "surge", "v": "sway", "w": "heave", "p": "roll", "q": "pitch", "r": "yaw"}
 TRAJECTORY_UNITS: dict[str, tuple[str, str]] = {
     "t": ("s", "time"),

@@ -2,7 +2,7 @@
 
 This is the outside world of auvpf, one module per concept: :mod:`.vehicle`,
 :mod:`.gains`, :mod:`.path`, :mod:`.speed`, :mod:`.disturbance`, :mod:`.current`,
-:mod:`.actuators`, :mod:`.simulation` and :mod:`.mission` hold the schemas, with
+:mod:`.actuators`, :mod:`.sensing`, :mod:`.simulation` and :mod:`.mission` hold the schemas, with
 :mod:`.torpedo` (the full plant's vehicle file, ``auvpf drive``) and :mod:`.schedule`
 (its input schedule); :mod:`.nominal` derives the chapter's diagonal model from a full
 one (``auvpf nominal``);
@@ -76,6 +76,7 @@ from auvpf.config.mission import Initial, Mission
 from auvpf.config.nominal import derive_nominal
 from auvpf.config.path import DEFAULT_CORNER_RADIUS, Helix, Line, Parking, Waypoints
 from auvpf.config.schedule import Schedule, load_schedule
+from auvpf.config.sensing import SENSOR_GROUPS, Sensing, SensorGroup, preset_names
 from auvpf.config.simulation import (
     BASE_BYTES,
     MAX_STEPS,
@@ -150,6 +151,10 @@ __all__ = [
     "INPUTS",
     "ActuatorInput",
     "Actuators",
+    "SENSOR_GROUPS",
+    "SensorGroup",
+    "Sensing",
+    "preset_names",
     "MAX_FILE_BYTES",
     "MAX_YAML_NODES",
     "MAX_VALUES",
