@@ -2,7 +2,7 @@
 and helpers that several commands share (:mod:`.common`), and one module per group of
 commands. :data:`SHORT_HELP` gives each command its line in ``auvpf --help``, whole."""
 
-from auvpf.cli import batch, build, compare, files, run  # noqa: F401  (each registers its commands)
+from auvpf.cli import batch, build, compare, files, run, vehicle  # noqa: F401  (each registers its commands)
 from auvpf.cli.app import main
 
 __all__ = ["main", "SHORT_HELP"]
@@ -18,6 +18,8 @@ SHORT_HELP = {
     "schema": "Print the JSON Schema of a mission, vehicle, gains or suite file.",
     "list": "List the shipped missions, vehicles, gains and suites, by name.",
     "init": "Write the shipped missions, configs and suites into a folder.",
+    "drive": "Drive a full-plant vehicle in open loop under a schedule.",
+    "nominal": "Print the diagonal vehicle derived from a full-plant vehicle.",
 }
 """The line of each command in ``auvpf --help`` (click's ``short_help``), whole (click
 would cut the first sentence of the help text) and on one line of 80 columns;

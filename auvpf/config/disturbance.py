@@ -54,11 +54,13 @@ class Disturbance(_Strict):
     axes: dict[Literal["u", "v", "w", "p", "q", "r"], AxisDisturbance] = Field(
         default_factory=dict, description="Per-axis disturbance; missing axes are zero."
     )
-    assumed_bound: Annotated[list[NonNeg], Field(min_length=6, max_length=6)] | None = field(
+    assumed_bound: Annotated[list[NonNeg], Field(min_length=6, max_length=6)] | Literal["auto"] | None = field(
         None,
         unit="N (u, v, w), N m (p, q, r)",
-        description="tau_E^max per axis (u, v, w, p, q, r) known to the controller; "
-        "default: the true bound of the applied disturbance.",
+        description="tau_E^max per axis (u, v, w, p, q, r) known to the controller; 'auto': the true "
+        "bound of the applied disturbance plus the bound of the equivalent disturbance that the current's "
+        "envelope adds to (13.1) (docs/controller.md section 8.4; auvpf check prints each term). Unset: 'auto' "
+        "in a mission with a current, else the true bound of the applied disturbance.",
     )
 
     @model_validator(mode="after")

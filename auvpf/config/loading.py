@@ -22,6 +22,7 @@ from auvpf.config.base import AXES, ConfigError
 from auvpf.config.gains import CONTROLLER_KINDS, DEFAULT_CONTROLLER, GAINS_MODELS, AlosPidGains, Gains, gains_model
 from auvpf.config.messages import _PARTS, Where, _messages, _problems
 from auvpf.config.mission import Mission
+from auvpf.config.torpedo import TorpedoVehicle
 from auvpf.config.vehicle import Vehicle
 from auvpf.config.yamlfile import _display, _duplicates, _LinedDict, _read_yaml
 
@@ -61,10 +62,12 @@ def _load_model(path: Path, model: type[BaseModel], what: str) -> BaseModel:
     data = _read_yaml(path, what)
     if model is Gains and isinstance(data, dict) and data.get("controller") in CONTROLLER_KINDS:
         model = gains_model(data["controller"])
+    if model is Vehicle and isinstance(data, dict) and data.get("plant") == "torpedo":
+        model = TorpedoVehicle  # the full plant's vehicle file (auvpf.config.torpedo)
     problems = _duplicates(data)
     errors: list[str] = []
     values = dict(data) if isinstance(data, dict) else data
-    if model is Vehicle and isinstance(data, dict):  # its gains_for: files relative to the vehicle file
+    if model in (Vehicle, TorpedoVehicle) and isinstance(data, dict):  # its gains_for: relative to the vehicle file
         values = _vehicle_gains_paths(values, path.parent)
     try:
         obj = model.model_validate(values)
@@ -77,9 +80,10 @@ def _load_model(path: Path, model: type[BaseModel], what: str) -> BaseModel:
     return obj
 
 
-def load_vehicle(path: str | Path) -> Vehicle:
-    """Read and validate a vehicle file (a path, or a shipped vehicle's name: ``remus100``);
-    raise :class:`ConfigError` listing every problem."""
+def load_vehicle(path: str | Path) -> Vehicle | TorpedoVehicle:
+    """Read and validate a vehicle file (a path, or a shipped vehicle's name: ``remus100``;
+    the chapter's diagonal one, or the full plant's with ``plant: torpedo``); raise
+    :class:`ConfigError` listing every problem."""
     return _load_model(shipped.locate("vehicle", path), Vehicle, "vehicle")
 
 
@@ -240,6 +244,13 @@ def switch_controller(mission: Mission, controller: str, gains: BaseModel | None
     return Mission.model_validate({**fields, "controller": controller, "gains": gains, "gains_for": others or None})
 
 
+_FULL_PLANT = (
+    "{} is a full-plant vehicle file (plant: torpedo), which auvpf drive and auvpf nominal take; a "
+    "mission takes the chapter's diagonal model (expected a vehicle file with the keys m11 ... d66, as "
+    "auvpf nominal VEHICLE --speed U prints)"
+)
+
+
 def radian_warnings(model: BaseModel, loc: tuple = ()) -> list[tuple[tuple, str]]:
     """(field path, warning) for every angle of ``model`` (a field whose unit is ``rad``,
     :func:`auvpf.config.base.field`, the attitudes, headings and angles of every part)
@@ -333,9 +344,14 @@ def mission_from_mapping(data: dict, file: Path, where: Where | None = None, not
         if isinstance(value, str):
             model = Vehicle if what == "vehicle" else Gains
             got, msgs = _load_part(value, base, model, what, key, lines.get(key), shown, where)
+            if isinstance(got, TorpedoVehicle):
+                msgs, got = _messages([((key,), lines.get(key), _FULL_PLANT.format(value))], shown, where=where), None
             errors.extend(msgs)
             # keep the key present so that "missing" is not reported on top
             resolved[key] = _Placeholder if got is None else got
+        elif what == "vehicle" and isinstance(value, dict) and value.get("plant") == "torpedo":
+            errors.extend(_messages([((key,), lines.get(key), _FULL_PLANT.format("the mapping"))], shown, where=where))
+            resolved[key] = _Placeholder
         elif what == "vehicle" and isinstance(value, dict):  # inline: its gains_for relative to this file
             resolved[key] = _vehicle_gains_paths(value, base)
     table, msgs = _load_gains_table(data, base, shown, where)
@@ -449,10 +465,10 @@ def load_mission(path: str | Path, notes: list[str] | None = None) -> Mission:
 
 def file_kind(data: dict) -> str | None:
     """What a top-level mapping is taken for: ``"mission"`` if it has a ``kind`` key,
-    else ``"vehicle"`` if it has ``m11``, ``"gains"`` if it has ``k1``, else None."""
+    else ``"vehicle"`` if it has ``m11`` or ``plant: torpedo``, ``"gains"`` if it has ``k1``, else None."""
     if "kind" in data:
         return "mission"
-    if "m11" in data:
+    if "m11" in data or data.get("plant") == "torpedo":
         return "vehicle"
     if "k1" in data or data.get("controller") in CONTROLLER_KINDS:
         return "gains"
@@ -497,6 +513,11 @@ def resolved_mission_dict(mission: Mission) -> dict:
         del d["gains"]["u_approach_max"]
     if d.get("gains_for") is None:  # resolved.yaml as before the key existed
         d.pop("gains_for", None)
+    if d.get("current") is not None and d["current"].get("envelope", 0.0) is None:  # issue 20, unset
+        del d["current"]["envelope"]
+    for key in ("s_law", "cone_angles"):  # the law of s' (issue 20), left out while unset
+        if d["speed"].get(key, 0.0) is None:
+            del d["speed"][key]
     if mission.sensing is None:
         del d["sensing"]  # continuous control: resolved.yaml as without the key
     if mission.actuators is None:

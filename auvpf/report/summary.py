@@ -120,6 +120,11 @@ SUMMARY_KEYS: tuple[tuple[str, str, str], ...] = (
     ("current.mean[]", "m/s", "mean current at the vehicle [north, east, down] over the saved samples"),
     ("current.speed_mean", "m/s", "mean |V_c| at the vehicle over the saved samples"),
     ("current.speed_max", "m/s", "largest |V_c| at the vehicle over the saved samples"),
+    ("derived.disturbance.assumed_bound[]", "N (u, v, w), N m (p, q, r)",
+     "disturbance.assumed_bound: auto in numbers: the applied bound plus the current's (docs/controller.md 8.4)"),
+    ("derived.disturbance.applied[]", "N (u, v, w), N m (p, q, r)", "the applied disturbance's own bound"),
+    ("derived.disturbance.current", "mapping", "the envelope, the assumed set, the bounds and their terms"),
+    ("derived.start", "mapping", "initial.attitude/velocity: auto in numbers (docs/controller.md 8.5)"),
 )  # fmt: skip
 """Every key of summary.json: (dotted path, unit, meaning); ``[]`` marks the entries of a
 list, :data:`INPUT` an input's name, COLUMN a trajectory column's. docs/outputs.md is generated from
@@ -194,6 +199,7 @@ def summarise(result: Any) -> dict:
         "guard": _jsonable(dict(getattr(result, "guard", None) or {})) if result.status == "failed" else None,
         **_kind_metrics(result),
         **_current_metrics(result),
+        **({"derived": _jsonable(result.derived)} if getattr(result, "derived", None) else {}),
         **_sensing_metrics(result),
     }
 

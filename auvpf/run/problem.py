@@ -13,7 +13,7 @@ from auvpf.config import AXES, Mission
 from auvpf.config.actuators import RATE_ONLY_LAG
 from auvpf.controllers import CONTROLLERS
 from auvpf.controllers.interface import FOLLOW
-from auvpf.controllers.speed import SpeedLaw
+from auvpf.controllers.speed import S_CHAPTER, S_CONE, SpeedLaw
 from auvpf.core.guards import (
     AE_STAR,
     DE_STAR,
@@ -89,7 +89,12 @@ def build_problem(mission: Mission) -> Problem:
     controller's states and constants from its kind's setup
     (:class:`auvpf.controllers.ControllerKind`). With ``initial.s: auto`` the returned x0
     holds s = 0 and phase0 = FOLLOW; call :func:`auvpf.run.feasibility.prepare` (as
-    :func:`auvpf.run.simulate.run` does) to choose s(t0) and the phase."""
+    :func:`auvpf.run.simulate.run` does) to choose s(t0) and the phase. A mission with
+    values to derive (``auto``, or the bound of a current) is first derived
+    (:func:`auvpf.run.currents.derive`); pass the derived mission on to ``prepare``."""
+    from auvpf.run.currents import derive
+
+    mission, _ = derive(mission)  # every 'auto' in numbers (the same mission when there is none)
     kind = CONTROLLERS[mission.controller]
     mp, speed = _path_and_speed(mission)
     cs = kind.make_setup(mission, speed, mp.kind, mp.prm)
@@ -148,8 +153,12 @@ def _path_and_speed(mission: Mission):
     sp = mission.speed
     mp = mission_path(mission)
     chi3 = float(sp.chi3) if sp.law == "13.44" else 0.0
+    cone = mission.s_law == "cone" and CONTROLLERS[mission.controller].chapter
+    lam_in, lam_out = sp.angles
     speed = SpeedLaw(kind=int(mp.u0_kind), u0_star=float(sp.u0_star), chi1=float(sp.chi1), chi2=float(sp.chi2),
-                     chi3=chi3, p_p=_three(mp.end_point), s_end=float(mp.s_end))  # fmt: skip
+                     chi3=chi3, p_p=_three(mp.end_point), s_end=float(mp.s_end),
+                     s_law=S_CONE if cone else S_CHAPTER, cone_in=math.cos(lam_in) if cone else 1.0,
+                     cone_out=math.cos(lam_out) if cone else 0.0)  # fmt: skip
     return mp, speed
 
 
