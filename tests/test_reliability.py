@@ -514,26 +514,23 @@ def test_cli_worker_timeout_must_be_finite(tmp_path):
     assert "--worker-timeout" in err and "inf" in err, err
 
 
-@pytest.mark.slow  # it recompiles the fixed-step integrator (25-60 s, minutes under load)
+@pytest.mark.slow  # it compiles the core once and the fixed-step integrator again (minutes under load)
 @pytest.mark.parametrize("which", ["index", "data"])
 def test_folder_a_corrupted_numba_cache_is_recompiled_with_a_note(tmp_path, which):
-    from numba.core.caching import UserProvidedCacheLocator
+    """A cache of the core made by ``python -m auvpf`` itself, under NUMBA_CACHE_DIR, then cut.
 
-    import auvpf
-
-    source = Path(auvpf.__file__).parent
+    The cache is not copied from ``auvpf.__file__``'s tree: under ``.ci/run`` the tests import the
+    checkout while ``python -m auvpf`` in a temporary folder imports the installed package, whose
+    cache lies elsewhere (a copy of the checkout's cache went unread, and the test failed there)."""
     cache = tmp_path / "numba-cache"
-    for pycache in source.rglob("__pycache__"):  # a copy of the whole cache, under NUMBA_CACHE_DIR
-        copy = cache / UserProvidedCacheLocator.get_suitable_cache_subpath(str(pycache.parent / "x.py"))
-        copy.mkdir(parents=True, exist_ok=True)
-        for f in pycache.glob("*.nb[ic]"):
-            shutil.copy2(f, copy / f.name)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    res = run(["run", mission(tmp_path), "-o", tmp_path / "out0", "--no-plots", "-q"], tmp_path, 900, env=env)
+    assert res.returncode == 0, res.stderr[-3000:]
     victims = sorted(cache.rglob("fixed.integrate-*" + (".nbi" if which == "index" else ".nbc")))
     assert victims, "the fixed-step integrator is in numba's cache (mission() runs RK4)"
     for victim in victims:
         victim.write_bytes(victim.read_bytes()[: victim.stat().st_size // 2])
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
-    res = run(["run", mission(tmp_path), "-o", tmp_path / "out", "--no-plots", "-q"], tmp_path, 600, env=env)
+    res = run(["run", mission(tmp_path), "-o", tmp_path / "out", "--no-plots", "-q"], tmp_path, 900, env=env)
     assert res.returncode == 0, res.stderr[-3000:]
     assert one_line(res.stderr).startswith("auvpf: numba's cache of the simulation core was damaged"), res.stderr
     res = run(["run", mission(tmp_path), "-o", tmp_path / "out2", "--no-plots", "-q"], tmp_path, 600, env=env)
