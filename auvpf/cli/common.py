@@ -114,6 +114,7 @@ _USE = {
     "points": "auvpf waypoints {}",
     "vehicle": "it with --vehicle, or in a mission's vehicle key",
     "gains": "it with --gains, or in a mission's gains key",
+    "sensing preset": "its name in a mission's sensing.preset key",
 }
 
 

@@ -22,6 +22,7 @@ from auvpf.config.base import AXES, ConfigError
 from auvpf.config.gains import CONTROLLER_KINDS, DEFAULT_CONTROLLER, GAINS_MODELS, AlosPidGains, Gains, gains_model
 from auvpf.config.messages import _PARTS, Where, _messages, _problems
 from auvpf.config.mission import Mission
+from auvpf.config.sensing import SENSOR_GROUPS, SensingPreset
 from auvpf.config.torpedo import TorpedoVehicle
 from auvpf.config.vehicle import Vehicle
 from auvpf.config.yamlfile import _display, _duplicates, _LinedDict, _read_yaml
@@ -465,13 +466,16 @@ def load_mission(path: str | Path, notes: list[str] | None = None) -> Mission:
 
 def file_kind(data: dict) -> str | None:
     """What a top-level mapping is taken for: ``"mission"`` if it has a ``kind`` key,
-    else ``"vehicle"`` if it has ``m11`` or ``plant: torpedo``, ``"gains"`` if it has ``k1``, else None."""
+    else ``"vehicle"`` if it has ``m11`` or ``plant: torpedo``, ``"gains"`` if it has ``k1``,
+    ``"sensing preset"`` if its keys are all sensor groups (config.sensing), else None."""
     if "kind" in data:
         return "mission"
     if "m11" in data or data.get("plant") == "torpedo":
         return "vehicle"
     if "k1" in data or data.get("controller") in CONTROLLER_KINDS:
         return "gains"
+    if data and all(key in SENSOR_GROUPS for key in data):
+        return "sensing preset"
     return None
 
 
@@ -489,6 +493,8 @@ def load_file(path: str | Path) -> tuple[str, BaseModel]:
             "(expected a mission with a 'kind' key, a vehicle with 'm11', gains with 'k1' or a suite with "
             "'scenarios')"
         ])  # fmt: skip
+    if kind == "sensing preset":
+        return kind, _load_model(path, SensingPreset, kind)
     return kind, _load_model(path, Vehicle if kind == "vehicle" else Gains, kind)  # Gains or AlosPidGains
 
 

@@ -126,6 +126,16 @@ class SensorGroup(_Strict):
         return [float(self.bias_tau)] * 3
 
 
+class SensingPreset(_Strict):
+    """A preset file (``configs/sensing/NAME.yaml``): sensor groups only, named in a mission by
+    ``sensing.preset: NAME``; the control rate, delay and seed stay the mission's."""
+
+    position: SensorGroup | None = Field(None, description="The position output (m); absent: exact.")
+    attitude: SensorGroup | None = Field(None, description="The attitude output (rad); absent: exact.")
+    velocity: SensorGroup | None = Field(None, description="The velocity output (m/s); absent: exact.")
+    angular_rate: SensorGroup | None = Field(None, description="The angular rate output (rad/s); absent: exact.")
+
+
 _GROUP_FIELD = {
     g: Field(None, description=f"The {g.replace('_', ' ')} output ({GROUP_UNITS[g]}); absent: exact.")
     for g in SENSOR_GROUPS
