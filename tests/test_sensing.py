@@ -289,3 +289,21 @@ def test_cli_sampled_outputs(tmp_path):
     steady = summary["steady"]
     assert steady["dist_path_believed_max"] > 0 and steady["dist_path_believed_mean"] > 0
     assert "bias_tau" in (out / "resolved.yaml").read_text()
+
+
+def test_validate_reads_the_shipped_presets_and_names_a_bad_field(tmp_path):
+    """`auvpf init` writes configs/sensing/*.yaml; `auvpf validate` takes them (as .ci/run does)."""
+    from click.testing import CliRunner
+
+    from auvpf.cli import main
+
+    presets = sorted((ROOT / "configs" / "sensing").glob("*.yaml"))
+    assert [p.stem for p in presets] == ["low_cost", "survey_grade"]
+    res = CliRunner().invoke(main, ["validate", *map(str, presets)])
+    assert res.exit_code == 0, res.output
+    assert res.output.splitlines() == [f"{p}: OK (sensing preset)" for p in presets]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("position: {sigma: -1}\n", encoding="utf-8")
+    res = CliRunner().invoke(main, ["validate", str(bad)])
+    assert res.exit_code == 2
+    assert f"{bad}: position.sigma: must be >= 0 (got -1) (line 1)" in res.output
